@@ -1,0 +1,121 @@
+//! Speed benchmarks (`cargo bench`): the targets of issue 2, measured as the median of many
+//! timed batches (machines here are shared and noisy, so these are not tests).
+//!
+//! Targets (2-core machine, release): full experiment ≤ 2 ms; solve-and-metrics ≤ 0.3 ms;
+//! `ddpp table2 --seeds 100` ≤ 1 s.
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use ddpp::config::Config;
+use ddpp::experiment::{excitation_signal, simulate, Lab};
+use ddpp::table::table2;
+
+/// Median and minimum time per call over batches filling about `budget`.
+fn bench<F: FnMut()>(name: &str, budget: Duration, mut f: F) -> f64 {
+    f(); // warm up
+    let start = Instant::now();
+    let mut once = 0u32;
+    while start.elapsed() < Duration::from_millis(50) {
+        f();
+        once += 1;
+    }
+    let per_call = start.elapsed().as_secs_f64() / f64::from(once.max(1));
+    let batch = ((0.01 / per_call).ceil() as u32).max(1);
+    let mut samples = Vec::new();
+    let t0 = Instant::now();
+    while t0.elapsed() < budget || samples.len() < 5 {
+        let t = Instant::now();
+        for _ in 0..batch {
+            f();
+        }
+        samples.push(t.elapsed().as_secs_f64() / f64::from(batch));
+    }
+    samples.sort_by(f64::total_cmp);
+    let median = samples[samples.len() / 2];
+    println!("{name:<48} median {:>10.1} µs   min {:>10.1} µs   ({} batches of {batch})", median * 1e6, samples[0] * 1e6, samples.len());
+    median
+}
+
+fn main() {
+    let filter: Option<String> = std::env::args().skip(1).find(|a| !a.starts_with('-'));
+    let want = |name: &str| filter.as_deref().is_none_or(|f| name.contains(f));
+    let budget = Duration::from_secs(2);
+    let cfg = Config::default();
+
+    if want("experiment") {
+        bench("full experiment (simulate + LS/TLS/TLS+PF ×2 + metrics)", budget, || {
+            let mut lab = Lab::new();
+            black_box(lab.run(black_box(&cfg)).ok());
+        });
+    }
+    if want("simulate") {
+        let v = cfg.validate().ok();
+        let c = cfg.robot.constants(1.0);
+        let e = &cfg.experiment;
+        bench("simulate only (460 samples, default substeps)", budget, || {
+            if let Some(v) = &v {
+                let exc = excitation_signal(&e.excitation, e.samples, cfg.sampling_period, e.seeds.excitation);
+                black_box(simulate(&c, &v.initial_gain, &exc, cfg.sampling_period, e.substeps, None).ok());
+            }
+        });
+    }
+    if want("solve") {
+        let mut lab = Lab::new();
+        let mut a = cfg.clone();
+        a.solver.prefilter.order = 5;
+        let b = cfg.clone();
+        let mut flip = false;
+        // Alternating the prefilter order keeps the cached simulation and redoes everything after it.
+        bench("solve-and-metrics (cached simulation)", budget, || {
+            flip = !flip;
+            black_box(lab.run(if flip { &a } else { &b }).ok());
+        });
+    }
+    if want("parts") {
+        let v = cfg.validate().ok();
+        let r = ddpp::experiment::run(&cfg).ok();
+        if let (Some(v), Some(r)) = (v, r) {
+            let models = ddpp::experiment::models(&v).ok();
+            let measured = nalgebra::DMatrix::from_fn(6, r.measured.len(), |i, k| r.measured[k][i]);
+            let inputs = nalgebra::DMatrix::from_fn(2, r.inputs.len(), |i, k| r.inputs[k][i]);
+            for s in 0..2 {
+                let (x0, u0) = ddpp::experiment::window_data(&measured, &inputs, s, 50, 400);
+                if let Some(m) = &models {
+                    let (ad, bd) = &m.target[s];
+                    bench(&format!("factorization sub{} M=6", s + 1), budget, || {
+                        black_box(ddpp::Factorization::new(&x0, &u0, ad, bd, 6).ok());
+                    });
+                    let f = ddpp::Factorization::new(&x0, &u0, ad, bd, 6).ok();
+                    bench(&format!("tls solve sub{} (from factorization)", s + 1), budget, || {
+                        black_box(f.as_ref().map(|f| f.solve(ddpp::Method::Tls).ok()));
+                    });
+                    let t = &m.truth[s];
+                    let p = &v.poles[s];
+                    if let Some(sol) = f.as_ref().and_then(|f| f.solve(ddpp::Method::Tls).ok()) {
+                        bench(&format!("metrics sub{}", s + 1), budget, || {
+                            black_box(ddpp::metrics::metrics(&t.a, &t.b, &sol.f, &sol.a, &sol.b, p, 0.1).ok());
+                        });
+                    }
+                }
+            }
+            bench("models()", budget, || {
+                black_box(ddpp::experiment::models(&v).ok());
+            });
+            bench("validate()", budget, || {
+                black_box(cfg.validate().ok());
+            });
+        }
+    }
+    if want("table2") {
+        let t = Instant::now();
+        let runs = 3;
+        for _ in 0..runs {
+            black_box(table2(100, ddpp::config::TargetKind::Canonical).ok());
+        }
+        println!("{:<48} mean   {:>10.1} ms", "table2 --seeds 100 (in process)", t.elapsed().as_secs_f64() * 1e3 / f64::from(runs));
+    }
+}
+
+#[allow(dead_code)]
+fn parts() {}

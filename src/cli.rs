@@ -1,0 +1,395 @@
+//! The `ddpp` command-line tool: JSON in, JSON (or a table) out. Kept in the library so that
+//! its parsing and output are unit-tested; `src/bin/ddpp.rs` only forwards arguments.
+
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+
+use crate::config::{matrix_from_ragged, preset, presets, rows_of, Config, TargetKind, COLUMNS};
+use crate::design::{canonical_pair, validate_poles, Pole};
+use crate::error::{Error, Result};
+use crate::experiment::{excitation_signal, simulate, standard_noise};
+use crate::solver::{Factorization, Method};
+use crate::table::{percentile, seeds_for, table2, METRICS};
+
+/// Usage text.
+pub const USAGE: &str = "\
+ddpp — data-driven pole placement (Shwe & Yamamoto 2017)
+
+usage:
+  ddpp table2 [--seeds K] [--target canonical|nominal] [--json]
+  ddpp simulate CONFIG.json|-        experiment data as JSON {x, u, v, config}
+  ddpp identify FILE.json|-          F, T, A, B from recorded data {x0, u0, ad, bd | poles, method, prefilterOrder}
+  ddpp sweep --prefilter-order FROM..TO [--seeds K] [--json]
+  ddpp run [CONFIG.json|-] [--preset ID]   the full pipeline, result as JSON
+  ddpp defaults | ddpp presets       print the default configuration / the Table 2 presets
+  ddpp --version | --help
+CONFIG.json holds any subset of the configuration (missing fields take the paper's defaults);
+'-' reads standard input.";
+
+/// Runs the tool on `args` (without the program name), with `read` mapping a path (or `-`)
+/// to its contents. Returns what to print on standard output.
+///
+/// # Errors
+/// An [`Error`] whose message names the offending field or argument.
+pub fn main_with(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>) -> Result<String> {
+    let Some(cmd) = args.first() else {
+        return Err(Error::invalid("command", format!("is missing\n{USAGE}")));
+    };
+    let rest = &args[1..];
+    match cmd.as_str() {
+        "--help" | "-h" | "help" => Ok(USAGE.to_string()),
+        "--version" | "-V" => Ok(format!("ddpp {}", crate::VERSION)),
+        "table2" => cmd_table2(rest),
+        "simulate" => {
+            let cfg = load_config(rest.first().map(String::as_str), read)?;
+            cmd_simulate(&cfg)
+        }
+        "identify" => {
+            let path = rest.first().ok_or_else(|| Error::invalid("FILE.json", "is missing: ddpp identify FILE.json"))?;
+            let text = read_input(path, read)?;
+            identify_json(&text)
+        }
+        "sweep" => cmd_sweep(rest),
+        "run" => {
+            let mut cfg = None;
+            let mut i = 0;
+            while i < rest.len() {
+                if rest[i] == "--preset" {
+                    let id = rest.get(i + 1).ok_or_else(|| Error::invalid("--preset", "needs an identifier"))?;
+                    cfg = Some(preset(id)?.config);
+                    i += 2;
+                } else {
+                    cfg = Some(load_config(Some(&rest[i]), read)?);
+                    i += 1;
+                }
+            }
+            let r = crate::experiment::run(&cfg.unwrap_or_default())?;
+            to_json(&r)
+        }
+        "defaults" => to_json(&Config::default()),
+        "presets" => to_json(&presets()),
+        other => Err(Error::invalid("command", format!("\"{other}\" is unknown\n{USAGE}"))),
+    }
+}
+
+fn to_json<T: Serialize>(v: &T) -> Result<String> {
+    serde_json::to_string(v).map_err(|e| Error::Internal(e.to_string()))
+}
+
+fn read_input(path: &str, read: &dyn Fn(&str) -> std::io::Result<String>) -> Result<String> {
+    read(path).map_err(|e| Error::invalid(path, format!("cannot be read: {e}")))
+}
+
+fn load_config(path: Option<&str>, read: &dyn Fn(&str) -> std::io::Result<String>) -> Result<Config> {
+    let path = path.ok_or_else(|| Error::invalid("CONFIG.json", "is missing"))?;
+    Config::from_json(&read_input(path, read)?)
+}
+
+fn flag_value<'a>(args: &'a [String], name: &str) -> Result<Option<&'a str>> {
+    match args.iter().position(|a| a == name) {
+        Some(i) => args.get(i + 1).map(|s| Some(s.as_str())).ok_or_else(|| Error::invalid(name, "needs a value")),
+        None => Ok(None),
+    }
+}
+
+fn check_flags(args: &[String], allowed_values: &[&str], allowed_switches: &[&str]) -> Result<()> {
+    let mut i = 0;
+    while i < args.len() {
+        let a = args[i].as_str();
+        if allowed_values.contains(&a) {
+            i += 2;
+        } else if allowed_switches.contains(&a) {
+            i += 1;
+        } else {
+            return Err(Error::invalid("argument", format!("\"{a}\" is not understood\n{USAGE}")));
+        }
+    }
+    Ok(())
+}
+
+fn parse_seeds(args: &[String]) -> Result<usize> {
+    match flag_value(args, "--seeds")? {
+        None => Ok(100),
+        Some(s) => match s.parse::<usize>() {
+            Ok(k) if (1..=100_000).contains(&k) => Ok(k),
+            _ => Err(Error::invalid("--seeds", format!("must be a whole number from 1 to 100000 (got \"{s}\")"))),
+        },
+    }
+}
+
+fn fmt(x: f64) -> String {
+    if !x.is_finite() {
+        return "–".into();
+    }
+    let a = x.abs();
+    if a == 0.0 {
+        "0".into()
+    } else if !(1e-3..1e4).contains(&a) {
+        format!("{x:.2e}")
+    } else {
+        let digits = (4 - (a.log10().floor() as i32 + 1)).max(0) as usize;
+        format!("{x:.digits$}")
+    }
+}
+
+fn cmd_table2(args: &[String]) -> Result<String> {
+    check_flags(args, &["--seeds", "--target"], &["--json"])?;
+    let seeds = parse_seeds(args)?;
+    let target = match flag_value(args, "--target")? {
+        None | Some("canonical") => TargetKind::Canonical,
+        Some("nominal") => TargetKind::Nominal,
+        Some(other) => return Err(Error::invalid("--target", format!("must be canonical or nominal (got \"{other}\")"))),
+    };
+    let t = table2(seeds, target)?;
+    if args.iter().any(|a| a == "--json") {
+        #[derive(Serialize)]
+        struct Out<'a> {
+            seeds: usize,
+            rows: Vec<RowOut<'a>>,
+        }
+        #[derive(Serialize)]
+        struct RowOut<'a> {
+            column: &'a str,
+            metric: &'a str,
+            paper: f64,
+            median: f64,
+            p10: f64,
+            p90: f64,
+        }
+        let rows = t
+            .rows
+            .iter()
+            .map(|r| RowOut { column: &r.column, metric: &r.metric, paper: r.paper, median: r.median, p10: r.p10, p90: r.p90 })
+            .collect();
+        return to_json(&Out { seeds: t.seeds, rows });
+    }
+    let labels = ["(initial)", "(a) LS", "(b) LS", "(c) TLS", "(d) TLS+PF", "(e) TLS+PF"];
+    let sub = ["-", "noiseless random", "noisy random", "noisy random", "noisy random", "noisy chirp"];
+    let w = 25;
+    let mut out = format!(
+        "Table 2 of Shwe & Yamamoto (2017): the paper's single run vs. our median [10 %, 90 %] over {seeds} seeds\n(target: {}; (initial) does not depend on the seed)\n\n",
+        match target {
+            TargetKind::Nominal => "nominal design",
+            _ => "controllable canonical form",
+        }
+    );
+    out.push_str(&format!("{:<7}      ", "metric"));
+    for l in labels {
+        out.push_str(&format!("{l:<w$}"));
+    }
+    out.push_str(&format!("\n{:<13}", ""));
+    for l in sub {
+        out.push_str(&format!("{l:<w$}"));
+    }
+    out.push('\n');
+    for (k, metric) in METRICS.iter().enumerate() {
+        let cells: Vec<_> = (0..COLUMNS.len()).map(|c| &t.rows[c * METRICS.len() + k]).collect();
+        out.push_str(&format!("{metric:<7}paper "));
+        for r in &cells {
+            out.push_str(&format!("{:<w$}", fmt(r.paper)));
+        }
+        out.push_str(&format!("\n{:<7}ours  ", ""));
+        for (c, r) in cells.iter().enumerate() {
+            let cell = if c == 0 { fmt(r.median) } else { format!("{} [{}, {}]", fmt(r.median), fmt(r.p10), fmt(r.p90)) };
+            out.push_str(&format!("{cell:<w$}"));
+        }
+        out.push('\n');
+    }
+    let failed: usize = t.rows.iter().map(|r| r.failures).sum();
+    if failed > 0 {
+        out.push_str(&format!("\n{failed} cell values were excluded because the solve failed for that seed\n"));
+    }
+    Ok(out)
+}
+
+/// `ddpp simulate`: the experiment's data `{x, u, v, config}`; `x` holds the measured states.
+fn cmd_simulate(cfg: &Config) -> Result<String> {
+    let v = cfg.validate()?;
+    let e = &cfg.experiment;
+    let h = cfg.sampling_period;
+    let exc = excitation_signal(&e.excitation, e.samples, h, e.seeds.excitation);
+    let z = standard_noise(e.samples, e.seeds.noise);
+    let noise = DMatrix::from_fn(6, e.samples + 1, |i, k| v.noise_std[i] * z[(i, k)]);
+    let fb = (e.feedback == crate::config::Feedback::Measured).then_some(&noise);
+    let traj = simulate(&cfg.robot.constants(1.0), &v.initial_gain, &exc, h, e.substeps, fb)?;
+    let measured = &traj.states + &noise;
+    #[derive(Serialize)]
+    struct Out<'a> {
+        x: Vec<Vec<f64>>,
+        u: Vec<Vec<f64>>,
+        v: Vec<Vec<f64>>,
+        config: &'a Config,
+    }
+    let cols = |m: &DMatrix<f64>| rows_of(&m.transpose());
+    to_json(&Out { x: cols(&measured), u: cols(&traj.inputs), v: cols(&exc), config: cfg })
+}
+
+/// Input of `ddpp identify`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct IdentifyInput {
+    /// Measured states, one array of n per sample, N + 1 samples.
+    pub x0: Vec<Vec<f64>>,
+    /// Inputs, one array of m per sample, N samples.
+    pub u0: Vec<Vec<f64>>,
+    /// Target Ad (n × n), with `bd`.
+    #[serde(default)]
+    pub ad: Option<Vec<Vec<f64>>>,
+    /// Target Bd (n × m), with `ad`.
+    #[serde(default)]
+    pub bd: Option<Vec<Vec<f64>>>,
+    /// Desired poles, in place of `ad`/`bd` (canonical pair; single input only).
+    #[serde(default)]
+    pub poles: Option<Vec<Pole>>,
+    /// `ls` or `tls` (default `tls`).
+    #[serde(default)]
+    pub method: Method,
+    /// Prefilter order M (default 1 = none).
+    #[serde(default = "one")]
+    pub prefilter_order: usize,
+}
+
+fn one() -> usize {
+    1
+}
+
+/// Output of `ddpp identify`.
+#[derive(Debug, Clone, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct IdentifyOutput {
+    /// F, m × n.
+    pub f: Vec<Vec<f64>>,
+    /// T, n × n.
+    pub t: Vec<Vec<f64>>,
+    /// Â, n × n.
+    pub a: Vec<Vec<f64>>,
+    /// B̂, n × m.
+    pub b: Vec<Vec<f64>>,
+    /// Singular values of [Χ 𝒰], descending.
+    pub singular_values: Vec<f64>,
+    /// Condition numbers and sizes.
+    pub diagnostics: crate::solver::Diagnostics,
+}
+
+/// `ddpp identify` on a JSON text.
+///
+/// # Errors
+/// Field-named errors for malformed input; solver errors for data that do not determine F.
+pub fn identify_json(text: &str) -> Result<String> {
+    let input: IdentifyInput = serde_json::from_str(text).map_err(|e| Error::invalid("input", format!("is not valid: {e}")))?;
+    to_json(&identify(&input)?)
+}
+
+/// Solves an [`IdentifyInput`].
+///
+/// # Errors
+/// As [`identify_json`].
+pub fn identify(input: &IdentifyInput) -> Result<IdentifyOutput> {
+    let x0 = matrix_from_ragged(&input.x0, "x0")?.transpose();
+    let u0 = matrix_from_ragged(&input.u0, "u0")?.transpose();
+    let n = x0.nrows();
+    let m = u0.nrows();
+    let (ad, bd) = match (&input.ad, &input.bd, &input.poles) {
+        (Some(ad), Some(bd), None) => (
+            crate::config::matrix_from_rows(ad, n, n, "ad")?,
+            crate::config::matrix_from_rows(bd, n, m, "bd")?,
+        ),
+        (None, None, Some(p)) => {
+            let p: Vec<_> = p.iter().map(|q| q.to_complex()).collect();
+            validate_poles(&p, n, "poles")?;
+            if m != 1 {
+                return Err(Error::invalid("poles", format!("give a canonical pair only for one input (u0 has {m}); give ad and bd instead")));
+            }
+            canonical_pair(&p)
+        }
+        _ => return Err(Error::invalid("ad", "and bd together, or poles alone, must be given")),
+    };
+    let fact = Factorization::new(&x0, &u0, &ad, &bd, input.prefilter_order)?;
+    let sol = fact.solve(input.method)?;
+    Ok(IdentifyOutput {
+        f: rows_of(&sol.f),
+        t: rows_of(&sol.t),
+        a: rows_of(&sol.a),
+        b: rows_of(&sol.b),
+        singular_values: sol.diagnostics.singular_values.clone(),
+        diagnostics: sol.diagnostics,
+    })
+}
+
+/// One line of `ddpp sweep`.
+#[derive(Debug, Clone, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SweepRow {
+    /// Prefilter order M.
+    pub prefilter_order: usize,
+    /// Median, 10 % and 90 % of δλ(Ad1).
+    pub dl_ad1: [f64; 3],
+    /// Median, 10 % and 90 % of δλ(Ad2).
+    pub dl_ad2: [f64; 3],
+    /// Seeds whose solve failed.
+    pub failures: usize,
+}
+
+/// δλ(Ad1), δλ(Ad2) statistics of TLS with prefilter order `from ..= to` on the default
+/// (column (d)) configuration.
+///
+/// # Errors
+/// Invalid range or configuration.
+pub fn sweep(from: usize, to: usize, seeds: usize) -> Result<Vec<SweepRow>> {
+    let base = Config::default();
+    if from < 1 || to < from || to > base.experiment.window.length {
+        return Err(Error::invalid(
+            "--prefilter-order",
+            format!("must be FROM..TO with 1 ≤ FROM ≤ TO ≤ {} (got {from}..{to})", base.experiment.window.length),
+        ));
+    }
+    let mut lab = crate::experiment::Lab::new();
+    let mut out = Vec::new();
+    let mut per_m: Vec<(Vec<f64>, Vec<f64>, usize)> = vec![(Vec::new(), Vec::new(), 0); to - from + 1];
+    for j in 0..seeds {
+        for (idx, order) in (from..=to).enumerate() {
+            let mut c = base.clone();
+            c.experiment.seeds = seeds_for(j);
+            c.solver.method = Method::Tls;
+            c.solver.prefilter = crate::config::PrefilterConfig { enabled: true, order };
+            let r = lab.run(&c)?;
+            match (r.selected_metrics(0), r.selected_metrics(1)) {
+                (Some(a), Some(b)) => {
+                    per_m[idx].0.push(a.pole_error);
+                    per_m[idx].1.push(b.pole_error);
+                }
+                _ => per_m[idx].2 += 1,
+            }
+        }
+    }
+    for (idx, (mut a, mut b, failures)) in per_m.into_iter().enumerate() {
+        a.sort_by(f64::total_cmp);
+        b.sort_by(f64::total_cmp);
+        let stat = |v: &[f64]| [percentile(v, 0.5), percentile(v, 0.1), percentile(v, 0.9)];
+        out.push(SweepRow { prefilter_order: from + idx, dl_ad1: stat(&a), dl_ad2: stat(&b), failures });
+    }
+    Ok(out)
+}
+
+fn cmd_sweep(args: &[String]) -> Result<String> {
+    check_flags(args, &["--prefilter-order", "--seeds"], &["--json"])?;
+    let range = flag_value(args, "--prefilter-order")?.ok_or_else(|| Error::invalid("--prefilter-order", "is required (e.g. 1..20)"))?;
+    let bad = || Error::invalid("--prefilter-order", format!("must look like FROM..TO, e.g. 1..20 (got \"{range}\")"));
+    let (a, b) = range.split_once("..").ok_or_else(bad)?;
+    let from: usize = a.trim().parse().map_err(|_| bad())?;
+    let to: usize = b.trim().trim_start_matches('=').parse().map_err(|_| bad())?;
+    let seeds = parse_seeds(args)?;
+    let rows = sweep(from, to, seeds)?;
+    if args.iter().any(|a| a == "--json") {
+        return to_json(&serde_json::json!({ "seeds": seeds, "rows": rows }));
+    }
+    let mut out = format!("TLS with prefilter order M, column (d) setting, {seeds} seeds: median [10 %, 90 %]\n");
+    out.push_str(&format!("{:>4}  {:<32}{:<32}\n", "M", "δλ(Ad1)", "δλ(Ad2)"));
+    let best = rows.iter().min_by(|x, y| x.dl_ad1[0].total_cmp(&y.dl_ad1[0])).map(|r| r.prefilter_order);
+    for r in &rows {
+        let cell = |s: &[f64; 3]| format!("{} [{}, {}]", fmt(s[0]), fmt(s[1]), fmt(s[2]));
+        let mark = if Some(r.prefilter_order) == best { "  ← smallest median δλ(Ad1)" } else { "" };
+        out.push_str(&format!("{:>4}  {:<32}{:<32}{mark}\n", r.prefilter_order, cell(&r.dl_ad1), cell(&r.dl_ad2)));
+    }
+    Ok(out)
+}

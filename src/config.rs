@@ -1,0 +1,501 @@
+//! The one configuration type, its validation into a [`ValidConfig`], and the presets of
+//! Table 2 of \[SY17\].
+//!
+//! Every field has a default (the paper's value, or SPEC's where the paper is silent), so a
+//! JSON configuration need only name what it changes. Unknown fields are rejected.
+
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+
+use crate::design::{is_controllable, validate_poles, Pole};
+use crate::error::{Error, Result};
+use crate::linalg::{eigenvalues, C64};
+use crate::robot::RobotParams;
+use crate::solver::Method;
+
+/// One value per subsystem: `sub1` (θw, θb, θ̇w, θ̇b; input u1) and `sub2` (φ, φ̇; input u2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PerSubsystem<T> {
+    /// Subsystem 1: wheel and pitch, 4 states.
+    pub sub1: T,
+    /// Subsystem 2: yaw, 2 states.
+    pub sub2: T,
+}
+
+impl<T> PerSubsystem<T> {
+    /// The two values in order.
+    pub fn pair(&self) -> [&T; 2] {
+        [&self.sub1, &self.sub2]
+    }
+}
+
+/// Which target pair `(Ad, Bd)` of eq. (7) the solver uses (SPEC §3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum TargetKind {
+    /// Controllable canonical form of the desired poles, `Bd = e_n` (reproduces Table 2 best).
+    #[default]
+    Canonical,
+    /// `Ad = Â_nom + B̂_nom F_nom`, `Bd = B̂_nom`, with `F_nom` placing the desired poles on the
+    /// nominal model (so T ≈ I).
+    Nominal,
+    /// User-given `Ad`, `Bd` per subsystem (the desired poles are then `eig(Ad)`).
+    Explicit,
+}
+
+/// An explicit target pair, matrices as arrays of rows.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExplicitPair {
+    /// `Ad`, n × n.
+    pub ad: Vec<Vec<f64>>,
+    /// `Bd`, n × 1.
+    pub bd: Vec<Vec<f64>>,
+}
+
+/// Target choice.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "camelCase", deny_unknown_fields, default)]
+pub struct TargetConfig {
+    /// `canonical` (default), `nominal` or `explicit`.
+    pub kind: TargetKind,
+    /// The pairs for `explicit`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub explicit: Option<PerSubsystem<ExplicitPair>>,
+}
+
+/// Which state the feedback `u = F x + v` uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Feedback {
+    /// The true state (eq. (37); the paper's setting).
+    #[default]
+    True,
+    /// The noisy measured state.
+    Measured,
+}
+
+/// Kind of exciting signal v.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum ExcitationKind {
+    /// Independent uniform samples on `[−a_i, a_i]`.
+    #[default]
+    Random,
+    /// Linear chirp `a_i cos(2π (f0 t + (f1 − f0) t² / (2 t1)))`, `t1 = K h`.
+    Chirp,
+}
+
+/// The exciting signal v of eq. (5).
+///
+/// # Parameters
+/// | field | default | meaning | range | unit |
+/// |---|---|---|---|---|
+/// | `kind` | `random` | `random` or `chirp` | | |
+/// | `amplitude` | `[0.5, 0.1]` | `a_1`, `a_2` for v1, v2 | ≥ 0 | V |
+/// | `chirpStart` | 0 | chirp start frequency f0 | 0 … 1/(2h) | Hz |
+/// | `chirpEnd` | 1 | chirp end frequency f1 | 0 … 1/(2h) | Hz |
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields, default)]
+pub struct ExcitationConfig {
+    /// `random` or `chirp`.
+    pub kind: ExcitationKind,
+    /// Amplitudes `[a1, a2]` (V).
+    pub amplitude: Vec<f64>,
+    /// Chirp start frequency f0 (Hz).
+    pub chirp_start: f64,
+    /// Chirp end frequency f1 (Hz).
+    pub chirp_end: f64,
+}
+
+impl Default for ExcitationConfig {
+    fn default() -> Self {
+        ExcitationConfig { kind: ExcitationKind::Random, amplitude: vec![0.5, 0.1], chirp_start: 0.0, chirp_end: 1.0 }
+    }
+}
+
+/// Data window: samples `start … start + length` of the record (i and N of eq. (12)).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields, default)]
+pub struct Window {
+    /// First sample i.
+    pub start: usize,
+    /// Number of transitions N.
+    pub length: usize,
+}
+
+impl Default for Window {
+    fn default() -> Self {
+        Window { start: 50, length: 400 }
+    }
+}
+
+/// Seeds of the two random streams. The generator for the excitation is seeded with
+/// `(1 << 32) | excitation` and the one for the noise with `(2 << 32) | noise` (see
+/// [`crate::rng`]), so the streams never coincide and changing the noise never changes the
+/// excitation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields, default)]
+pub struct Seeds {
+    /// Seed of the random exciting signal.
+    pub excitation: u32,
+    /// Seed of the measurement noise.
+    pub noise: u32,
+}
+
+impl Default for Seeds {
+    fn default() -> Self {
+        Seeds { excitation: 1, noise: 1 }
+    }
+}
+
+/// The closed-loop experiment of Sec. 4.3.
+///
+/// # Parameters
+/// | field | default | meaning | range | unit |
+/// |---|---|---|---|---|
+/// | `samples` | 460 | record length K | 10 … 100 000 | samples |
+/// | `substeps` | 40 | RK4 steps per sample | 1 … 1000 | |
+/// | `feedback` | `true` | feedback from the `true` or `measured` state | | |
+/// | `noiseStd` | `[1e-3, 1e-4, 0, 0, 1e-4, 0]` | σ of the noise on θw, θb, θ̇w, θ̇b, φ, φ̇ | ≥ 0 | rad, rad/s |
+/// | `noiseScale` | 1 | multiplies every σ | ≥ 0 | |
+/// | `window` | `{start: 50, length: 400}` | data window i, N | start + length ≤ K | samples |
+/// | `seeds` | `{excitation: 1, noise: 1}` | random seeds | 0 … 2³²−1 | |
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields, default)]
+pub struct ExperimentConfig {
+    /// Number of samples K.
+    pub samples: usize,
+    /// RK4 substeps per sampling period.
+    pub substeps: usize,
+    /// Feedback source.
+    pub feedback: Feedback,
+    /// Exciting signal.
+    pub excitation: ExcitationConfig,
+    /// Standard deviation of the measurement noise per state (6 values).
+    pub noise_std: Vec<f64>,
+    /// Common factor on all standard deviations.
+    pub noise_scale: f64,
+    /// Data window.
+    pub window: Window,
+    /// Random seeds.
+    pub seeds: Seeds,
+}
+
+/// Default RK4 substeps per sample; chosen by the convergence test in `tests/` (stays within
+/// 1e-7 of a 2000-substep reference over the whole default experiment, and reproduces the
+/// noiseless column (a) of SPEC §5, whose δλ(Ad2) is set by the integration error).
+pub const DEFAULT_SUBSTEPS: usize = 40;
+
+impl Default for ExperimentConfig {
+    fn default() -> Self {
+        ExperimentConfig {
+            samples: 460,
+            substeps: DEFAULT_SUBSTEPS,
+            feedback: Feedback::True,
+            excitation: ExcitationConfig::default(),
+            noise_std: vec![1e-3, 1e-4, 0.0, 0.0, 1e-4, 0.0],
+            noise_scale: 1.0,
+            window: Window::default(),
+            seeds: Seeds::default(),
+        }
+    }
+}
+
+/// The prefilter of eqs. (31)–(35).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields, default)]
+pub struct PrefilterConfig {
+    /// Whether the selected solve uses the prefilter.
+    pub enabled: bool,
+    /// Order M of the moving average (1 = none).
+    pub order: usize,
+}
+
+impl Default for PrefilterConfig {
+    fn default() -> Self {
+        PrefilterConfig { enabled: true, order: 6 }
+    }
+}
+
+/// Solver choice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "camelCase", deny_unknown_fields, default)]
+pub struct SolverConfig {
+    /// `ls` or `tls`.
+    pub method: Method,
+    /// Prefilter.
+    pub prefilter: PrefilterConfig,
+}
+
+/// Everything a run depends on. The default is the paper's main setting, Table 2 column (d).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields, default)]
+pub struct Config {
+    /// Robot parameters (Table 1).
+    pub robot: RobotParams,
+    /// Sampling period h (s).
+    pub sampling_period: f64,
+    /// The nominal model divides the inertias J1, J2 by this (1.1 = the paper's "10 %").
+    pub nominal_inertia_divisor: f64,
+    /// Initial gains F1 (1×4), F2 (1×2) of eq. (64), used to record the data.
+    pub initial_gain: PerSubsystem<Vec<f64>>,
+    /// Desired poles Λ1 (4), Λ2 (2), eqs. (62)–(63).
+    pub desired_poles: PerSubsystem<Vec<Pole>>,
+    /// Target realisation (Ad, Bd).
+    pub target: TargetConfig,
+    /// The closed-loop experiment.
+    pub experiment: ExperimentConfig,
+    /// The solver.
+    pub solver: SolverConfig,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            robot: RobotParams::default(),
+            sampling_period: 0.1,
+            nominal_inertia_divisor: 1.1,
+            initial_gain: PerSubsystem { sub1: vec![1.5216, 124.181, 2.3915, 18.3089], sub2: vec![-6.2764, -0.0646] },
+            desired_poles: PerSubsystem {
+                sub1: vec![Pole::Real(6.0355e-5), Pole::Real(0.5253), Pole::Real(0.5745), Pole::Real(0.7630)],
+                sub2: vec![Pole::Real(6.0426e-5), Pole::Real(0.7835)],
+            },
+            target: TargetConfig::default(),
+            experiment: ExperimentConfig::default(),
+            solver: SolverConfig::default(),
+        }
+    }
+}
+
+/// A configuration that passed [`Config::validate`]: typed, checked, ready to run.
+#[derive(Debug, Clone)]
+pub struct ValidConfig {
+    /// The configuration as given.
+    pub config: Config,
+    /// Initial gains as 1 × n matrices.
+    pub initial_gain: [DMatrix<f64>; 2],
+    /// Desired poles per subsystem (for `explicit`, the eigenvalues of `Ad`).
+    pub poles: [Vec<C64>; 2],
+    /// Explicit target pairs, when `target.kind` is `explicit`.
+    pub explicit: Option<[(DMatrix<f64>, DMatrix<f64>); 2]>,
+    /// Effective noise standard deviations (`noiseStd × noiseScale`).
+    pub noise_std: [f64; 6],
+    /// Prefilter order of the selected solve (1 when the prefilter is off).
+    pub selected_order: usize,
+}
+
+const SUB_STATES: [usize; 2] = [4, 2];
+const SUB_NAMES: [&str; 2] = ["sub1", "sub2"];
+
+fn check_number(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<()> {
+    if !(v.is_finite() && v >= lo && v <= hi) {
+        return Err(Error::invalid(field, format!("must be between {lo} and {hi}{unit} (got {v})")));
+    }
+    Ok(())
+}
+
+fn check_count(field: &str, v: usize, lo: usize, hi: usize) -> Result<()> {
+    if v < lo || v > hi {
+        return Err(Error::invalid(field, format!("must be between {lo} and {hi} (got {v})")));
+    }
+    Ok(())
+}
+
+/// Converts an array of rows into a matrix of the stated shape, naming `field` on mismatch.
+pub fn matrix_from_rows(rows: &[Vec<f64>], n_rows: usize, n_cols: usize, field: &str) -> Result<DMatrix<f64>> {
+    if rows.len() != n_rows {
+        return Err(Error::invalid(field, format!("must have {n_rows} rows (got {})", rows.len())));
+    }
+    for (i, r) in rows.iter().enumerate() {
+        if r.len() != n_cols {
+            return Err(Error::invalid(field, format!("row {i} must have {n_cols} entries (got {})", r.len())));
+        }
+        if let Some(j) = r.iter().position(|x| !x.is_finite()) {
+            return Err(Error::invalid(field, format!("has a non-finite value at row {i}, column {j}")));
+        }
+    }
+    Ok(DMatrix::from_fn(n_rows, n_cols, |i, j| rows[i][j]))
+}
+
+/// Any-shape array of rows to a matrix (all rows equally long, values finite).
+pub fn matrix_from_ragged(rows: &[Vec<f64>], field: &str) -> Result<DMatrix<f64>> {
+    let cols = rows.first().map(|r| r.len()).unwrap_or(0);
+    if rows.is_empty() || cols == 0 {
+        return Err(Error::invalid(field, "must be a non-empty array of rows"));
+    }
+    matrix_from_rows(rows, rows.len(), cols, field)
+}
+
+/// A matrix as an array of rows.
+pub fn rows_of(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows()).map(|i| m.row(i).iter().copied().collect()).collect()
+}
+
+impl Config {
+    /// Checks every field and converts to typed values.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] naming the first offending field (its JSON path) and value.
+    pub fn validate(&self) -> Result<ValidConfig> {
+        self.robot.validate().map_err(|e| e.in_field("robot"))?;
+        check_number("samplingPeriod", self.sampling_period, 1e-4, 10.0, " s")?;
+        check_number("nominalInertiaDivisor", self.nominal_inertia_divisor, 0.1, 10.0, "")?;
+        let mut gains = Vec::new();
+        for (s, g) in self.initial_gain.pair().into_iter().enumerate() {
+            let field = format!("initialGain.{}", SUB_NAMES[s]);
+            if g.len() != SUB_STATES[s] {
+                return Err(Error::invalid(field, format!("must have {} entries (got {})", SUB_STATES[s], g.len())));
+            }
+            if let Some(x) = g.iter().find(|x| !x.is_finite()) {
+                return Err(Error::invalid(field, format!("has a non-finite entry ({x})")));
+            }
+            gains.push(DMatrix::from_row_slice(1, g.len(), g));
+        }
+        let mut explicit = None;
+        let mut poles: Vec<Vec<C64>> = Vec::new();
+        if self.target.kind == TargetKind::Explicit {
+            let pairs = self
+                .target
+                .explicit
+                .as_ref()
+                .ok_or_else(|| Error::invalid("target.explicit", "is required when target.kind is \"explicit\""))?;
+            let mut out = Vec::new();
+            for (s, pair) in pairs.pair().into_iter().enumerate() {
+                let n = SUB_STATES[s];
+                let base = format!("target.explicit.{}", SUB_NAMES[s]);
+                let ad = matrix_from_rows(&pair.ad, n, n, &format!("{base}.ad"))?;
+                let bd = matrix_from_rows(&pair.bd, n, 1, &format!("{base}.bd"))?;
+                let eig = eigenvalues(&ad).map_err(|e| Error::invalid(format!("{base}.ad"), e.to_string()))?;
+                if let Some(p) = eig.iter().find(|p| p.norm() >= 1.0) {
+                    return Err(Error::invalid(
+                        format!("{base}.ad"),
+                        format!("has eigenvalue {} outside the unit circle; the target closed loop must be stable", crate::design::format_complex(*p)),
+                    ));
+                }
+                if !is_controllable(&ad, &bd)? {
+                    return Err(Error::invalid(base, "(ad, bd) must be controllable"));
+                }
+                poles.push(eig);
+                out.push((ad, bd));
+            }
+            let mut it = out.into_iter();
+            if let (Some(a), Some(b)) = (it.next(), it.next()) {
+                explicit = Some([a, b]);
+            }
+        } else {
+            for (s, p) in self.desired_poles.pair().into_iter().enumerate() {
+                let p: Vec<C64> = p.iter().map(|q| q.to_complex()).collect();
+                validate_poles(&p, SUB_STATES[s], &format!("desiredPoles.{}", SUB_NAMES[s]))?;
+                poles.push(p);
+            }
+        }
+        let e = &self.experiment;
+        check_count("experiment.samples", e.samples, 10, 100_000)?;
+        check_count("experiment.substeps", e.substeps, 1, 1000)?;
+        if e.noise_std.len() != 6 {
+            return Err(Error::invalid("experiment.noiseStd", format!("must have 6 entries, one per state (got {})", e.noise_std.len())));
+        }
+        for (i, &s) in e.noise_std.iter().enumerate() {
+            check_number(&format!("experiment.noiseStd[{i}]"), s, 0.0, 1e3, "")?;
+        }
+        check_number("experiment.noiseScale", e.noise_scale, 0.0, 1e6, "")?;
+        let ex = &e.excitation;
+        if ex.amplitude.len() != 2 {
+            return Err(Error::invalid("experiment.excitation.amplitude", format!("must have 2 entries (got {})", ex.amplitude.len())));
+        }
+        for (i, &a) in ex.amplitude.iter().enumerate() {
+            check_number(&format!("experiment.excitation.amplitude[{i}]"), a, 0.0, 1e3, " V")?;
+        }
+        let nyquist = 0.5 / self.sampling_period;
+        check_number("experiment.excitation.chirpStart", ex.chirp_start, 0.0, nyquist, " Hz (the Nyquist frequency)")?;
+        check_number("experiment.excitation.chirpEnd", ex.chirp_end, 0.0, nyquist, " Hz (the Nyquist frequency)")?;
+        let w = &e.window;
+        check_count("experiment.window.length", w.length, 1, e.samples)?;
+        if w.start + w.length > e.samples {
+            return Err(Error::invalid(
+                "experiment.window.start",
+                format!("plus window.length must not exceed experiment.samples = {} (got {} + {})", e.samples, w.start, w.length),
+            ));
+        }
+        check_count("solver.prefilter.order", self.solver.prefilter.order, 1, w.length)?;
+        let mut noise_std = [0.0; 6];
+        for (i, s) in e.noise_std.iter().enumerate() {
+            noise_std[i] = s * e.noise_scale;
+        }
+        let mut gi = gains.into_iter();
+        let mut pi = poles.into_iter();
+        let (Some(g1), Some(g2), Some(p1), Some(p2)) = (gi.next(), gi.next(), pi.next(), pi.next()) else {
+            return Err(Error::Internal("validation lost a subsystem".into()));
+        };
+        Ok(ValidConfig {
+            config: self.clone(),
+            initial_gain: [g1, g2],
+            poles: [p1, p2],
+            explicit,
+            noise_std,
+            selected_order: if self.solver.prefilter.enabled { self.solver.prefilter.order } else { 1 },
+        })
+    }
+
+    /// Parses a JSON configuration (missing fields take their defaults).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] with serde's message, which names the unknown or mistyped field.
+    pub fn from_json(text: &str) -> Result<Config> {
+        serde_json::from_str(text).map_err(|e| Error::invalid("config", format!("is not valid: {e}")))
+    }
+}
+
+/// Identifier of a Table 2 column.
+pub const COLUMNS: [&str; 6] = ["initial", "a", "b", "c", "d", "e"];
+
+/// A named configuration reproducing one column of Table 2.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Preset {
+    /// `initial`, `a` … `e`.
+    pub id: String,
+    /// Short label as in Table 2's header.
+    pub label: String,
+    /// What the column shows.
+    pub description: String,
+    /// The configuration.
+    pub config: Config,
+}
+
+/// The six columns of Table 2 as presets. `initial` is the paper's experiment setting; its
+/// Table 2 values are those of the nominal model and initial gain, which every run reports.
+pub fn presets() -> Vec<Preset> {
+    let base = Config::default();
+    let make = |id: &str, label: &str, description: &str, noisy: bool, method: Method, pf: bool, kind: ExcitationKind| {
+        let mut c = base.clone();
+        if !noisy {
+            c.experiment.noise_std = vec![0.0; 6];
+        }
+        c.solver.method = method;
+        c.solver.prefilter.enabled = pf;
+        c.experiment.excitation.kind = kind;
+        Preset { id: id.into(), label: label.into(), description: description.into(), config: c }
+    };
+    vec![
+        make("initial", "(initial)", "nominal model (J/1.1) and initial gain (64), before any data", true, Method::Tls, true, ExcitationKind::Random),
+        make("a", "(a) noiseless, LS, random", "LS on noiseless data, random excitation", false, Method::Ls, false, ExcitationKind::Random),
+        make("b", "(b) noisy, LS, random", "LS on noisy data, random excitation", true, Method::Ls, false, ExcitationKind::Random),
+        make("c", "(c) noisy, TLS, random", "TLS on noisy data, random excitation", true, Method::Tls, false, ExcitationKind::Random),
+        make("d", "(d) noisy, TLS+PF, random", "TLS with the M = 6 prefilter, random excitation", true, Method::Tls, true, ExcitationKind::Random),
+        make("e", "(e) noisy, TLS+PF, chirp", "TLS with the M = 6 prefilter, chirp excitation", true, Method::Tls, true, ExcitationKind::Chirp),
+    ]
+}
+
+/// The preset with identifier `id`.
+///
+/// # Errors
+/// [`Error::Invalid`] for an unknown identifier.
+pub fn preset(id: &str) -> Result<Preset> {
+    presets()
+        .into_iter()
+        .find(|p| p.id == id)
+        .ok_or_else(|| Error::invalid("preset", format!("must be one of initial, a, b, c, d, e (got \"{id}\")")))
+}

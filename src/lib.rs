@@ -1,0 +1,50 @@
+//! # ddpp — data-driven pole placement
+//!
+//! A reproduction of Shwe & Yamamoto (2017) \[SY17\]: a nonlinear self-balancing two-wheeled
+//! robot is simulated under state feedback while an exciting signal drives it; from the noisy
+//! closed-loop record alone, the pole-placement gain F and a model (Â, B̂) are computed by least
+//! squares or total least squares, optionally after an FIR prefilter, and judged by the metrics
+//! of the paper's Table 2.
+//!
+//! Layers, dependencies pointing one way:
+//! - numerics: [`linalg`], [`rng`], [`robot`], [`design`], [`solver`], [`metrics`];
+//! - experiment: [`config`], [`experiment`], [`table`];
+//! - the WebAssembly boundary (`wasm`, compiled for `wasm32` only).
+//!
+//! ## References
+//! - \[SY17\] P. E. E. Shwe, S. Yamamoto, "An Improvement on Data-Driven Pole Placement for State
+//!   Feedback Control and Model Identification", Intelligent Control and Automation 8 (2017)
+//!   139–153, doi:10.4236/ica.2017.83011.
+//! - \[MVL03\] C. Moler, C. Van Loan, "Nineteen dubious ways to compute the exponential of a
+//!   matrix, twenty-five years later", SIAM Review 45 (2003).
+//! - \[DV92\] J. Demmel, K. Veselić, "Jacobi's method is more accurate than QR", SIAM J. Matrix
+//!   Anal. Appl. 13 (1992).
+//! - \[NR07\] W. H. Press et al., Numerical Recipes, 3rd ed., Cambridge (2007), §11.
+//! - \[BV21\] D. Blackman, S. Vigna, "Scrambled linear pseudorandom number generators", ACM TOMS
+//!   47 (2021).
+#![warn(missing_docs)]
+#![deny(clippy::float_cmp)]
+
+pub mod cli;
+pub mod config;
+pub mod design;
+pub mod error;
+pub mod experiment;
+pub mod linalg;
+pub mod metrics;
+pub mod rng;
+pub mod robot;
+pub mod solver;
+pub mod table;
+
+#[cfg(target_arch = "wasm32")]
+pub mod wasm;
+
+pub use config::{preset, presets, Config, Preset, ValidConfig};
+pub use error::{Error, Result};
+pub use experiment::{run, Lab, RunResult};
+pub use metrics::Metrics;
+pub use solver::{solve_data, Factorization, Method, Solution};
+
+/// The crate version, shown in the page footer and by `ddpp --version`.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -1,0 +1,98 @@
+//! Error metrics of Table 2 of \[SY17\], eqs. (65)–(68), as SPEC §4 defines them.
+
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+
+use crate::error::Result;
+use crate::linalg::{eigenvalues, matlab_sort, C64};
+
+/// The five metrics of one subsystem, plus the literal eq. (68).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Metrics {
+    /// `δλ(Ad) = max_j |λ_j(A + B F) − p_j|`, eq. (65), with the true (A, B).
+    pub pole_error: f64,
+    /// `ΔA = ‖A − Â‖_F`, eq. (66).
+    pub a_error: f64,
+    /// `ΔB = ‖B − B̂‖_F`, eq. (66).
+    pub b_error: f64,
+    /// `δλ(A) = max_j |λ_j(A) − λ_j(Â)|`, eq. (67).
+    pub model_pole_error: f64,
+    /// `ΔG = sqrt(Σ_{k=0}^{10} ‖g(k) − ĝ(k)‖_F²)` with `g(0) = 0`, `g(k) = A^{k−1}B / h`:
+    /// the convention that reproduces the printed Table 2 (MATLAB's `impulse`, pulse height 1/h).
+    pub impulse_error: f64,
+    /// Eq. (68) as printed: `Σ_{k=0}^{10} ‖x(k) − x̂(k)‖²` with the unit-pulse response
+    /// `x(0) = 0`, `x(k) = A^{k−1}B` (no 1/h, no square root). Does not match Table 2.
+    pub impulse_error_eq68: f64,
+}
+
+/// Largest distance between two eigenvalue lists after sorting each as MATLAB does.
+pub fn max_sorted_distance(a: &[C64], b: &[C64]) -> f64 {
+    let mut a = a.to_vec();
+    let mut b = b.to_vec();
+    matlab_sort(&mut a);
+    matlab_sort(&mut b);
+    a.iter().zip(&b).map(|(x, y)| (x - y).norm()).fold(0.0, f64::max)
+}
+
+/// `Σ_{k=1}^{10} ‖A^{k−1}B − Â^{k−1}B̂‖_F²` (the k = 0 term is zero for both).
+fn impulse_sum_of_squares(a: &DMatrix<f64>, b: &DMatrix<f64>, a_hat: &DMatrix<f64>, b_hat: &DMatrix<f64>) -> f64 {
+    let mut g = b.clone();
+    let mut g_hat = b_hat.clone();
+    let mut sum = 0.0;
+    for _k in 1..=10 {
+        sum += (&g - &g_hat).norm_squared();
+        g = a * g;
+        g_hat = a_hat * g_hat;
+    }
+    sum
+}
+
+/// Computes all metrics of one subsystem.
+///
+/// `a`, `b`: the true discrete model; `f`: the gain applied; `a_hat`, `b_hat`: the model to
+/// judge; `poles`: the desired poles Λ; `h`: the sampling period (s), for ΔG's pulse height.
+///
+/// Implements eqs. (65)–(68) of \[SY17\]:
+/// ```text
+/// δλ(Ad) = max |λ_j(A + BF) − p_j|      ΔA = ‖A − Â‖_F    ΔB = ‖B − B̂‖_F
+/// δλ(A)  = max |λ_j(A) − λ_j(Â)|        ΔG = sqrt(Σ_k ‖(A^{k−1}B − Â^{k−1}B̂)/h‖²)
+/// ```
+///
+/// # Errors
+/// When an eigenvalue computation fails its checks.
+pub fn metrics(a: &DMatrix<f64>, b: &DMatrix<f64>, f: &DMatrix<f64>, a_hat: &DMatrix<f64>, b_hat: &DMatrix<f64>, poles: &[C64], h: f64) -> Result<Metrics> {
+    let closed = eigenvalues(&(a + b * f))?;
+    let sum = impulse_sum_of_squares(a, b, a_hat, b_hat);
+    Ok(Metrics {
+        pole_error: max_sorted_distance(&closed, poles), // eq. (65)
+        a_error: (a - a_hat).norm(),                     // eq. (66)
+        b_error: (b - b_hat).norm(),
+        model_pole_error: max_sorted_distance(&eigenvalues(a)?, &eigenvalues(a_hat)?), // eq. (67)
+        impulse_error: sum.sqrt() / h,
+        impulse_error_eq68: sum, // eq. (68) literally
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn metrics_vanish_for_a_perfect_model_and_scale_with_h() {
+        let a = DMatrix::from_row_slice(2, 2, &[1.0, 0.1, 0.0, 0.9]);
+        let b = DMatrix::from_row_slice(2, 1, &[0.0, 0.1]);
+        let f = DMatrix::from_row_slice(1, 2, &[-1.0, -2.0]);
+        let poles = eigenvalues(&(&a + &b * &f)).unwrap();
+        let m = metrics(&a, &b, &f, &a, &b, &poles, 0.1).unwrap();
+        assert!(m.pole_error < 1e-14 && m.a_error == 0.0 && m.impulse_error == 0.0);
+        // A B̂ offset by δ in one entry: only g(1) = B differs among impulse terms when Â = A? No:
+        // every term A^{k-1}(B − B̂) differs; with A = I the ten terms are equal.
+        let eye = DMatrix::<f64>::identity(2, 2);
+        let b_hat = &b + DMatrix::from_row_slice(2, 1, &[0.01, 0.0]);
+        let m = metrics(&eye, &b, &f, &eye, &b_hat, &poles, 0.1).unwrap();
+        assert!((m.impulse_error_eq68 - 10.0 * 1e-4).abs() < 1e-15);
+        assert!((m.impulse_error - (10.0_f64 * 1e-4).sqrt() / 0.1).abs() < 1e-13);
+        assert!((m.b_error - 0.01).abs() < 1e-15);
+    }
+}

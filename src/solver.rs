@@ -1,0 +1,469 @@
+//! Data-driven pole placement: the linear equation Χη = 𝒰 of eqs. (18)–(21), its LS and TLS
+//! solutions (eqs. (29)–(30)), the order-M moving-average prefilter (eqs. (31)–(35)) and the
+//! model of eq. (22).
+//!
+//! # The fast path
+//! `Χ` is `nN × (n+m)n` but built from three thin data blocks. With
+//! `D = [ (X0P1Φ)ᵀ  (X0P2Φ)ᵀ  (U0Φ)ᵀ ] = Q_D R_D` (a QR factorisation of an `L × (2n+m)` matrix,
+//! `L = N − M + 1`), every block of `[Χ 𝒰]` is `Q_D` times a block of `R_D`, so
+//! `[Χ 𝒰] = (I_n ⊗ Q_D) [Χ_r 𝒰_r]` with orthonormal `I_n ⊗ Q_D`. The reduced matrix has the same
+//! singular values and right singular vectors and the same LS residual, at `n(2n+m)` rows instead
+//! of `nN`. A second QR brings it to a square triangular factor, on which the (checked) Jacobi
+//! SVD runs. [`reference`] builds the dense Φ and the Kronecker products literally; the tests
+//! require both paths to agree.
+
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::linalg::{all_finite, singular_values, solve, svd, Svd};
+
+/// How to solve Χη = 𝒰.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Least squares: minimise ‖Χη − 𝒰‖.
+    Ls,
+    /// Total least squares, eqs. (29)–(30): minimise ‖[ΔΧ Δ𝒰]‖_F.
+    #[default]
+    Tls,
+}
+
+impl Method {
+    /// Short label, `LS` or `TLS`.
+    pub fn label(self) -> &'static str {
+        match self {
+            Method::Ls => "LS",
+            Method::Tls => "TLS",
+        }
+    }
+}
+
+/// What a solve reveals about the data, besides the answer.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Diagnostics {
+    /// All singular values of `[Χ 𝒰]`, descending; the last two decide TLS.
+    pub singular_values: Vec<f64>,
+    /// `σ_max(Χ) / σ_min(Χ)`.
+    pub condition_x: f64,
+    /// `σ_max(T) / σ_min(T)`.
+    pub condition_t: f64,
+    /// Number of scalar equations, `n (N − M + 1)`.
+    pub equations: usize,
+    /// Number of unknowns, `(n + m) n`.
+    pub unknowns: usize,
+    /// The prefilter order used (1 = none).
+    pub prefilter_order: usize,
+}
+
+/// The answer of one solve: the gain, the transformation and the identified model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// Pole-placement gain `F` (m × n); closed loop `A + B F`.
+    pub f: DMatrix<f64>,
+    /// Similarity `T` (n × n) with `x_d = T x`, eq. (8).
+    pub t: DMatrix<f64>,
+    /// Identified `Â = T⁻¹ Ad T − T⁻¹ Bd F`, eq. (22).
+    pub a: DMatrix<f64>,
+    /// Identified `B̂ = T⁻¹ Bd`, eq. (22).
+    pub b: DMatrix<f64>,
+    /// Singular values, conditioning and sizes.
+    pub diagnostics: Diagnostics,
+}
+
+/// Checked problem sizes shared by both paths.
+#[derive(Debug, Clone, Copy)]
+struct Sizes {
+    n: usize,
+    m: usize,
+    samples: usize,
+    order: usize,
+    rows: usize,
+}
+
+fn check_finite(a: &DMatrix<f64>, field: &str) -> Result<()> {
+    if let Some(pos) = a.iter().position(|x| !x.is_finite()) {
+        let (r, c) = (pos % a.nrows(), pos / a.nrows());
+        return Err(Error::invalid(field, format!("has a non-finite value ({}) at row {r}, column {c}", a[(r, c)])));
+    }
+    Ok(())
+}
+
+/// Validates the shapes, values and sizes of a problem.
+///
+/// `x0` is `n × (N+1)` (columns are samples `i … i+N`), `u0` is `m × N`, `ad` is `n × n`,
+/// `bd` is `n × m`, `1 ≤ order ≤ N`, and there must be more equations than unknowns.
+fn check(x0: &DMatrix<f64>, u0: &DMatrix<f64>, ad: &DMatrix<f64>, bd: &DMatrix<f64>, order: usize) -> Result<Sizes> {
+    let n = x0.nrows();
+    if n == 0 || x0.ncols() < 2 {
+        return Err(Error::invalid("x0", format!("must have at least one state and two samples (got {}×{})", x0.nrows(), x0.ncols())));
+    }
+    let samples = x0.ncols() - 1;
+    let m = u0.nrows();
+    if m == 0 || u0.ncols() != samples {
+        return Err(Error::invalid(
+            "u0",
+            format!("must be m×N with N = {samples} one fewer than the samples in x0 (got {}×{})", u0.nrows(), u0.ncols()),
+        ));
+    }
+    if ad.shape() != (n, n) {
+        return Err(Error::invalid("ad", format!("must be {n}×{n} (got {}×{})", ad.nrows(), ad.ncols())));
+    }
+    if bd.shape() != (n, m) {
+        return Err(Error::invalid("bd", format!("must be {n}×{m} (got {}×{})", bd.nrows(), bd.ncols())));
+    }
+    check_finite(x0, "x0")?;
+    check_finite(u0, "u0")?;
+    check_finite(ad, "ad")?;
+    check_finite(bd, "bd")?;
+    if order < 1 || order > samples {
+        return Err(Error::invalid("prefilterOrder", format!("must be between 1 and N = {samples} (got {order})")));
+    }
+    let rows = samples - order + 1;
+    let unknowns = (n + m) * n;
+    if n * rows < unknowns + 1 {
+        let need = (unknowns + 1).div_ceil(n);
+        return Err(Error::Data(format!(
+            "not enough data: N = {samples} samples with prefilter order M = {order} leave N − M + 1 = {rows} filtered samples, \
+             {} equations for {unknowns} unknowns; N − M + 1 must be at least {need}",
+            n * rows
+        )));
+    }
+    Ok(Sizes { n, m, samples, order, rows })
+}
+
+/// One factorisation of the data for a given prefilter order, from which both LS and TLS
+/// solutions follow (the LS and TLS of one experiment share it).
+#[derive(Debug, Clone)]
+pub struct Factorization {
+    sizes: Sizes,
+    ad: DMatrix<f64>,
+    bd: DMatrix<f64>,
+    /// SVD of the triangular factor of `[Χ 𝒰]`.
+    full: Svd,
+    /// Singular values of `Χ` (descending), from its triangular factor.
+    chi_singular_values: Vec<f64>,
+    /// The triangular factor of `Χ` (leading block of that of `[Χ 𝒰]`).
+    chi_factor: DMatrix<f64>,
+    /// `Qᵀ𝒰` restricted to the `Χ` columns (LS right-hand side).
+    rhs: nalgebra::DVector<f64>,
+}
+
+impl Factorization {
+    /// Factorises the data `(x0, u0)` for target `(ad, bd)` and prefilter order `order`
+    /// (1 = no prefilter).
+    ///
+    /// Implements eqs. (20), (21) and (33)–(35) of \[SY17\] in reduced form (see the module doc):
+    /// ```text
+    /// Χ = S1 ⊗ (X0P1Φ)ᵀ + S2 ⊗ (X0P2Φ)ᵀ,   𝒰 = (Bd ⊗ (U0Φ)ᵀ) vec(I_m)
+    /// S1 = [I_n 0],  S2 = [−Ad Bd]
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] for mis-shaped or non-finite inputs and an out-of-range order,
+    /// [`Error::Data`] when there are too few samples, [`Error::Numerical`] if a decomposition
+    /// fails its checks.
+    pub fn new(x0: &DMatrix<f64>, u0: &DMatrix<f64>, ad: &DMatrix<f64>, bd: &DMatrix<f64>, order: usize) -> Result<Self> {
+        let sizes = check(x0, u0, ad, bd, order)?;
+        let Sizes { n, m, samples, order, rows } = sizes;
+        let p = 2 * n + m;
+        // D = Φᵀ [X0P1ᵀ X0P2ᵀ U0ᵀ]: row j is the mean of raw rows j..j+M-1 (eq. (33)).
+        // Column-major: column s of D is the moving average of one data channel.
+        let mut dbuf = Vec::with_capacity(rows * p);
+        let scale = 1.0 / order as f64;
+        let mut raw = vec![0.0; samples];
+        for c in 0..p {
+            for (t, r) in raw.iter_mut().enumerate() {
+                *r = if c < n {
+                    x0[(c, t + 1)] // X0P1
+                } else if c < 2 * n {
+                    x0[(c - n, t)] // X0P2
+                } else {
+                    u0[(c - 2 * n, t)] // U0
+                };
+            }
+            dbuf.extend(raw.windows(order).map(|w| w.iter().sum::<f64>() * scale));
+        }
+        let d = DMatrix::from_vec(rows, p, dbuf);
+        let rd = d.qr().r();
+        let q = rd.nrows();
+        let k = (n + m) * n;
+        let mut reduced = DMatrix::zeros(n * q, k + 1);
+        for j in 0..n {
+            for c in 0..(n + m) {
+                let (s1, s2) = if c < n { (if c == j { 1.0 } else { 0.0 }, -ad[(j, c)]) } else { (0.0, bd[(j, c - n)]) };
+                for r in 0..q {
+                    for s in 0..n {
+                        reduced[(j * q + r, c * n + s)] = s1 * rd[(r, s)] + s2 * rd[(r, n + s)]; // eq. (20)
+                    }
+                }
+            }
+            for r in 0..q {
+                let mut acc = 0.0;
+                for s in 0..m {
+                    acc += rd[(r, 2 * n + s)] * bd[(j, s)]; // eq. (21)
+                }
+                reduced[(j * q + r, k)] = acc;
+            }
+        }
+        let rf = reduced.qr().r();
+        if rf.nrows() < k + 1 {
+            return Err(Error::Internal("reduced factor has too few rows".into()));
+        }
+        let full = svd(&rf)?;
+        let chi_factor = rf.view((0, 0), (k, k)).into_owned();
+        let chi_singular_values = singular_values(&chi_factor)?;
+        let rhs = rf.view((0, k), (k, 1)).column(0).into_owned();
+        let _ = samples;
+        Ok(Factorization { sizes, ad: ad.clone(), bd: bd.clone(), full, chi_singular_values, chi_factor, rhs })
+    }
+
+    /// Singular values of `[Χ 𝒰]`, descending.
+    pub fn singular_values(&self) -> &[f64] {
+        &self.full.s
+    }
+
+    /// Solves by `method` and builds the model of eq. (22).
+    ///
+    /// # Errors
+    /// [`Error::Data`] for rank-deficient data (LS), [`Error::NoSolution`] when TLS has no
+    /// (unique) solution or `T` is singular.
+    pub fn solve(&self, method: Method) -> Result<Solution> {
+        let Sizes { n, m, .. } = self.sizes;
+        let k = (n + m) * n;
+        let smax = self.chi_singular_values.first().copied().unwrap_or(0.0);
+        let smin = self.chi_singular_values.last().copied().unwrap_or(0.0);
+        let condition_x = if smin > 0.0 { smax / smin } else { f64::INFINITY };
+        let eta: Vec<f64> = match method {
+            Method::Ls => {
+                if !(smin > 1e-13 * smax) {
+                    return Err(Error::Data(format!(
+                        "rank-deficient data: Χ has condition number {condition_x:.3e}, so the equations do not determine T and F \
+                         (is the exciting signal zero, or the prefilter removing it?)"
+                    )));
+                }
+                // η = R_Χ⁻¹ (Qᵀ𝒰): the QR least-squares solution.
+                let eta = self
+                    .chi_factor
+                    .solve_upper_triangular(&self.rhs)
+                    .ok_or_else(|| Error::Data("rank-deficient data: the triangular factor of Χ is singular".into()))?;
+                eta.iter().copied().collect()
+            }
+            Method::Tls => {
+                let s = &self.full.s;
+                let (last, before) = (s[k], s[k - 1]);
+                if before - last <= 1e-12 * s[0] {
+                    return Err(Error::NoSolution(format!(
+                        "the TLS solution is not unique: the two smallest singular values of [Χ 𝒰] coincide ({before:.6e}, {last:.6e})"
+                    )));
+                }
+                let v = self.full.v.column(k);
+                let vk = v[k];
+                if vk.abs() <= 1e-12 {
+                    return Err(Error::NoSolution(format!(
+                        "the TLS solution does not exist: the smallest right singular vector of [Χ 𝒰] has last component {vk:.3e} \
+                         (the data are rank-deficient or the excitation is too weak)"
+                    )));
+                }
+                (0..k).map(|i| -v[i] / vk).collect() // eq. (29)
+            }
+        };
+        let mut diagnostics = Diagnostics {
+            singular_values: self.full.s.clone(),
+            condition_x,
+            condition_t: f64::NAN,
+            equations: n * self.sizes.rows,
+            unknowns: k,
+            prefilter_order: self.sizes.order,
+        };
+        let (sol, cond_t) = model_from_eta(&eta, n, m, &self.ad, &self.bd)?;
+        diagnostics.condition_t = cond_t;
+        Ok(Solution { diagnostics, ..sol })
+    }
+}
+
+/// Unpacks `η = [t_1 … t_n f_1 … f_m]` (rows of T, then rows of F, eq. (19)) and builds
+/// `Â = T⁻¹ Ad T − T⁻¹ Bd F`, `B̂ = T⁻¹ Bd` (eq. (22)), refusing a singular T.
+fn model_from_eta(eta: &[f64], n: usize, m: usize, ad: &DMatrix<f64>, bd: &DMatrix<f64>) -> Result<(Solution, f64)> {
+    if eta.iter().any(|x| !x.is_finite()) {
+        return Err(Error::Numerical("the solution has non-finite entries".into()));
+    }
+    let t = DMatrix::from_row_slice(n, n, &eta[..n * n]);
+    let f = DMatrix::from_row_slice(m, n, &eta[n * n..]);
+    let ts = svd(&t)?.s;
+    let (tmax, tmin) = (ts[0], ts[n - 1]);
+    let cond_t = if tmin > 0.0 { tmax / tmin } else { f64::INFINITY };
+    if !(tmin > 1e-12 * tmax) {
+        return Err(Error::NoSolution(format!(
+            "T is singular (condition number {cond_t:.3e}): the data do not determine a model; try more excitation or another target"
+        )));
+    }
+    let a = solve(&t, &(ad * &t - bd * &f), "T")?; // eq. (22)
+    let b = solve(&t, bd, "T")?;
+    if !(all_finite(&a) && all_finite(&b)) {
+        return Err(Error::Numerical("the identified model has non-finite entries".into()));
+    }
+    let placeholder = Diagnostics {
+        singular_values: Vec::new(),
+        condition_x: f64::NAN,
+        condition_t: cond_t,
+        equations: 0,
+        unknowns: 0,
+        prefilter_order: 0,
+    };
+    Ok((Solution { f, t, a, b, diagnostics: placeholder }, cond_t))
+}
+
+/// Solves one data-driven pole-placement problem (see [`Factorization::new`] and
+/// [`Factorization::solve`]).
+pub fn solve_data(x0: &DMatrix<f64>, u0: &DMatrix<f64>, ad: &DMatrix<f64>, bd: &DMatrix<f64>, method: Method, order: usize) -> Result<Solution> {
+    Factorization::new(x0, u0, ad, bd, order)?.solve(method)
+}
+
+/// RMS ratio of the prefiltered to the raw exciting signal, `(‖VΦ‖_F/√(N−M+1)) / (‖V‖_F/√N)`:
+/// the check of eq. (46) that the prefilter does not remove the excitation. `v` is `m × N`.
+/// Returns 1 for `order = 1` and 0 for a zero signal.
+pub fn excitation_ratio(v: &DMatrix<f64>, order: usize) -> f64 {
+    let samples = v.ncols();
+    if order <= 1 || samples == 0 || order > samples {
+        return if v.norm() > 0.0 { 1.0 } else { 0.0 };
+    }
+    let raw = v.norm() / (samples as f64).sqrt();
+    if raw == 0.0 {
+        return 0.0;
+    }
+    let rows = samples - order + 1;
+    let mut acc = 0.0;
+    for i in 0..v.nrows() {
+        for j in 0..rows {
+            let mean: f64 = (j..j + order).map(|t| v[(i, t)]).sum::<f64>() / order as f64; // eq. (46)
+            acc += mean * mean;
+        }
+    }
+    (acc.sqrt() / (rows as f64).sqrt()) / raw
+}
+
+/// Moving average of order `order` along the columns of a `channels × samples` signal,
+/// `Y = X Φ` (eq. (33)): `samples − order + 1` output columns.
+pub fn moving_average(x: &DMatrix<f64>, order: usize) -> DMatrix<f64> {
+    let samples = x.ncols();
+    if order == 0 || order > samples {
+        return DMatrix::zeros(x.nrows(), 0);
+    }
+    let rows = samples - order + 1;
+    DMatrix::from_fn(x.nrows(), rows, |i, j| (j..j + order).map(|t| x[(i, t)]).sum::<f64>() / order as f64)
+}
+
+/// The literal, dense formulation, kept as the reference the fast path is tested against.
+pub mod reference {
+    use super::*;
+    use crate::linalg::{kron, vec};
+
+    /// The prefilter matrix Φ ∈ R^{N × (N−M+1)} of eq. (33): column j holds 1/M in rows
+    /// j … j+M−1.
+    pub fn prefilter_matrix(samples: usize, order: usize) -> DMatrix<f64> {
+        let cols = samples + 1 - order;
+        DMatrix::from_fn(samples, cols, |i, j| if i >= j && i < j + order { 1.0 / order as f64 } else { 0.0 })
+    }
+
+    /// `Χ` and `𝒰` of eqs. (20)–(21), built with dense Kronecker products, after the prefilter
+    /// of eq. (35) (`X0P1Φ`, `X0P2Φ`, `U0Φ`).
+    pub fn chi_and_u(x0: &DMatrix<f64>, u0: &DMatrix<f64>, ad: &DMatrix<f64>, bd: &DMatrix<f64>, order: usize) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
+        let Sizes { n, m, samples, .. } = check(x0, u0, ad, bd, order)?;
+        let phi = prefilter_matrix(samples, order);
+        let p1 = x0.columns(1, samples) * &phi; // X0 P1 Φ
+        let p2 = x0.columns(0, samples) * &phi; // X0 P2 Φ
+        let uf = u0 * &phi;
+        let mut s1 = DMatrix::zeros(n, n + m);
+        s1.view_mut((0, 0), (n, n)).fill_with_identity();
+        let mut s2 = DMatrix::zeros(n, n + m);
+        s2.view_mut((0, 0), (n, n)).copy_from(&(-ad));
+        s2.view_mut((0, n), (n, m)).copy_from(bd);
+        let chi = kron(&s1, &p1.transpose()) + kron(&s2, &p2.transpose()); // eq. (20)
+        let eye = DMatrix::<f64>::identity(m, m);
+        let u = kron(bd, &uf.transpose()) * vec(&eye); // eq. (21)
+        Ok((chi, DMatrix::from_column_slice(u.len(), 1, u.as_slice())))
+    }
+
+    /// LS or TLS on the dense matrices with nalgebra's own SVD (independent of the fast path).
+    pub fn solve_dense(x0: &DMatrix<f64>, u0: &DMatrix<f64>, ad: &DMatrix<f64>, bd: &DMatrix<f64>, method: Method, order: usize) -> Result<Solution> {
+        let (chi, u) = chi_and_u(x0, u0, ad, bd, order)?;
+        let n = x0.nrows();
+        let m = u0.nrows();
+        let k = chi.ncols();
+        let eta: Vec<f64> = match method {
+            Method::Ls => {
+                let d = chi.clone().svd(true, true);
+                let x = d.solve(&u, 1e-14).map_err(|e| Error::Numerical(e.to_string()))?;
+                x.iter().copied().collect()
+            }
+            Method::Tls => {
+                let mut aug = DMatrix::zeros(chi.nrows(), k + 1);
+                aug.view_mut((0, 0), (chi.nrows(), k)).copy_from(&chi);
+                aug.set_column(k, &u.column(0));
+                let d = aug.svd(false, true);
+                let vt = d.v_t.ok_or_else(|| Error::Numerical("no V from SVD".into()))?;
+                let (imin, _) = d
+                    .singular_values
+                    .iter()
+                    .enumerate()
+                    .fold((0, f64::INFINITY), |acc, (i, &s)| if s < acc.1 { (i, s) } else { acc });
+                let v = vt.row(imin);
+                (0..k).map(|i| -v[i] / v[k]).collect()
+            }
+        };
+        let (sol, _) = model_from_eta(&eta, n, m, ad, bd)?;
+        Ok(sol)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn moving_average_has_unit_dc_gain_and_matches_the_dense_phi() {
+        let x = DMatrix::from_fn(2, 30, |i, j| 3.0 + (i as f64) + (0.7 * j as f64).sin());
+        let y = moving_average(&x, 5);
+        let dense = &x * reference::prefilter_matrix(30, 5);
+        assert!((&y - &dense).norm() < 1e-13);
+        let c = DMatrix::from_element(1, 12, 2.5);
+        assert!(moving_average(&c, 4).iter().all(|v| (v - 2.5).abs() < 1e-15));
+        // Columns of Φ sum to one (DC gain 1).
+        let phi = reference::prefilter_matrix(12, 4);
+        for j in 0..phi.ncols() {
+            assert!((phi.column(j).sum() - 1.0).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn excitation_ratio_flags_a_signal_the_prefilter_removes() {
+        // Alternating ±1 has period 2: an order-2 moving average removes it exactly (eq. (46)).
+        let v = DMatrix::from_fn(1, 100, |_, j| if j % 2 == 0 { 1.0 } else { -1.0 });
+        assert!(excitation_ratio(&v, 2) < 1e-12);
+        let dc = DMatrix::from_element(1, 100, 1.0);
+        assert!((excitation_ratio(&dc, 7) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn sizes_are_checked_with_named_fields() {
+        let x0 = DMatrix::zeros(2, 11);
+        let u0 = DMatrix::zeros(1, 10);
+        let ad = DMatrix::zeros(2, 2);
+        let bd = DMatrix::zeros(2, 1);
+        let e = |r: Result<Factorization>| r.unwrap_err().to_string();
+        assert!(e(Factorization::new(&x0, &u0, &ad, &bd, 0)).contains("prefilterOrder"));
+        assert!(e(Factorization::new(&x0, &u0, &ad, &bd, 11)).contains("prefilterOrder"));
+        assert!(e(Factorization::new(&x0, &DMatrix::zeros(1, 9), &ad, &bd, 1)).contains("u0"));
+        assert!(e(Factorization::new(&x0, &u0, &DMatrix::zeros(3, 3), &bd, 1)).contains("ad"));
+        assert!(e(Factorization::new(&x0, &u0, &ad, &DMatrix::zeros(2, 2), 1)).contains("bd"));
+        let mut bad = x0.clone();
+        bad[(1, 3)] = f64::NAN;
+        let msg = e(Factorization::new(&bad, &u0, &ad, &bd, 1));
+        assert!(msg.contains("x0") && msg.contains("row 1, column 3"), "{msg}");
+        // 2 states, 1 input: 6 unknowns need 2(N − M + 1) ≥ 7, i.e. N − M + 1 ≥ 4.
+        let msg = e(Factorization::new(&x0, &u0, &ad, &bd, 8));
+        assert!(msg.contains("not enough data") && msg.contains("at least 4"), "{msg}");
+    }
+}

@@ -1,0 +1,128 @@
+//! The WebAssembly boundary: the only module that mentions `wasm_bindgen` or `JsValue`.
+//!
+//! Every export is a few lines: deserialize → call the core → serialize. Data cross as the same
+//! camelCase JSON shapes as the CLI (see [`crate::config::Config`] and
+//! [`crate::experiment::RunResult`]). Errors become JavaScript `Error`s whose message names the
+//! field.
+
+use serde::Serialize;
+use wasm_bindgen::prelude::*;
+
+use crate::error::Error;
+
+fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsError> {
+    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsError::new(&format!("internal error (please report): {e}")))
+}
+
+fn from_js<T: serde::de::DeserializeOwned>(v: JsValue, what: &str) -> Result<T, JsError> {
+    serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("{what} is not valid: {e}")))
+}
+
+fn js_err(e: Error) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+/// Installs the panic hook (a panic would otherwise show as "unreachable" with no message).
+#[wasm_bindgen(start)]
+pub fn start() {
+    console_error_panic_hook::set_once();
+}
+
+/// The crate version.
+#[wasm_bindgen]
+pub fn version() -> String {
+    crate::VERSION.to_string()
+}
+
+/// The default configuration (Table 2 column (d)).
+#[wasm_bindgen]
+pub fn defaults() -> Result<JsValue, JsError> {
+    to_js(&crate::config::Config::default())
+}
+
+/// The six Table 2 presets `{id, label, description, config}`.
+#[wasm_bindgen]
+pub fn presets() -> Result<JsValue, JsError> {
+    to_js(&crate::config::presets())
+}
+
+/// The paper's Table 2 values, `{column: {metric: value}}` rows in [`crate::table::METRICS`]
+/// order.
+#[wasm_bindgen(js_name = paperTable)]
+pub fn paper_table() -> Result<JsValue, JsError> {
+    #[derive(Serialize)]
+    struct Out {
+        columns: Vec<&'static str>,
+        metrics: Vec<&'static str>,
+        values: Vec<Vec<f64>>,
+    }
+    to_js(&Out {
+        columns: crate::config::COLUMNS.to_vec(),
+        metrics: crate::table::METRICS.to_vec(),
+        values: crate::table::PAPER.iter().map(|r| r.to_vec()).collect(),
+    })
+}
+
+/// Parses a typed pole list (`0.5, 0.3+0.2i, 0.3-0.2i`) into `[[re, im], …]`, checking that it
+/// has `count` self-conjugate poles inside the unit circle. Errors name `field`.
+#[wasm_bindgen(js_name = parsePoles)]
+pub fn parse_poles(text: &str, count: usize, field: &str) -> Result<JsValue, JsError> {
+    let p = crate::design::parse_poles(text, field).map_err(js_err)?;
+    crate::design::validate_poles(&p, count, field).map_err(js_err)?;
+    to_js(&crate::experiment::pairs(&p))
+}
+
+/// Validates a configuration; throws an `Error` naming the first bad field.
+#[wasm_bindgen(js_name = validateConfig)]
+pub fn validate_config(config: JsValue) -> Result<(), JsError> {
+    let c: crate::config::Config = from_js(config, "config")?;
+    c.validate().map(|_| ()).map_err(js_err)
+}
+
+/// Runs the data-driven pole-placement method on a user's own recorded data (the CLI's
+/// `identify` input and output shapes).
+#[wasm_bindgen]
+pub fn identify(input: JsValue) -> Result<JsValue, JsError> {
+    let i: crate::cli::IdentifyInput = from_js(input, "input")?;
+    to_js(&crate::cli::identify(&i).map_err(js_err)?)
+}
+
+/// A stateful lab that caches the pipeline's stages between runs.
+#[wasm_bindgen]
+pub struct Lab {
+    inner: crate::experiment::Lab,
+}
+
+#[wasm_bindgen]
+impl Lab {
+    /// A lab with empty caches.
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> Lab {
+        Lab { inner: crate::experiment::Lab::new() }
+    }
+
+    /// Runs the pipeline for a configuration object and returns the result object.
+    pub fn run(&mut self, config: JsValue) -> Result<JsValue, JsError> {
+        let c: crate::config::Config = from_js(config, "config")?;
+        to_js(&self.inner.run(&c).map_err(js_err)?)
+    }
+
+    /// Runs and returns the result as a JSON string (faster to cross for large records).
+    #[wasm_bindgen(js_name = runJson)]
+    pub fn run_json(&mut self, config_json: &str) -> Result<String, JsError> {
+        let c = crate::config::Config::from_json(config_json).map_err(js_err)?;
+        let r = self.inner.run(&c).map_err(js_err)?;
+        serde_json::to_string(&r).map_err(|e| JsError::new(&format!("internal error (please report): {e}")))
+    }
+
+    /// How many times the robot has been integrated (the cache's effect, for tests).
+    pub fn simulations(&self) -> u32 {
+        self.inner.simulations as u32
+    }
+}
+
+impl Default for Lab {
+    fn default() -> Self {
+        Lab::new()
+    }
+}
