@@ -273,10 +273,12 @@ pub struct SubsystemResult {
 pub struct Prefiltered {
     /// Order M.
     pub order: usize,
-    /// Time of each output (the last input sample of its window), s.
-    pub time: Vec<f64>,
+    /// Time of each prefiltered noise sample (the last input sample of its window), s.
+    pub noise_time: Vec<f64>,
     /// Prefiltered noise, per sample, 6 values.
     pub noise: Vec<Vec<f64>>,
+    /// Time of each prefiltered excitation sample, s.
+    pub excitation_time: Vec<f64>,
     /// Prefiltered excitation, per sample, 2 values.
     pub excitation: Vec<Vec<f64>>,
 }
@@ -491,8 +493,9 @@ impl Lab {
             excitation: columns_rows(exc),
             prefiltered: Prefiltered {
                 order: m_pf,
-                time: (0..pf_exc.ncols()).map(|j| (j + m_pf - 1) as f64 * h).collect(),
+                noise_time: (0..pf_noise.ncols()).map(|j| (j + m_pf - 1) as f64 * h).collect(),
                 noise: columns_rows(&pf_noise),
+                excitation_time: (0..pf_exc.ncols()).map(|j| (j + m_pf - 1) as f64 * h).collect(),
                 excitation: columns_rows(&pf_exc),
             },
             subsystems,
