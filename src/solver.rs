@@ -55,6 +55,10 @@ pub struct Diagnostics {
     pub unknowns: usize,
     /// The prefilter order used (1 = none).
     pub prefilter_order: usize,
+    /// Dimension of the family of (T, F) that fit noiseless data equally well, fixed by the
+    /// target (Ad, Bd) alone (see [`structural_freedom`]); 0 for one input. When it is positive
+    /// the minimum-norm member is returned; A, B and eig(A + BF) do not depend on the choice.
+    pub structural_freedom: usize,
 }
 
 /// The answer of one solve: the gain, the transformation and the identified model.
@@ -148,6 +152,47 @@ pub struct Factorization {
     chi_factor: DMatrix<f64>,
     /// `Qᵀ𝒰` restricted to the `Χ` columns (LS right-hand side).
     rhs: nalgebra::DVector<f64>,
+    /// See [`Diagnostics::structural_freedom`].
+    freedom: usize,
+    /// Full SVD of the triangular factor of `Χ`, only when `freedom > 0`.
+    chi_svd: Option<Svd>,
+}
+
+/// Dimension of `{(T', F') : T' Bd = 0, T' Ad − Ad T' + Bd F' = 0}`.
+///
+/// On noiseless, persistently exciting data the solutions (T, F) of eq. (15) form an affine
+/// family `(T_0 + T' T_0, F_0 + F' T_0)` over this space (substitute `A = T_0⁻¹(Ad T_0 − Bd F_0)`,
+/// `B = T_0⁻¹ Bd`), so the answer depends on the target only. It is 0 for a controllable
+/// single-input target and for `m = n`; for `1 < m < n` it can be positive (it is for most
+/// random targets with n = 3, m = 2): the data then fix A, B and the placed poles but not T and F. Computed from the singular values of the
+/// `n(n+m) × n(n+m)` matrix of the map (rank tolerance 1e-12 relative: exact kernels sit at
+/// rounding level, ~1e-15, while ill-conditioned but unique targets reach ~1e-11).
+///
+/// # Errors
+/// When the SVD fails its checks.
+pub fn structural_freedom(ad: &DMatrix<f64>, bd: &DMatrix<f64>) -> Result<usize> {
+    let n = ad.nrows();
+    let m = bd.ncols();
+    let k = n * n + m * n;
+    let mut map = DMatrix::zeros(n * n + n * m, k);
+    for idx in 0..k {
+        let mut t = DMatrix::zeros(n, n);
+        let mut f = DMatrix::zeros(m, n);
+        if idx < n * n {
+            t[(idx / n, idx % n)] = 1.0;
+        } else {
+            let j = idx - n * n;
+            f[(j / n, j % n)] = 1.0;
+        }
+        let r1 = &t * ad - ad * &t + bd * &f;
+        let r2 = &t * bd;
+        for (row, value) in r1.iter().chain(r2.iter()).enumerate() {
+            map[(row, idx)] = *value;
+        }
+    }
+    let s = svd(&map)?.s;
+    let top = s.first().copied().unwrap_or(0.0);
+    Ok(s.iter().filter(|&&x| x <= 1e-12 * top).count())
 }
 
 impl Factorization {
@@ -213,10 +258,15 @@ impl Factorization {
         }
         let full = svd(&rf)?;
         let chi_factor = rf.view((0, 0), (k, k)).into_owned();
-        let chi_singular_values = singular_values(&chi_factor)?;
+        let freedom = if m > 1 { structural_freedom(ad, bd)? } else { 0 };
+        let chi_svd = if freedom > 0 { Some(svd(&chi_factor)?) } else { None };
+        let chi_singular_values = match &chi_svd {
+            Some(d) => d.s.clone(),
+            None => singular_values(&chi_factor)?,
+        };
         let rhs = rf.view((0, k), (k, 1)).column(0).into_owned();
         let _ = samples;
-        Ok(Factorization { sizes, ad: ad.clone(), bd: bd.clone(), full, chi_singular_values, chi_factor, rhs })
+        Ok(Factorization { sizes, ad: ad.clone(), bd: bd.clone(), full, chi_singular_values, chi_factor, rhs, freedom, chi_svd })
     }
 
     /// Singular values of `[Χ 𝒰]`, descending.
@@ -232,8 +282,10 @@ impl Factorization {
     pub fn solve(&self, method: Method) -> Result<Solution> {
         let Sizes { n, m, .. } = self.sizes;
         let k = (n + m) * n;
+        let d = self.freedom;
         let smax = self.chi_singular_values.first().copied().unwrap_or(0.0);
-        let smin = self.chi_singular_values.last().copied().unwrap_or(0.0);
+        // The smallest singular value the data must determine (the last d are structural).
+        let smin = self.chi_singular_values.get(k - 1 - d).copied().unwrap_or(0.0);
         let condition_x = if smin > 0.0 { smax / smin } else { f64::INFINITY };
         let eta: Vec<f64> = match method {
             Method::Ls => {
@@ -243,30 +295,51 @@ impl Factorization {
                          (is the exciting signal zero, or the prefilter removing it?)"
                     )));
                 }
-                // η = R_Χ⁻¹ (Qᵀ𝒰): the QR least-squares solution.
-                let eta = self
-                    .chi_factor
-                    .solve_upper_triangular(&self.rhs)
-                    .ok_or_else(|| Error::Data("rank-deficient data: the triangular factor of Χ is singular".into()))?;
-                eta.iter().copied().collect()
+                match &self.chi_svd {
+                    None => {
+                        // η = R_Χ⁻¹ (Qᵀ𝒰): the QR least-squares solution.
+                        let eta = self
+                            .chi_factor
+                            .solve_upper_triangular(&self.rhs)
+                            .ok_or_else(|| Error::Data("rank-deficient data: the triangular factor of Χ is singular".into()))?;
+                        eta.iter().copied().collect()
+                    }
+                    Some(sv) => {
+                        // Minimum-norm solution over the k − d directions the data determine.
+                        let mut eta = nalgebra::DVector::zeros(k);
+                        for i in 0..k - d {
+                            let coef = sv.u.column(i).dot(&self.rhs) / sv.s[i];
+                            eta += sv.v.column(i) * coef;
+                        }
+                        eta.iter().copied().collect()
+                    }
+                }
             }
             Method::Tls => {
                 let s = &self.full.s;
-                let (last, before) = (s[k], s[k - 1]);
-                if before - last <= 1e-12 * s[0] {
+                // The d + 1 smallest singular values belong to the solution subspace (eq. (30)).
+                let first = k - d;
+                let (group, next) = (s[first], s[first - 1]);
+                if next - group <= 1e-12 * s[0] {
                     return Err(Error::NoSolution(format!(
-                        "the TLS solution is not unique: the two smallest singular values of [Χ 𝒰] coincide ({before:.6e}, {last:.6e})"
+                        "the TLS solution is not unique: singular values {} and {} of [Χ 𝒰] coincide ({next:.6e}, {group:.6e})",
+                        first,
+                        first + 1
                     )));
                 }
-                let v = self.full.v.column(k);
-                let vk = v[k];
-                if vk.abs() <= 1e-12 {
+                // η = −V12 V22ᵀ / ‖V22‖² with V2 = [V12; V22] the last d + 1 right singular
+                // vectors (eq. (29); for d = 0 this is −v[0..k] / v[k]).
+                let v2 = self.full.v.columns(first, d + 1);
+                let v22 = v2.row(k).into_owned();
+                let norm2 = v22.norm_squared();
+                if norm2.sqrt() <= 1e-12 {
                     return Err(Error::NoSolution(format!(
-                        "the TLS solution does not exist: the smallest right singular vector of [Χ 𝒰] has last component {vk:.3e} \
-                         (the data are rank-deficient or the excitation is too weak)"
+                        "the TLS solution does not exist: the smallest right singular vector of [Χ 𝒰] has last component {:.3e} \
+                         (the data are rank-deficient or the excitation is too weak)",
+                        norm2.sqrt()
                     )));
                 }
-                (0..k).map(|i| -v[i] / vk).collect() // eq. (29)
+                (0..k).map(|i| -(v2.row(i).dot(&v22)) / norm2).collect() // eq. (29)
             }
         };
         let mut diagnostics = Diagnostics {
@@ -276,6 +349,7 @@ impl Factorization {
             equations: n * self.sizes.rows,
             unknowns: k,
             prefilter_order: self.sizes.order,
+            structural_freedom: d,
         };
         let (sol, cond_t) = model_from_eta(&eta, n, m, &self.ad, &self.bd)?;
         diagnostics.condition_t = cond_t;
@@ -311,6 +385,7 @@ fn model_from_eta(eta: &[f64], n: usize, m: usize, ad: &DMatrix<f64>, bd: &DMatr
         equations: 0,
         unknowns: 0,
         prefilter_order: 0,
+        structural_freedom: 0,
     };
     Ok((Solution { f, t, a, b, diagnostics: placeholder }, cond_t))
 }
