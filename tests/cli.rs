@@ -1,0 +1,140 @@
+//! The `ddpp` command-line tool, run as a process (native only).
+#![cfg(not(target_arch = "wasm32"))]
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+use serde_json::Value;
+
+fn ddpp(args: &[&str], stdin: Option<&str>) -> (i32, String, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ddpp"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    if let Some(s) = stdin {
+        child.stdin.take().unwrap().write_all(s.as_bytes()).unwrap();
+    }
+    drop(child.stdin.take());
+    let out = child.wait_with_output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+#[test]
+fn table2_json_has_every_column_and_metric_and_the_exact_initial_column() {
+    let (code, out, err) = ddpp(&["table2", "--seeds", "3", "--json"], None);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["seeds"], 3);
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 60);
+    for r in rows {
+        for key in ["column", "metric", "paper", "median", "p10", "p90"] {
+            assert!(r.get(key).is_some(), "{r}");
+        }
+    }
+    let initial_dg1 = rows.iter().find(|r| r["column"] == "initial" && r["metric"] == "dG1").unwrap();
+    assert!((initial_dg1["median"].as_f64().unwrap() - 42.333).abs() < 5e-4);
+    assert!((initial_dg1["p10"].as_f64().unwrap() - initial_dg1["p90"].as_f64().unwrap()).abs() < 1e-12);
+}
+
+#[test]
+fn table2_text_layout_lists_paper_and_ours() {
+    let (code, out, _) = ddpp(&["table2", "--seeds", "2", "--target", "nominal"], None);
+    assert_eq!(code, 0);
+    assert!(out.contains("nominal design") && out.contains("dlAd1") && out.contains("paper") && out.contains("ours"));
+}
+
+#[test]
+fn bad_arguments_exit_non_zero_with_one_line_naming_the_argument() {
+    for (args, name) in [
+        (vec!["table2", "--seeds", "zero"], "--seeds"),
+        (vec!["table2", "--seeds", "0"], "--seeds"),
+        (vec!["table2", "--target", "modal"], "--target"),
+        (vec!["table2", "--bogus"], "--bogus"),
+        (vec!["sweep", "--prefilter-order", "5..2"], "--prefilter-order"),
+        (vec!["sweep", "--prefilter-order", "x"], "--prefilter-order"),
+        (vec!["frobnicate"], "frobnicate"),
+        (vec!["simulate", "/nonexistent/config.json"], "/nonexistent/config.json"),
+        (vec!["run", "--preset", "z"], "preset"),
+    ] {
+        let (code, _, err) = ddpp(&args, None);
+        assert_ne!(code, 0, "{args:?}");
+        let first = err.lines().next().unwrap_or("");
+        assert!(first.starts_with("error: ") && first.contains(name), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn simulate_rejects_a_bad_config_naming_the_field() {
+    let (code, _, err) = ddpp(&["simulate", "-"], Some(r#"{"experiment": {"window": {"length": 0}}}"#));
+    assert_ne!(code, 0);
+    assert!(err.lines().next().unwrap().contains("experiment.window.length"), "{err}");
+    let (code, _, err) = ddpp(&["simulate", "-"], Some(r#"{"experiment": {"noise": 1}}"#));
+    assert_ne!(code, 0);
+    assert!(err.contains("noise"), "{err}");
+}
+
+/// simulate → identify on subsystem 1's window must give exactly what the pipeline computes.
+#[test]
+fn simulate_then_identify_reproduces_the_pipeline() {
+    let (code, out, err) = ddpp(&["simulate", "-"], Some("{}"));
+    assert_eq!(code, 0, "{err}");
+    let data: Value = serde_json::from_str(&out).unwrap();
+    let x = data["x"].as_array().unwrap();
+    let u = data["u"].as_array().unwrap();
+    assert_eq!(x.len(), 461);
+    assert_eq!(u.len(), 460);
+    assert_eq!(data["v"].as_array().unwrap().len(), 460);
+    assert_eq!(x[0].as_array().unwrap().len(), 6);
+    assert!(data["config"]["experiment"]["samples"] == 460);
+    let x0: Vec<Vec<f64>> = x[50..=450].iter().map(|r| r.as_array().unwrap()[..4].iter().map(|v| v.as_f64().unwrap()).collect()).collect();
+    let u0: Vec<Vec<f64>> = u[50..450].iter().map(|r| vec![r[0].as_f64().unwrap()]).collect();
+    let input = serde_json::json!({
+        "x0": x0, "u0": u0, "method": "tls", "prefilterOrder": 6,
+        "poles": [6.0355e-5, 0.5253, 0.5745, 0.7630]
+    });
+    let (code, out, err) = ddpp(&["identify", "-"], Some(&input.to_string()));
+    assert_eq!(code, 0, "{err}");
+    let id: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(id["singularValues"].as_array().unwrap().len(), 21);
+    let r = ddpp::run(&ddpp::Config::default()).unwrap();
+    let want = &r.subsystems[0].solves.iter().find(|s| s.label == "TLS+PF").unwrap().outcome.as_ref().unwrap().f;
+    let got: Vec<f64> = id["f"][0].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    for (g, w) in got.iter().zip(&want[0]) {
+        assert!((g - w).abs() <= 1e-9 * w.abs().max(1.0), "{g} vs {w}");
+    }
+    // Explicit ad/bd give the same answer as the canonical poles.
+    let t = &r.subsystems[0].target;
+    let input2 = serde_json::json!({"x0": input["x0"], "u0": input["u0"], "ad": t.a, "bd": t.b, "prefilterOrder": 6});
+    let (code, out2, _) = ddpp(&["identify", "-"], Some(&input2.to_string()));
+    assert_eq!(code, 0);
+    let id2: Value = serde_json::from_str(&out2).unwrap();
+    assert_eq!(id["f"], id2["f"]);
+}
+
+#[test]
+fn sweep_reports_each_order_and_marks_the_best() {
+    let (code, out, err) = ddpp(&["sweep", "--prefilter-order", "1..4", "--seeds", "3", "--json"], None);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    assert_eq!(rows[3]["prefilterOrder"], 4);
+    assert!(rows.iter().all(|r| r["dlAd1"][0].as_f64().unwrap() > 0.0));
+    let (code, out, _) = ddpp(&["sweep", "--prefilter-order", "1..3", "--seeds", "2"], None);
+    assert_eq!(code, 0);
+    assert!(out.contains("smallest median"));
+}
+
+#[test]
+fn defaults_and_presets_round_trip_through_the_config_type() {
+    let (_, out, _) = ddpp(&["defaults"], None);
+    let c: ddpp::Config = serde_json::from_str(&out).unwrap();
+    assert_eq!(c, ddpp::Config::default());
+    let (_, out, _) = ddpp(&["presets"], None);
+    let p: Vec<ddpp::Preset> = serde_json::from_str(&out).unwrap();
+    assert_eq!(p.iter().map(|p| p.id.as_str()).collect::<Vec<_>>(), ddpp::config::COLUMNS.to_vec());
+}

@@ -1,0 +1,195 @@
+// The page's tables: Table 2 metrics, pole values, identified matrices and diagnostics.
+
+import { fmt, fmtComplex } from './format.js';
+
+/** Rows of Table 2: subsystem index, metric key of the RunResult, key of paperTable(), label. */
+export const METRIC_ROWS = [
+  { sub: 0, key: 'poleError', paper: 'dlAd1', label: 'δλ(Ad1)' },
+  { sub: 0, key: 'aError', paper: 'dA1', label: 'ΔA1' },
+  { sub: 0, key: 'bError', paper: 'dB1', label: 'ΔB1' },
+  { sub: 0, key: 'modelPoleError', paper: 'dlA1', label: 'δλ(A1)' },
+  { sub: 0, key: 'impulseError', paper: 'dG1', label: 'ΔG1' },
+  { sub: 1, key: 'poleError', paper: 'dlAd2', label: 'δλ(Ad2)' },
+  { sub: 1, key: 'aError', paper: 'dA2', label: 'ΔA2' },
+  { sub: 1, key: 'bError', paper: 'dB2', label: 'ΔB2' },
+  { sub: 1, key: 'modelPoleError', paper: 'dlA2', label: 'δλ(A2)' },
+  { sub: 1, key: 'impulseError', paper: 'dG2', label: 'ΔG2' },
+];
+
+const SUB_TITLES = ['Subsystem 1 (θw, θb, θ̇w, θ̇b)', 'Subsystem 2 (φ, φ̇)'];
+
+/** Creates an element with optional class, text and attributes. */
+export function el(tag, opts = {}, children = []) {
+  const e = document.createElement(tag);
+  if (opts.cls) e.className = opts.cls;
+  if (opts.text !== undefined) e.textContent = opts.text;
+  for (const [k, v] of Object.entries(opts.attrs ?? {})) e.setAttribute(k, v);
+  for (const c of children) e.append(c);
+  return e;
+}
+
+/** Solve labels in the order the result lists them (union over both subsystems). */
+export function solveLabels(result) {
+  const labels = [];
+  for (const s of result.subsystems) for (const v of s.solves) if (!labels.includes(v.label)) labels.push(v.label);
+  return labels;
+}
+
+/** Header text of a solve column ("TLS+PF (M = 6)"). */
+function solveHeader(result, label) {
+  const v = result.subsystems[0].solves.find((s) => s.label === label);
+  return v && v.prefilterOrder > 1 ? `${label} (M = ${v.prefilterOrder})` : label;
+}
+
+/** A paper value as printed in Table 2 (0 is printed 0.0000). */
+function paperText(x) {
+  return x === 0 ? '0.0000' : String(x);
+}
+
+/** The header row of the metrics table. */
+function metricsHeader(result, labels, paperColumn) {
+  const tr = el('tr', {}, [el('th', { text: 'metric', attrs: { scope: 'col' } }), el('th', { text: '(initial)', attrs: { scope: 'col', 'data-col': 'initial' } })]);
+  for (const label of labels) {
+    const th = el('th', { attrs: { scope: 'col', 'data-col': label } }, [solveHeader(result, label)]);
+    if (label === result.selected) {
+      th.classList.add('selected');
+      th.append(el('span', { cls: 'badge', text: 'selected' }));
+    }
+    tr.append(th);
+  }
+  if (paperColumn) tr.append(el('th', { cls: 'paper', text: `paper ${paperColumn.label}`, attrs: { scope: 'col', 'data-col': 'paper' } }));
+  return el('thead', {}, [tr]);
+}
+
+/** One metric cell (or, for a failed solve, the error cell spanning the subsystem's rows). */
+function metricCell(result, row, label, first) {
+  const solve = result.subsystems[row.sub].solves.find((s) => s.label === label);
+  const selected = label === result.selected ? ' selected' : '';
+  if (!solve) return el('td', { cls: `na${selected}`, text: '—', attrs: { 'data-col': label, 'data-metric': row.paper } });
+  if (solve.outcome) {
+    const v = solve.outcome.metrics[row.key];
+    return el('td', { cls: `num${selected}`, text: fmt(v), attrs: { 'data-col': label, 'data-metric': row.paper, title: String(v) } });
+  }
+  if (!first) return null;
+  return el('td', { cls: `failed${selected}`, text: solve.error ?? 'failed', attrs: { rowspan: '5', 'data-col': label, 'data-metric': `error-sub${row.sub + 1}` } });
+}
+
+/** Renders Table 2 for the current result: (initial), every solve, and the paper's column when a preset is active. */
+export function renderMetrics(table, result, paperColumn) {
+  const labels = solveLabels(result);
+  const body = el('tbody');
+  METRIC_ROWS.forEach((row, r) => {
+    const first = r % 5 === 0;
+    if (first) body.append(el('tr', { cls: 'group' }, [el('th', { text: SUB_TITLES[row.sub], attrs: { colspan: String(labels.length + 2 + (paperColumn ? 1 : 0)), scope: 'colgroup' } })]));
+    const init = result.subsystems[row.sub].initial[row.key];
+    const tr = el('tr', {}, [
+      el('th', { text: row.label, attrs: { scope: 'row' } }),
+      el('td', { cls: 'num', text: fmt(init), attrs: { 'data-col': 'initial', 'data-metric': row.paper, title: String(init) } }),
+    ]);
+    for (const label of labels) {
+      const cell = metricCell(result, row, label, first);
+      if (cell) tr.append(cell);
+    }
+    if (paperColumn) tr.append(el('td', { cls: 'num paper', text: paperText(paperColumn.values[row.paper]), attrs: { 'data-col': 'paper', 'data-metric': row.paper } }));
+    body.append(tr);
+  });
+  table.replaceChildren(metricsHeader(result, labels, paperColumn), body);
+}
+
+/** Eigenvalues sorted as the metrics compare them: all-real by value, otherwise by modulus then angle. */
+export function sortPoles(poles) {
+  const real = poles.every((p) => p[1] === 0);
+  const key = (p) => (real ? [p[0], 0] : [Math.hypot(p[0], p[1]), Math.atan2(p[1], p[0])]);
+  return [...poles].sort((a, b) => {
+    const ka = key(a);
+    const kb = key(b);
+    return ka[0] - kb[0] || ka[1] - kb[1];
+  });
+}
+
+/** Renders the numbers behind the pole maps: desired, achieved (selected solve) and initial-gain poles. */
+export function renderPoleTable(table, result) {
+  const head = el('thead', {}, [el('tr', {}, [
+    el('th', { text: '', attrs: { scope: 'col' } }),
+    el('th', { text: '+ desired Λ', attrs: { scope: 'col' } }),
+    el('th', { text: `• ${result.selected}: eig(A+BF)`, attrs: { scope: 'col' } }),
+    el('th', { text: '× initial: eig(A+BF₀)', attrs: { scope: 'col' } }),
+  ])]);
+  const body = el('tbody');
+  result.subsystems.forEach((sub, s) => {
+    const sel = sub.solves.find((v) => v.label === result.selected);
+    const achieved = sel?.outcome ? sortPoles(sel.outcome.closedLoopPoles) : [];
+    const desired = sortPoles(sub.desiredPoles);
+    const initial = sortPoles(sub.initialPoles);
+    desired.forEach((p, j) => {
+      body.append(el('tr', {}, [
+        el('th', { text: j === 0 ? `Λ${s + 1}` : '', attrs: { scope: 'row' } }),
+        el('td', { cls: 'num', text: fmtComplex(p) }),
+        el('td', { cls: 'num', text: achieved[j] ? fmtComplex(achieved[j]) : (sel?.error ? 'failed' : '—') }),
+        el('td', { cls: 'num', text: initial[j] ? fmtComplex(initial[j]) : '—' }),
+      ]));
+    });
+  });
+  table.replaceChildren(head, body);
+}
+
+/** A matrix (array of rows) as a bracketed table with a name. */
+export function matrixElement(name, rows) {
+  const t = el('table', { cls: 'matrix' });
+  for (const r of rows) t.append(el('tr', {}, r.map((x) => el('td', { text: fmt(x), attrs: { title: String(x) } }))));
+  return el('div', { cls: 'matrix-block' }, [el('span', { cls: 'matrix-name', text: `${name} =` }), t]);
+}
+
+/** Renders F, T, Â, B̂ of the selected solve for each subsystem. */
+export function renderMatrices(container, result) {
+  const blocks = result.subsystems.map((sub, s) => {
+    const n = s + 1;
+    const sel = sub.solves.find((v) => v.label === result.selected);
+    const box = el('div', { cls: 'matrix-group' }, [el('h3', { text: SUB_TITLES[s] })]);
+    if (!sel?.outcome) {
+      box.append(el('p', { cls: 'failed', text: `${result.selected} failed: ${sel?.error ?? 'no solve'}` }));
+      return box;
+    }
+    const o = sel.outcome;
+    box.append(el('div', { cls: 'matrix-row' }, [
+      matrixElement(`F${n}`, o.f), matrixElement(`T${n}`, o.t), matrixElement(`Â${n}`, o.a), matrixElement(`B̂${n}`, o.b),
+    ]));
+    return box;
+  });
+  container.replaceChildren(...blocks);
+}
+
+/** Diagnostic rows: label and a function of a solve outcome. */
+const DIAG_ROWS = [
+  { label: 'σ₂ smallest of [Χ 𝒰]', get: (o) => o.diagnostics.singularValues.at(-2) },
+  { label: 'σ₁ smallest of [Χ 𝒰]', get: (o) => o.diagnostics.singularValues.at(-1) },
+  { label: 'cond(Χ)', get: (o) => o.diagnostics.conditionX },
+  { label: 'cond(T)', get: (o) => o.diagnostics.conditionT },
+  { label: 'equations × unknowns', get: (o) => `${o.diagnostics.equations} × ${o.diagnostics.unknowns}`, text: true },
+];
+
+/** Renders singular values, condition numbers and the eq. (46) ratio per subsystem and solve. */
+export function renderDiagnostics(table, list, result) {
+  const labels = solveLabels(result);
+  const head = el('thead', {}, [el('tr', {}, [el('th', { text: '', attrs: { scope: 'col' } }), ...labels.map((l) => el('th', { cls: l === result.selected ? 'selected' : '', text: l, attrs: { scope: 'col' } }))])]);
+  const body = el('tbody');
+  result.subsystems.forEach((sub, s) => {
+    body.append(el('tr', { cls: 'group' }, [el('th', { text: SUB_TITLES[s], attrs: { colspan: String(labels.length + 1), scope: 'colgroup' } })]));
+    for (const row of DIAG_ROWS) {
+      const tr = el('tr', {}, [el('th', { text: row.label, attrs: { scope: 'row' } })]);
+      for (const label of labels) {
+        const o = sub.solves.find((v) => v.label === label)?.outcome;
+        const v = o ? row.get(o) : undefined;
+        tr.append(el('td', { cls: `num${label === result.selected ? ' selected' : ''}`, text: v === undefined ? '—' : row.text ? v : fmt(v) }));
+      }
+      body.append(tr);
+    }
+    body.append(el('tr', {}, [
+      el('th', { text: 'eq. (46): RMS(VΦ) / RMS(V)', attrs: { scope: 'row' } }),
+      el('td', { cls: 'num', text: fmt(sub.excitationRatio, 3), attrs: { colspan: String(labels.length) } }),
+    ]));
+  });
+  table.replaceChildren(head, body);
+  const warnings = result.warnings.length ? result.warnings.map((w) => el('li', { cls: 'warning', text: `⚠ ${w}` })) : [el('li', { cls: 'ok', text: 'No warnings (eq. (46) satisfied).' })];
+  list.replaceChildren(...warnings);
+}
