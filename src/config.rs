@@ -439,12 +439,45 @@ impl Config {
         })
     }
 
-    /// Parses a JSON configuration (missing fields take their defaults).
+    /// Parses a JSON configuration. Missing fields at any depth take their defaults (the text is
+    /// merged onto the default configuration; arrays are replaced whole); unknown fields are
+    /// rejected.
     ///
     /// # Errors
     /// [`Error::Invalid`] with serde's message, which names the unknown or mistyped field.
     pub fn from_json(text: &str) -> Result<Config> {
-        serde_json::from_str(text).map_err(|e| Error::invalid("config", format!("is not valid: {e}")))
+        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| Error::invalid("config", format!("is not valid JSON: {e}")))?;
+        Config::from_value(value)
+    }
+
+    /// As [`Config::from_json`], from an already parsed JSON value.
+    ///
+    /// # Errors
+    /// As [`Config::from_json`].
+    pub fn from_value(value: serde_json::Value) -> Result<Config> {
+        if !value.is_object() {
+            return Err(Error::invalid("config", "must be a JSON object"));
+        }
+        let mut base = serde_json::to_value(Config::default()).map_err(|e| Error::Internal(e.to_string()))?;
+        merge_json(&mut base, value);
+        serde_json::from_value(base).map_err(|e| Error::invalid("config", format!("is not valid: {e}")))
+    }
+}
+
+/// Deep merge of `patch` onto `base`: objects merge key by key, anything else replaces.
+fn merge_json(base: &mut serde_json::Value, patch: serde_json::Value) {
+    match (base, patch) {
+        (serde_json::Value::Object(b), serde_json::Value::Object(p)) => {
+            for (k, v) in p {
+                match b.get_mut(&k) {
+                    Some(slot) => merge_json(slot, v),
+                    None => {
+                        b.insert(k, v);
+                    }
+                }
+            }
+        }
+        (b, p) => *b = p,
     }
 }
 

@@ -14,8 +14,16 @@ fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsError> {
     v.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsError::new(&format!("internal error (please report): {e}")))
 }
 
+/// Through `serde_json::Value`: serde-wasm-bindgen reads only the declared fields of a struct,
+/// so `deny_unknown_fields` would be silently skipped if the target type were read directly.
 fn from_js<T: serde::de::DeserializeOwned>(v: JsValue, what: &str) -> Result<T, JsError> {
-    serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("{what} is not valid: {e}")))
+    let json: serde_json::Value = serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("{what} is not valid: {e}")))?;
+    serde_json::from_value(json).map_err(|e| JsError::new(&format!("{what} is not valid: {e}")))
+}
+
+fn config_from_js(v: JsValue) -> Result<crate::config::Config, JsError> {
+    let json: serde_json::Value = serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("config is not valid: {e}")))?;
+    crate::config::Config::from_value(json).map_err(js_err)
 }
 
 fn js_err(e: Error) -> JsError {
@@ -75,7 +83,7 @@ pub fn parse_poles(text: &str, count: usize, field: &str) -> Result<JsValue, JsE
 /// Validates a configuration; throws an `Error` naming the first bad field.
 #[wasm_bindgen(js_name = validateConfig)]
 pub fn validate_config(config: JsValue) -> Result<(), JsError> {
-    let c: crate::config::Config = from_js(config, "config")?;
+    let c = config_from_js(config)?;
     c.validate().map(|_| ()).map_err(js_err)
 }
 
@@ -101,9 +109,10 @@ impl Lab {
         Lab { inner: crate::experiment::Lab::new() }
     }
 
-    /// Runs the pipeline for a configuration object and returns the result object.
+    /// Runs the pipeline for a configuration object (missing fields take their defaults, unknown
+    /// fields are rejected) and returns the result object.
     pub fn run(&mut self, config: JsValue) -> Result<JsValue, JsError> {
-        let c: crate::config::Config = from_js(config, "config")?;
+        let c = config_from_js(config)?;
         to_js(&self.inner.run(&c).map_err(js_err)?)
     }
 

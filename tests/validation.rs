@@ -85,6 +85,15 @@ fn from_json_reports_unknown_and_mistyped_fields() {
     let e = Config::from_json(r#"{"experiment": {"samples": "many"}}"#).unwrap_err().to_string();
     assert!(e.contains("many") || e.contains("invalid type"), "{e}");
     assert!(Config::from_json("{}").unwrap() == Config::default());
+    // Partial nested objects keep the other defaults.
+    let c = Config::from_json(r#"{"desiredPoles": {"sub2": [0.5, 0.4]}, "experiment": {"window": {"start": 10}}}"#).unwrap();
+    assert_eq!(c.desired_poles.sub1, Config::default().desired_poles.sub1);
+    assert_eq!(c.experiment.window.length, 400);
+    assert_eq!(c.experiment.window.start, 10);
+    let e = Config::from_json("[1, 2]").unwrap_err().to_string();
+    assert!(e.contains("config") && e.contains("object"), "{e}");
+    let e = Config::from_json("{").unwrap_err().to_string();
+    assert!(e.contains("JSON"), "{e}");
 }
 
 fn line_data(n: usize, samples: usize) -> (DMatrix<f64>, DMatrix<f64>) {

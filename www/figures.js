@@ -133,7 +133,7 @@ export function drawNoise(canvas, result, config, i) {
   timeSeriesPlot(canvas, [
     { x: result.time, y: column(result.noise, i), color: COLORS.lightGrey, width: 1, label: 'raw' },
     { x: pf.noiseTime, y: column(pf.noise, i), color: COLORS.blue, width: 1.5, label: `prefiltered, M = ${pf.order}` },
-  ], { title: `noise on ${st.name}`, xLabel: 'time', xUnit: 's', yLabel: `ε ${st.name}`, yUnit: st.unit, band: windowBand(config), tightX: true });
+  ], { title: `ε on ${st.name}`, xLabel: 'time', xUnit: 's', yLabel: `ε ${st.name}`, yUnit: st.unit, band: windowBand(config), tightX: true });
 }
 
 /** Fig. 3: raw and prefiltered exciting signal v_{i+1}. */
@@ -143,7 +143,7 @@ export function drawExcitation(canvas, result, config, i) {
   timeSeriesPlot(canvas, [
     { x: t, y: column(result.excitation, i), color: COLORS.lightGrey, width: 1, label: 'raw' },
     { x: pf.excitationTime, y: column(pf.excitation, i), color: COLORS.vermillion, width: 1.5, label: `prefiltered, M = ${pf.order}` },
-  ], { title: `exciting signal v${i + 1}`, xLabel: 'time', xUnit: 's', yLabel: `v${i + 1}`, yUnit: 'V', band: windowBand(config), tightX: true });
+  ], { title: `v${i + 1}`, xLabel: 'time', xUnit: 's', yLabel: `v${i + 1}`, yUnit: 'V', band: windowBand(config), tightX: true });
 }
 
 /** Fig. 4: true and measured closed-loop response of state `i`. */

@@ -1,0 +1,127 @@
+//! The WebAssembly boundary, in node (`wasm-pack test --node`): defaults round-trip, unknown
+//! fields and bad poles are rejected with messages naming the field, and the same seeds give
+//! the same numbers as natively.
+#![cfg(target_arch = "wasm32")]
+
+use wasm_bindgen::JsValue;
+use wasm_bindgen_test::wasm_bindgen_test;
+
+/// Native results of the default configuration (`{config, result}`); tests/fixture_check.rs
+/// regenerates it and checks natively that it is current.
+const NATIVE: &str = include_str!("fixtures/native_default.json");
+
+fn js_error_message(e: JsValue) -> String {
+    js_sys::Error::from(e).message().into()
+}
+
+fn from_js(v: JsValue) -> serde_json::Value {
+    serde_wasm_bindgen::from_value(v).unwrap()
+}
+
+fn to_js(v: &serde_json::Value) -> JsValue {
+    use serde::Serialize;
+    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).unwrap()
+}
+
+#[wasm_bindgen_test]
+fn defaults_round_trip_through_javascript() {
+    let d = ddpp::wasm::defaults().unwrap();
+    let back: ddpp::Config = serde_wasm_bindgen::from_value(d).unwrap();
+    assert_eq!(back, ddpp::Config::default());
+    let presets: Vec<ddpp::Preset> = serde_wasm_bindgen::from_value(ddpp::wasm::presets().unwrap()).unwrap();
+    assert_eq!(presets, ddpp::presets());
+    assert_eq!(ddpp::wasm::version(), ddpp::VERSION);
+}
+
+#[wasm_bindgen_test]
+fn an_unknown_field_is_rejected_with_its_name() {
+    let mut lab = ddpp::wasm::Lab::new();
+    let cfg = serde_json::json!({"experiment": {"sampels": 100}});
+    let e = lab.run(to_js(&cfg)).map(|_| ()).map_err(JsValue::from).unwrap_err();
+    let msg = js_error_message(e);
+    assert!(msg.contains("sampels"), "{msg}");
+}
+
+#[wasm_bindgen_test]
+fn invalid_poles_give_an_error_naming_the_field() {
+    let e = ddpp::wasm::parse_poles("0.5, abc", 2, "desiredPoles.sub2").map_err(JsValue::from).unwrap_err();
+    let msg = js_error_message(e);
+    assert!(msg.contains("desiredPoles.sub2") && msg.contains("abc"), "{msg}");
+    let e = ddpp::wasm::parse_poles("0.5, 1.5", 2, "desiredPoles.sub2").map_err(JsValue::from).unwrap_err();
+    assert!(js_error_message(e).contains("unit circle"));
+    let ok = from_js(ddpp::wasm::parse_poles("0.3+0.2i, 0.3-0.2i", 2, "p").unwrap());
+    assert_eq!(ok, serde_json::json!([[0.3, 0.2], [0.3, -0.2]]));
+    let mut lab = ddpp::wasm::Lab::new();
+    let cfg = serde_json::json!({"desiredPoles": {"sub1": [0.1, 0.2, 0.3, 1.0]}});
+    let e = lab.run(to_js(&cfg)).map(|_| ()).map_err(JsValue::from).unwrap_err();
+    assert!(js_error_message(e).contains("desiredPoles.sub1"));
+}
+
+fn close(a: &serde_json::Value, b: &serde_json::Value, path: &str) {
+    use serde_json::Value::*;
+    match (a, b) {
+        (Number(x), Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            assert!((x - y).abs() <= 1e-10 * x.abs().max(y.abs()) + 1e-300, "{path}: wasm {x} vs native {y}");
+        }
+        (Array(x), Array(y)) => {
+            assert_eq!(x.len(), y.len(), "{path}");
+            for (i, (p, q)) in x.iter().zip(y).enumerate() {
+                close(p, q, &format!("{path}[{i}]"));
+            }
+        }
+        (Object(x), Object(y)) => {
+            for (k, v) in y {
+                close(&x[k], v, &format!("{path}.{k}"));
+            }
+        }
+        (p, q) => assert_eq!(p, q, "{path}"),
+    }
+}
+
+#[wasm_bindgen_test]
+fn the_same_seeds_give_the_same_numbers_as_natively() {
+    let native: serde_json::Value = serde_json::from_str(NATIVE).unwrap();
+    let mut lab = ddpp::wasm::Lab::new();
+    let got = from_js(lab.run(to_js(&native["config"])).unwrap());
+    for key in ["measured", "inputs", "excitation", "noise"] {
+        close(&got[key], &native["result"][key], key);
+    }
+    for s in 0..2 {
+        for (i, solve) in native["result"]["subsystems"][s]["solves"].as_array().unwrap().iter().enumerate() {
+            close(&got["subsystems"][s]["solves"][i]["outcome"]["f"], &solve["outcome"]["f"], "f");
+            close(&got["subsystems"][s]["solves"][i]["outcome"]["metrics"], &solve["outcome"]["metrics"], "metrics");
+        }
+    }
+    // runJson crosses the same data as a string.
+    let text = lab.run_json(&native["config"].to_string()).unwrap();
+    let via_json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    close(&via_json["measured"], &native["result"]["measured"], "runJson.measured");
+}
+
+#[wasm_bindgen_test]
+fn the_lab_caches_the_simulation_across_solver_changes() {
+    let mut lab = ddpp::wasm::Lab::new();
+    lab.run(to_js(&serde_json::json!({}))).unwrap();
+    lab.run(to_js(&serde_json::json!({"solver": {"prefilter": {"order": 3}}}))).unwrap();
+    assert_eq!(lab.simulations(), 1);
+}
+
+#[wasm_bindgen_test]
+fn identify_accepts_own_data() {
+    let x0: Vec<Vec<f64>> = (0..=30).map(|k| vec![0.8f64.powi(k) + (k as f64 * 0.9).sin() * 0.1]).collect();
+    // x(k+1) = 0.5 x(k) + u(k) exactly.
+    let mut x = vec![vec![1.0]];
+    let mut u = Vec::new();
+    for k in 0..30 {
+        let uk = ((k * 7) as f64 * 0.3).sin();
+        u.push(vec![uk]);
+        let next = 0.5 * x[k][0] + uk;
+        x.push(vec![next]);
+    }
+    let _ = x0;
+    let out = from_js(ddpp::wasm::identify(to_js(&serde_json::json!({"x0": x, "u0": u, "poles": [0.2]}))).unwrap());
+    let a = out["a"][0][0].as_f64().unwrap();
+    let f = out["f"][0][0].as_f64().unwrap();
+    assert!((a - 0.5).abs() < 1e-10 && (f + 0.3).abs() < 1e-10, "{out}");
+}

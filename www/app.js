@@ -1,0 +1,347 @@
+// The page: wires the controls to one ddpp Lab, redraws on every change (coalesced to one
+// animation frame), keeps the last good result on screen when an input is wrong, and keeps the
+// configuration in the URL hash.
+
+import { drawPoleMap, drawNoise, drawExcitation, drawState, drawMessage } from './figures.js';
+import { renderMetrics, renderPoleTable, renderMatrices, renderDiagnostics } from './tables.js';
+import { buildNoiseGrid, fillForm, readForm, syncFromSlider, syncSliders, syncDerived, fieldIdForPath, showErrors, clearErrors } from './form.js';
+import { encodeHash, decodeHash } from './urlstate.js';
+import { clone, sameJson } from './paths.js';
+import { matrixText } from './format.js';
+
+const byId = (id) => document.getElementById(id);
+
+/** Everything the page keeps between events. */
+const state = {
+  api: null,
+  lab: null,
+  defaults: null,
+  presets: [],
+  paper: null,
+  base: null, // configuration the controls are read over (fields without a control come from here)
+  config: null, // configuration of the result on screen
+  result: null, // last good RunResult
+  activePreset: null,
+  modifiedFrom: null,
+  fromLink: false, // the controls were filled from the URL hash and have not run yet
+  notice: '', // message kept in the status line after a fallback
+  needRun: false,
+  needDraw: false,
+  framePending: false,
+  renderCount: 0,
+  runCount: 0,
+  lastRunMs: 0,
+};
+
+/** Writes the global status line; `kind` is 'ok', 'error' or 'info'. */
+function setStatus(text, kind = 'info') {
+  const s = byId('status');
+  s.textContent = text;
+  s.dataset.kind = kind;
+}
+
+/** Shows an error that stopped the page from starting (e.g. the wasm module failed to load). */
+export function showFatal(e) {
+  const msg = e?.message ?? String(e);
+  const s = document.getElementById('status');
+  if (s) {
+    s.textContent = `ddpp could not start: ${msg}. Is pkg/ (the wasm-pack build) next to www/ and served over HTTP?`;
+    s.dataset.kind = 'error';
+  }
+  console.warn('ddpp could not start:', e);
+}
+
+/** Schedules a run (and redraw) on the next animation frame; repeated calls coalesce. */
+function scheduleRun() {
+  state.needRun = true;
+  requestFrame();
+}
+
+/** Schedules a redraw of the current result without recomputing. */
+function scheduleDraw() {
+  state.needDraw = true;
+  requestFrame();
+}
+
+/** Requests one animation frame for pending work. */
+function requestFrame() {
+  if (state.framePending) return;
+  state.framePending = true;
+  requestAnimationFrame(onFrame);
+}
+
+/** Does the pending work of this frame. */
+function onFrame() {
+  state.framePending = false;
+  try {
+    if (state.needRun) {
+      state.needRun = false;
+      state.needDraw = false;
+      update();
+    } else if (state.needDraw) {
+      state.needDraw = false;
+      if (state.result) renderAll();
+    }
+  } catch (e) {
+    setStatus(`internal error (please report): ${e?.message ?? e}`, 'error');
+    console.warn(e);
+  }
+}
+
+/** Reads the controls, runs the Lab and redraws; on any error keeps the last result on screen. */
+function update() {
+  clearErrors();
+  const { config, errors } = readForm(state.base, state.api.parsePoles);
+  if (errors.length) {
+    rejectInput(errors, errors.length === 1 ? errors[0].message : `${errors[0].message} (and ${errors.length - 1} more)`);
+    return;
+  }
+  const t0 = performance.now();
+  let result;
+  try {
+    result = state.lab.run(config);
+  } catch (e) {
+    const message = e?.message ?? String(e);
+    const id = fieldIdForPath(message.split(/\s/)[0]);
+    rejectInput(id ? [{ id, message }] : [], message);
+    return;
+  }
+  state.lastRunMs = performance.now() - t0;
+  state.runCount += 1;
+  state.result = result;
+  state.config = config;
+  state.fromLink = false;
+  writeHash();
+  renderAll();
+  const sims = state.lab.simulations();
+  setStatus(`${state.notice}Updated in ${state.lastRunMs.toFixed(1)} ms · selected solve ${result.selected} · ${sims} simulation${sims === 1 ? '' : 's'} so far`, state.notice ? 'error' : 'ok');
+}
+
+/** Shows input errors beside their controls and in the status line; falls back to the defaults for a bad link. */
+function rejectInput(errors, message) {
+  showErrors(errors);
+  if (state.fromLink) {
+    fallBackToDefaults(`The link's settings are not valid (${message}); showing the defaults instead. `);
+    return;
+  }
+  const kept = state.result ? ' The results shown are from the last valid setting.' : '';
+  setStatus(`Not updated: ${message}.${kept}`, 'error');
+}
+
+/** Replaces the controls by the defaults after a bad link, keeping `notice` in the status line. */
+function fallBackToDefaults(notice) {
+  state.notice = notice;
+  state.fromLink = false;
+  loadConfig(clone(state.defaults), defaultPreset(state.defaults));
+  setStatus(notice, 'error');
+}
+
+/** Redraws every table and figure from the current result. */
+function renderAll() {
+  const r = state.result;
+  const c = state.config;
+  renderMetrics(byId('metrics'), r, paperColumn());
+  renderPoleTable(byId('pole-table'), r);
+  renderMatrices(byId('matrices'), r);
+  renderDiagnostics(byId('diagnostics'), byId('warnings'), r);
+  byId('model-label').textContent = `${r.selected} solve`;
+  drawFigures(r, c);
+  state.renderCount += 1;
+  if (state.renderCount === 1) performance.mark('ddpp:first-results');
+}
+
+/** Draws the pole maps and Figs. 2–4. */
+function drawFigures(r, c) {
+  const zoom = byId('pole-zoom').checked;
+  r.subsystems.forEach((sub, s) => drawPoleMap(byId(`fig-pole-sub${s + 1}`), sub, r.selected, { zoom }));
+  for (const i of [0, 1, 4]) drawNoise(byId(`fig-noise-${i}`), r, c, i);
+  for (const i of [0, 1]) drawExcitation(byId(`fig-exc-${i}`), r, c, i);
+  for (let i = 0; i < 6; i++) drawState(byId(`fig-state-${i}`), r, c, i);
+}
+
+/** The paper's Table 2 column for the active preset, as {label, values: {metricKey: value}}, or null. */
+function paperColumn() {
+  if (!state.activePreset) return null;
+  const col = state.paper.columns.indexOf(state.activePreset);
+  if (col < 0) return null;
+  const values = Object.fromEntries(state.paper.metrics.map((m, k) => [m, state.paper.values[col][k]]));
+  return { label: state.activePreset === 'initial' ? '(initial)' : `(${state.activePreset})`, values };
+}
+
+/** The preset a configuration equals, preferring the last ((d) over (initial), which share one). */
+function defaultPreset(config) {
+  const matches = state.presets.filter((p) => sameJson(p.config, config));
+  return matches.length ? matches.at(-1).id : null;
+}
+
+/** Fills the controls from a configuration and schedules a run. */
+function loadConfig(config, presetId) {
+  state.base = config;
+  state.activePreset = presetId;
+  state.modifiedFrom = null;
+  clearErrors();
+  fillForm(config);
+  updatePresetUi();
+  scheduleRun();
+}
+
+/** Loads the configuration the URL hash describes, or the defaults (with an error) when it is bad. */
+function loadFromHash() {
+  const hash = location.hash.replace(/^#/, '');
+  state.notice = '';
+  if (!hash) {
+    loadConfig(clone(state.defaults), defaultPreset(state.defaults));
+    return;
+  }
+  try {
+    const { config, presetId } = decodeHash(hash, state.defaults, state.presets);
+    state.fromLink = true;
+    loadConfig(config, presetId ?? defaultPreset(config));
+  } catch (e) {
+    fallBackToDefaults(`The link's settings are not valid (${e?.message ?? e}); showing the defaults instead. `);
+  }
+}
+
+/** Writes the current configuration into the URL hash (without adding history entries). */
+function writeHash() {
+  const plain = sameJson(state.config, state.defaults) && state.activePreset === defaultPreset(state.defaults);
+  const hash = plain ? '' : encodeHash(state.defaults, state.config, state.activePreset);
+  const url = `${location.pathname}${location.search}${hash ? `#${hash}` : ''}`;
+  if (url !== `${location.pathname}${location.search}${location.hash}`) history.replaceState(null, '', url);
+  byId('permalink').href = hash ? `#${hash}` : '#';
+}
+
+/** Creates one button per Table 2 preset. */
+function buildPresetButtons() {
+  const box = byId('presets');
+  box.replaceChildren(...state.presets.map((p) => {
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.className = 'preset';
+    b.dataset.preset = p.id;
+    b.textContent = p.id === 'initial' ? '(initial)' : `(${p.id})`;
+    b.title = `${p.label}: ${p.description}`;
+    b.setAttribute('aria-pressed', 'false');
+    b.setAttribute('aria-label', `Preset ${p.label}`);
+    b.addEventListener('click', () => applyPreset(p.id));
+    return b;
+  }));
+}
+
+/** Sets every control from preset `id` and marks it active. */
+function applyPreset(id) {
+  const p = state.presets.find((q) => q.id === id);
+  if (!p) return;
+  state.notice = '';
+  loadConfig(clone(p.config), id);
+}
+
+/** Shows which preset is active, or that the settings were modified from one. */
+function updatePresetUi() {
+  for (const b of byId('presets').querySelectorAll('button')) b.setAttribute('aria-pressed', String(b.dataset.preset === state.activePreset));
+  const status = byId('preset-status');
+  const active = state.presets.find((p) => p.id === state.activePreset);
+  if (active) status.textContent = `active: ${active.label} — ${active.description}`;
+  else if (state.modifiedFrom) status.textContent = `modified from preset (${state.modifiedFrom})`;
+  else status.textContent = 'custom setting';
+  status.dataset.kind = active ? 'active' : 'modified';
+}
+
+/** Handles any edit of a control. */
+function onControlInput(e) {
+  const el = e.target;
+  if (!el || !el.id || el.closest('#controls') === null) return;
+  syncFromSlider(el) || syncSliders();
+  syncDerived();
+  if (el.id === 'target-kind' && el.value === 'explicit') prefillExplicit();
+  state.notice = '';
+  if (state.activePreset) {
+    state.modifiedFrom = state.activePreset;
+    state.activePreset = null;
+    updatePresetUi();
+  }
+  scheduleRun();
+}
+
+/** Fills empty Ad/Bd text areas with the current target pair, a valid starting point for editing. */
+function prefillExplicit() {
+  if (!state.result) return;
+  state.result.subsystems.forEach((sub, s) => {
+    const ad = byId(`ad-sub${s + 1}`);
+    const bd = byId(`bd-sub${s + 1}`);
+    if (!ad.value.trim()) ad.value = matrixText(sub.target.a);
+    if (!bd.value.trim()) bd.value = matrixText(sub.target.b);
+  });
+}
+
+/** Draws a new random seed into the seed input named by the button and reports it as an edit. */
+function newSeed(button) {
+  const input = byId(button.dataset.seed);
+  input.value = String(crypto.getRandomValues(new Uint32Array(1))[0]);
+  input.dispatchEvent(new Event('input', { bubbles: true }));
+}
+
+/** Attaches every event listener. */
+function attachListeners() {
+  const form = byId('controls');
+  form.addEventListener('input', onControlInput);
+  form.addEventListener('change', onControlInput);
+  form.addEventListener('submit', (e) => e.preventDefault());
+  for (const b of document.querySelectorAll('.seed-button')) b.addEventListener('click', () => newSeed(b));
+  byId('reset').addEventListener('click', () => {
+    state.notice = '';
+    loadConfig(clone(state.defaults), defaultPreset(state.defaults));
+  });
+  byId('pole-zoom').addEventListener('change', scheduleDraw);
+  window.addEventListener('hashchange', loadFromHash);
+  window.addEventListener('resize', scheduleDraw);
+  if (typeof ResizeObserver === 'function') new ResizeObserver(scheduleDraw).observe(byId('results'));
+}
+
+/** Draws placeholders in the canvases until the first result arrives. */
+function drawPlaceholders() {
+  for (const c of document.querySelectorAll('canvas.plot')) drawMessage(c, 'computing…');
+}
+
+/** Exposes hooks for the browser tests and benchmarks. */
+function exposeHooks() {
+  window.ddpp = {
+    /** Redraws every table and figure from the current result; returns the time taken in ms. */
+    redraw() {
+      const t = performance.now();
+      if (state.result) renderAll();
+      return performance.now() - t;
+    },
+    /** Reads the controls, runs and redraws synchronously; returns the time taken in ms. */
+    update() {
+      const t = performance.now();
+      update();
+      return performance.now() - t;
+    },
+    get result() { return state.result; },
+    get config() { return state.config; },
+    get renderCount() { return state.renderCount; },
+    get activePreset() { return state.activePreset; },
+    simulations: () => state.lab.simulations(),
+  };
+}
+
+/** Starts the page with the wasm exports ({Lab, defaults, presets, paperTable, parsePoles, version}). */
+export function start(api) {
+  try {
+    state.api = api;
+    state.defaults = api.defaults();
+    state.presets = api.presets();
+    state.paper = api.paperTable();
+    state.lab = new api.Lab();
+    byId('version').textContent = `v${api.version()}`;
+    buildNoiseGrid();
+    buildPresetButtons();
+    attachListeners();
+    exposeHooks();
+    drawPlaceholders();
+    loadFromHash();
+  } catch (e) {
+    showFatal(e);
+  }
+}

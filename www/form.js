@@ -1,0 +1,210 @@
+// The controls: which configuration field each one edits, filling them from a configuration,
+// reading them back (with the local parsing the Rust side cannot do, such as "is this a
+// number"), and showing field errors.
+
+import { STATES } from './figures.js';
+import { getPath, setPath, clone } from './paths.js';
+import { poleText, vectorText, matrixText, fmt } from './format.js';
+
+const U32_MAX = 4294967295;
+const byId = (id) => document.getElementById(id);
+const isExplicit = () => byId('target-kind').value === 'explicit';
+
+/** Every control that edits the configuration: element id, field path, kind and its parameters. */
+export const FIELDS = [
+  { id: 'poles-sub1', path: 'desiredPoles.sub1', kind: 'poles', n: 4, when: () => !isExplicit() },
+  { id: 'poles-sub2', path: 'desiredPoles.sub2', kind: 'poles', n: 2, when: () => !isExplicit() },
+  { id: 'method', path: 'solver.method', kind: 'select' },
+  { id: 'pf-enabled', path: 'solver.prefilter.enabled', kind: 'checkbox' },
+  { id: 'pf-order', path: 'solver.prefilter.order', kind: 'int', min: 1 },
+  { id: 'target-kind', path: 'target.kind', kind: 'select' },
+  { id: 'ad-sub1', path: 'target.explicit.sub1.ad', kind: 'matrix', when: isExplicit },
+  { id: 'bd-sub1', path: 'target.explicit.sub1.bd', kind: 'matrix', when: isExplicit },
+  { id: 'ad-sub2', path: 'target.explicit.sub2.ad', kind: 'matrix', when: isExplicit },
+  { id: 'bd-sub2', path: 'target.explicit.sub2.bd', kind: 'matrix', when: isExplicit },
+  ...STATES.map((s, i) => ({ id: `sigma-${i}`, path: `experiment.noiseStd[${i}]`, kind: 'number' })),
+  { id: 'noise-scale', path: 'experiment.noiseScale', kind: 'number' },
+  { id: 'exc-kind', path: 'experiment.excitation.kind', kind: 'select' },
+  { id: 'amp-0', path: 'experiment.excitation.amplitude[0]', kind: 'number' },
+  { id: 'amp-1', path: 'experiment.excitation.amplitude[1]', kind: 'number' },
+  { id: 'chirp-start', path: 'experiment.excitation.chirpStart', kind: 'number', when: () => byId('exc-kind').value === 'chirp' },
+  { id: 'chirp-end', path: 'experiment.excitation.chirpEnd', kind: 'number', when: () => byId('exc-kind').value === 'chirp' },
+  { id: 'seed-excitation', path: 'experiment.seeds.excitation', kind: 'int', min: 0, max: U32_MAX },
+  { id: 'seed-noise', path: 'experiment.seeds.noise', kind: 'int', min: 0, max: U32_MAX },
+  { id: 'window-start', path: 'experiment.window.start', kind: 'int', min: 0 },
+  { id: 'window-length', path: 'experiment.window.length', kind: 'int', min: 1 },
+  { id: 'samples', path: 'experiment.samples', kind: 'int', min: 1 },
+  { id: 'gain-sub1', path: 'initialGain.sub1', kind: 'vector', n: 4 },
+  { id: 'gain-sub2', path: 'initialGain.sub2', kind: 'vector', n: 2 },
+  { id: 'inertia', path: 'nominalInertiaDivisor', kind: 'number' },
+  { id: 'feedback', path: 'experiment.feedback', kind: 'select' },
+];
+
+/** Range sliders that mirror a number input: slider id → {target, toSlider, fromSlider}. */
+const SLIDERS = {
+  'pf-order-slider': { target: 'pf-order', toSlider: (v) => v, fromSlider: (s) => String(Math.round(s)) },
+  'noise-scale-slider': {
+    target: 'noise-scale',
+    toSlider: (v) => (v > 0 ? Math.log10(v) : -Infinity),
+    fromSlider: (s) => String(Number((10 ** s).toPrecision(3))),
+  },
+};
+
+/** Creates the six σ inputs (one per measured state) with their σ² read-outs. */
+export function buildNoiseGrid() {
+  const grid = byId('noise-grid');
+  grid.replaceChildren(...STATES.map((s, i) => {
+    const wrap = document.createElement('div');
+    wrap.className = 'field';
+    wrap.innerHTML = `<label for="sigma-${i}">σ ${s.name} (${s.unit})</label>`
+      + `<input id="sigma-${i}" type="number" min="0" step="any" aria-describedby="sigma-${i}-var sigma-${i}-error noise-hint">`
+      + `<output id="sigma-${i}-var" for="sigma-${i}" class="variance"></output>`
+      + `<p class="error" id="sigma-${i}-error" aria-live="polite"></p>`;
+    return wrap;
+  }));
+}
+
+/** Text for a control from its configuration value. */
+function controlText(field, value) {
+  switch (field.kind) {
+    case 'poles': return value.map(poleText).join(', ');
+    case 'vector': return vectorText(value);
+    case 'matrix': return matrixText(value);
+    default: return String(value);
+  }
+}
+
+/** Sets every control from a configuration. */
+export function fillForm(config) {
+  for (const f of FIELDS) {
+    const input = byId(f.id);
+    const value = getPath(config, f.path);
+    if (f.kind === 'checkbox') input.checked = Boolean(value);
+    else if (value === undefined) { if (f.kind !== 'matrix') input.value = ''; }
+    else input.value = controlText(f, value);
+  }
+  syncSliders();
+  syncDerived();
+}
+
+/** Moves each slider to its number input's value. */
+export function syncSliders() {
+  for (const [sliderId, s] of Object.entries(SLIDERS)) {
+    const v = Number(byId(s.target).value);
+    if (Number.isFinite(v)) byId(sliderId).value = String(s.toSlider(v));
+  }
+}
+
+/** Copies a moved slider's value into its number input; returns true when `el` was a slider. */
+export function syncFromSlider(el) {
+  const s = SLIDERS[el.id];
+  if (!s) return false;
+  byId(s.target).value = s.fromSlider(Number(el.value));
+  return true;
+}
+
+/** Updates what depends on other controls: σ² read-outs, visibility, enabled state and input limits. */
+export function syncDerived() {
+  STATES.forEach((_, i) => {
+    const v = Number(byId(`sigma-${i}`).value);
+    byId(`sigma-${i}-var`).value = Number.isFinite(v) ? `σ² = ${fmt(v * v, 3)}` : '';
+  });
+  byId('chirp-fields').hidden = byId('exc-kind').value !== 'chirp';
+  const explicit = isExplicit();
+  byId('explicit-fields').hidden = !explicit;
+  for (const id of ['poles-sub1', 'poles-sub2']) byId(id).disabled = explicit;
+  const samples = Number(byId('samples').value);
+  const length = Number(byId('window-length').value);
+  if (Number.isInteger(samples)) byId('window-length').max = String(samples);
+  if (Number.isInteger(length)) byId('pf-order').max = String(length);
+}
+
+/** Parses whitespace-, comma- or semicolon-separated numbers; throws a message naming the field. */
+function parseNumbers(text, path) {
+  const tokens = text.split(/[\s,;]+/).filter(Boolean);
+  return tokens.map((t) => {
+    const v = Number(t);
+    if (!Number.isFinite(v)) throw new Error(`${path} has "${t}", which is not a number`);
+    return v;
+  });
+}
+
+/** Parses a matrix typed as one row per line. */
+function parseMatrix(text, path) {
+  const lines = text.split(/\n|;/).map((l) => l.trim()).filter(Boolean);
+  if (!lines.length) throw new Error(`${path} is empty: type one row per line`);
+  return lines.map((l) => parseNumbers(l, path));
+}
+
+/** Reads one control into a configuration value; throws an Error naming the field path. */
+function readControl(field, input, parsePoles) {
+  const raw = input.value.trim();
+  switch (field.kind) {
+    case 'checkbox': return input.checked;
+    case 'select': return input.value;
+    case 'poles': return parsePoles(raw, field.n, field.path).map(([re, im]) => (im === 0 ? re : [re, im]));
+    case 'matrix': return parseMatrix(raw, field.path);
+    case 'vector': {
+      const v = parseNumbers(raw, field.path);
+      if (v.length !== field.n) throw new Error(`${field.path} must have ${field.n} numbers (got ${v.length})`);
+      return v;
+    }
+    case 'int': {
+      const v = raw === '' ? NaN : Number(raw);
+      const max = field.max ?? Number.MAX_SAFE_INTEGER;
+      if (!Number.isInteger(v) || v < field.min || v > max) {
+        throw new Error(`${field.path} must be a whole number between ${field.min} and ${max} (got "${raw}")`);
+      }
+      return v;
+    }
+    default: {
+      const v = raw === '' ? NaN : Number(raw);
+      if (!Number.isFinite(v)) throw new Error(`${field.path} must be a number (got "${raw}")`);
+      return v;
+    }
+  }
+}
+
+/** Reads the controls over a copy of `base`; returns the configuration and any field errors. */
+export function readForm(base, parsePoles) {
+  const config = clone(base);
+  const errors = [];
+  for (const f of FIELDS) {
+    if (f.when && !f.when()) continue;
+    try {
+      setPath(config, f.path, readControl(f, byId(f.id), parsePoles));
+    } catch (e) {
+      errors.push({ id: f.id, message: e?.message ?? String(e) });
+    }
+  }
+  if (config.target.kind !== 'explicit') delete config.target.explicit;
+  return { config, errors };
+}
+
+/** The control a field path of an error message belongs to ("initialGain" → gain-sub1), or null. */
+export function fieldIdForPath(path) {
+  const exact = FIELDS.find((f) => f.path === path);
+  if (exact) return exact.id;
+  const inside = FIELDS.find((f) => f.path.startsWith(`${path}.`) || f.path.startsWith(`${path}[`));
+  if (inside) return inside.id;
+  const parent = FIELDS.find((f) => path.startsWith(`${f.path}.`) || path.startsWith(`${f.path}[`));
+  return parent ? parent.id : null;
+}
+
+/** Shows each error beside its control and marks the control invalid. */
+export function showErrors(errors) {
+  for (const { id, message } of errors) {
+    const out = byId(`${id}-error`);
+    if (out) out.textContent = message;
+    byId(id)?.setAttribute('aria-invalid', 'true');
+  }
+}
+
+/** Clears every field error. */
+export function clearErrors() {
+  for (const f of FIELDS) {
+    const out = byId(`${f.id}-error`);
+    if (out && out.textContent) out.textContent = '';
+    byId(f.id)?.removeAttribute('aria-invalid');
+  }
+}
