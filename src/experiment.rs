@@ -276,11 +276,11 @@ pub struct Prefiltered {
     /// Time of each prefiltered noise sample (the last input sample of its window), s.
     pub noise_time: Vec<f64>,
     /// Prefiltered noise, per sample, 6 values.
-    pub noise: Vec<Vec<f64>>,
+    pub noise: Series,
     /// Time of each prefiltered excitation sample, s.
     pub excitation_time: Vec<f64>,
     /// Prefiltered excitation, per sample, 2 values.
-    pub excitation: Vec<Vec<f64>>,
+    pub excitation: Series,
 }
 
 /// The result of one run, as it crosses to JSON and JavaScript.
@@ -290,15 +290,15 @@ pub struct RunResult {
     /// Sample times 0 … K h (s).
     pub time: Vec<f64>,
     /// True states per sample (6).
-    pub states: Vec<Vec<f64>>,
+    pub states: Series,
     /// Measured states per sample (6).
-    pub measured: Vec<Vec<f64>>,
+    pub measured: Series,
     /// Measurement noise per sample (6).
-    pub noise: Vec<Vec<f64>>,
+    pub noise: Series,
     /// Applied inputs per sample (2), K samples.
-    pub inputs: Vec<Vec<f64>>,
+    pub inputs: Series,
     /// Exciting signal per sample (2), K samples.
-    pub excitation: Vec<Vec<f64>>,
+    pub excitation: Series,
     /// Prefiltered noise and excitation at the selected prefilter order.
     pub prefiltered: Prefiltered,
     /// Both subsystems.
@@ -309,8 +309,68 @@ pub struct RunResult {
     pub warnings: Vec<String>,
 }
 
-fn columns_rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
-    (0..m.ncols()).map(|j| m.column(j).iter().copied().collect()).collect()
+fn columns_rows(m: &DMatrix<f64>) -> Series {
+    // A column-major channels × samples matrix is already samples-major: one copy.
+    Series { width: m.nrows(), data: m.as_slice().to_vec() }
+}
+
+/// A multichannel time series stored flat, sample after sample (`width` values each).
+///
+/// Serialises as an array of rows (one array of `width` numbers per sample), the shape the CLI
+/// prints; the WebAssembly boundary hands the flat buffer to JavaScript as a `Float64Array`.
+/// `series[k]` is sample k.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Series {
+    /// Values per sample.
+    pub width: usize,
+    /// `samples × width` values, sample-major.
+    pub data: Vec<f64>,
+}
+
+impl Series {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.data.len().checked_div(self.width).unwrap_or(0)
+    }
+
+    /// True when there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The samples, each a slice of `width` values.
+    pub fn iter(&self) -> impl Iterator<Item = &[f64]> {
+        self.data.chunks(self.width.max(1))
+    }
+}
+
+impl std::ops::Index<usize> for Series {
+    type Output = [f64];
+    fn index(&self, k: usize) -> &[f64] {
+        &self.data[k * self.width..(k + 1) * self.width]
+    }
+}
+
+impl Serialize for Series {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeSeq;
+        let mut seq = s.serialize_seq(Some(self.len()))?;
+        for row in self.iter() {
+            seq.serialize_element(row)?;
+        }
+        seq.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Series {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let rows: Vec<Vec<f64>> = Vec::deserialize(d)?;
+        let width = rows.first().map(|r| r.len()).unwrap_or(0);
+        if rows.iter().any(|r| r.len() != width) {
+            return Err(serde::de::Error::custom("every sample must have the same number of values"));
+        }
+        Ok(Series { width, data: rows.concat() })
+    }
 }
 
 fn solve_label(method: Method, order: usize) -> String {

@@ -133,8 +133,7 @@ pub fn svd(a: &DMatrix<f64>) -> Result<Svd> {
     if let Some(d) = a.clone().try_svd(true, true, 1e-15, 200) {
         if let (Some(u), Some(vt)) = (d.u, d.v_t) {
             let k = d.singular_values.len();
-            let mut order: Vec<usize> = (0..k).collect();
-            order.sort_by(|&i, &j| d.singular_values[j].total_cmp(&d.singular_values[i]));
+            let order = descending_order(d.singular_values.as_slice());
             let s: Vec<f64> = order.iter().map(|&i| d.singular_values[i]).collect();
             let u = DMatrix::from_fn(u.nrows(), k, |r, c| u[(r, order[c])]);
             let v = DMatrix::from_fn(vt.ncols(), k, |r, c| vt[(order[c], r)]);
@@ -163,11 +162,12 @@ pub fn singular_values(a: &DMatrix<f64>) -> Result<Vec<f64>> {
         return Err(Error::Numerical("singular values of non-finite data".into()));
     }
     if let Some(d) = a.clone().try_svd(false, false, 1e-15, 200) {
-        let mut s: Vec<f64> = d.singular_values.iter().copied().collect();
+        let s: Vec<f64> = d.singular_values.iter().copied().collect();
         let energy: f64 = s.iter().map(|x| x * x).sum();
         let want = a.norm_squared();
         if s.iter().all(|x| x.is_finite() && *x >= 0.0) && (energy - want).abs() <= 1e-10 * want.max(f64::MIN_POSITIVE) {
-            s.sort_by(|x, y| y.total_cmp(x));
+            let order = descending_order(&s);
+            let s = order.iter().map(|&i| s[i]).collect();
             return Ok(s);
         }
     }
@@ -275,8 +275,7 @@ pub fn svd_jacobi(a: &DMatrix<f64>) -> Result<Svd> {
     let w = DMatrix::from_vec(m, n, w);
     let v = DMatrix::from_vec(n, n, v);
     let norms: Vec<f64> = (0..n).map(|j| w.column(j).norm()).collect();
-    let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by(|&i, &j| norms[j].total_cmp(&norms[i]));
+    let order = descending_order(&norms);
     let mut u = DMatrix::zeros(m, n);
     let mut vs = DMatrix::zeros(n, n);
     let mut s = Vec::with_capacity(n);
@@ -621,14 +620,31 @@ pub fn poly_from_roots(roots: &[C64]) -> Vec<f64> {
 pub fn matlab_sort(values: &mut [C64]) {
     let complex = values.iter().any(|z| z.im != 0.0);
     if complex {
-        values.sort_by(|a, b| {
-            a.norm()
-                .total_cmp(&b.norm())
-                .then_with(|| a.arg().total_cmp(&b.arg()))
-        });
+        insertion_sort_by(values, |a, b| a.norm().total_cmp(&b.norm()).then_with(|| a.arg().total_cmp(&b.arg())));
     } else {
-        values.sort_by(|a, b| a.re.total_cmp(&b.re));
+        insertion_sort_by(values, |a, b| a.re.total_cmp(&b.re));
     }
+}
+
+/// Stable insertion sort: the lists sorted here have at most a few dozen entries, and one small
+/// routine keeps the WebAssembly module smaller than a quicksort per comparison closure.
+pub fn insertion_sort_by<T: Copy>(v: &mut [T], mut cmp: impl FnMut(&T, &T) -> std::cmp::Ordering) {
+    for i in 1..v.len() {
+        let x = v[i];
+        let mut j = i;
+        while j > 0 && cmp(&v[j - 1], &x) == std::cmp::Ordering::Greater {
+            v[j] = v[j - 1];
+            j -= 1;
+        }
+        v[j] = x;
+    }
+}
+
+/// Indices that order `values` from largest to smallest (stable).
+pub fn descending_order(values: &[f64]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..values.len()).collect();
+    insertion_sort_by(&mut order, |&i, &j| values[j].total_cmp(&values[i]));
+    order
 }
 
 /// Smallest and largest singular values ratio of a matrix (`σ_max / σ_min`, infinite when

@@ -1,4 +1,4 @@
-//! The WebAssembly boundary: the only module that mentions `wasm_bindgen` or `JsValue`.
+//! The WebAssembly boundary: the only module that mentions `wasm_bindgen`, `js_sys` or `JsValue`.
 //!
 //! Every export is a few lines: deserialize → call the core → serialize. Data cross as the same
 //! camelCase JSON shapes as the CLI (see [`crate::config::Config`] and
@@ -10,20 +10,28 @@ use wasm_bindgen::prelude::*;
 
 use crate::error::Error;
 
+/// Rust → JavaScript through JSON text: `serde_json` writes it and the engine's `JSON.parse`
+/// reads it. This keeps one serialisation path (the CLI's), is exact for doubles (shortest
+/// round-trip digits), and is smaller and faster than building objects field by field.
 fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsError> {
-    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsError::new(&format!("internal error (please report): {e}")))
+    let text = serde_json::to_string(v).map_err(|e| JsError::new(&format!("internal error (please report): {e}")))?;
+    js_sys::JSON::parse(&text).map_err(|_| JsError::new("internal error (please report): result is not JSON"))
 }
 
-/// Through `serde_json::Value`: serde-wasm-bindgen reads only the declared fields of a struct,
-/// so `deny_unknown_fields` would be silently skipped if the target type were read directly.
+/// JavaScript → Rust through `JSON.stringify`, so that `deny_unknown_fields` applies.
+fn json_text(v: &JsValue, what: &str) -> Result<String, JsError> {
+    js_sys::JSON::stringify(v)
+        .ok()
+        .and_then(|s| s.as_string())
+        .ok_or_else(|| JsError::new(&format!("{what} must be a JSON-compatible object")))
+}
+
 fn from_js<T: serde::de::DeserializeOwned>(v: JsValue, what: &str) -> Result<T, JsError> {
-    let json: serde_json::Value = serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("{what} is not valid: {e}")))?;
-    serde_json::from_value(json).map_err(|e| JsError::new(&format!("{what} is not valid: {e}")))
+    serde_json::from_str(&json_text(&v, what)?).map_err(|e| JsError::new(&format!("{what} is not valid: {e}")))
 }
 
 fn config_from_js(v: JsValue) -> Result<crate::config::Config, JsError> {
-    let json: serde_json::Value = serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("config is not valid: {e}")))?;
-    crate::config::Config::from_value(json).map_err(js_err)
+    crate::config::Config::from_json(&json_text(&v, "config")?).map_err(js_err)
 }
 
 fn js_err(e: Error) -> JsError {
@@ -122,6 +130,46 @@ impl Lab {
         let c = crate::config::Config::from_json(config_json).map_err(js_err)?;
         let r = self.inner.run(&c).map_err(js_err)?;
         serde_json::to_string(&r).map_err(|e| JsError::new(&format!("internal error (please report): {e}")))
+    }
+
+    /// Runs the pipeline like [`Lab::run`], but returns the time series as flat `Float64Array`s
+    /// (sample-major: `states[k * 6 + i]` is state i at sample k; `inputs`, `excitation`: 2 per
+    /// sample) instead of arrays of rows. Copying a typed array is a memcpy, where parsing
+    /// ~15 000 numbers as JSON costs milliseconds: this is the call the page makes on every
+    /// redraw. Everything else has the same shape as [`Lab::run`].
+    #[wasm_bindgen(js_name = runFast)]
+    pub fn run_fast(&mut self, config: JsValue) -> Result<JsValue, JsError> {
+        let c = config_from_js(config)?;
+        let r = self.inner.run(&c).map_err(js_err)?;
+        #[derive(Serialize)]
+        #[serde(rename_all = "camelCase")]
+        struct Analysis<'a> {
+            subsystems: &'a [crate::experiment::SubsystemResult],
+            selected: &'a str,
+            warnings: &'a [String],
+        }
+        let obj = to_js(&Analysis { subsystems: &r.subsystems, selected: &r.selected, warnings: &r.warnings })?;
+        let set = |target: &JsValue, key: &str, data: &[f64]| -> Result<(), JsError> {
+            js_sys::Reflect::set(target, &JsValue::from_str(key), &js_sys::Float64Array::from(data))
+                .map(|_| ())
+                .map_err(|_| JsError::new("internal error (please report): cannot build the result"))
+        };
+        set(&obj, "time", &r.time)?;
+        set(&obj, "states", &r.states.data)?;
+        set(&obj, "measured", &r.measured.data)?;
+        set(&obj, "noise", &r.noise.data)?;
+        set(&obj, "inputs", &r.inputs.data)?;
+        set(&obj, "excitation", &r.excitation.data)?;
+        let pf = js_sys::Object::new();
+        js_sys::Reflect::set(&pf, &JsValue::from_str("order"), &JsValue::from_f64(r.prefiltered.order as f64))
+            .map_err(|_| JsError::new("internal error (please report): cannot build the result"))?;
+        set(&pf, "noiseTime", &r.prefiltered.noise_time)?;
+        set(&pf, "noise", &r.prefiltered.noise.data)?;
+        set(&pf, "excitationTime", &r.prefiltered.excitation_time)?;
+        set(&pf, "excitation", &r.prefiltered.excitation.data)?;
+        js_sys::Reflect::set(&obj, &JsValue::from_str("prefiltered"), &pf)
+            .map_err(|_| JsError::new("internal error (please report): cannot build the result"))?;
+        Ok(obj)
     }
 
     /// How many times the robot has been integrated (the cache's effect, for tests).

@@ -102,7 +102,7 @@ fn the_same_seeds_give_the_same_data_and_noise_level_never_changes_the_excitatio
     assert_eq!(a.excitation, c.excitation);
     assert_eq!(a.states, c.states, "feedback from the true state: the trajectory must not change");
     // The noise is the same draw, scaled.
-    for (na, nc) in a.noise.iter().zip(&c.noise) {
+    for (na, nc) in a.noise.iter().zip(c.noise.iter()) {
         for (x, y) in na.iter().zip(nc) {
             assert!((3.0 * x - y).abs() <= 1e-15 * y.abs().max(1e-300));
         }

@@ -15,20 +15,22 @@ fn js_error_message(e: JsValue) -> String {
 }
 
 fn from_js(v: JsValue) -> serde_json::Value {
-    serde_wasm_bindgen::from_value(v).unwrap()
+    serde_json::from_str(&js_sys::JSON::stringify(&v).unwrap().as_string().unwrap()).unwrap()
 }
 
 fn to_js(v: &serde_json::Value) -> JsValue {
-    use serde::Serialize;
-    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).unwrap()
+    js_sys::JSON::parse(&v.to_string()).unwrap()
 }
 
 #[wasm_bindgen_test]
 fn defaults_round_trip_through_javascript() {
     let d = ddpp::wasm::defaults().unwrap();
-    let back: ddpp::Config = serde_wasm_bindgen::from_value(d).unwrap();
+    let back: ddpp::Config = serde_json::from_value(from_js(d.clone())).unwrap();
     assert_eq!(back, ddpp::Config::default());
-    let presets: Vec<ddpp::Preset> = serde_wasm_bindgen::from_value(ddpp::wasm::presets().unwrap()).unwrap();
+    // And back into the lab unchanged: the page fills its form from defaults() and sends it back.
+    let mut lab = ddpp::wasm::Lab::new();
+    assert!(lab.run(d).is_ok());
+    let presets: Vec<ddpp::Preset> = serde_json::from_value(from_js(ddpp::wasm::presets().unwrap())).unwrap();
     assert_eq!(presets, ddpp::presets());
     assert_eq!(ddpp::wasm::version(), ddpp::VERSION);
 }
@@ -97,6 +99,26 @@ fn the_same_seeds_give_the_same_numbers_as_natively() {
     let text = lab.run_json(&native["config"].to_string()).unwrap();
     let via_json: serde_json::Value = serde_json::from_str(&text).unwrap();
     close(&via_json["measured"], &native["result"]["measured"], "runJson.measured");
+}
+
+#[wasm_bindgen_test]
+fn run_fast_carries_the_same_numbers_as_flat_typed_arrays() {
+    let mut lab = ddpp::wasm::Lab::new();
+    let slow = from_js(lab.run(to_js(&serde_json::json!({}))).unwrap());
+    let fast = lab.run_fast(to_js(&serde_json::json!({}))).unwrap();
+    let get = |o: &JsValue, k: &str| js_sys::Reflect::get(o, &JsValue::from_str(k)).unwrap();
+    let states = js_sys::Float64Array::from(get(&fast, "states")).to_vec();
+    assert_eq!(states.len(), 461 * 6);
+    for k in [0, 17, 460] {
+        for i in 0..6 {
+            assert_eq!(states[k * 6 + i], slow["states"][k][i].as_f64().unwrap());
+        }
+    }
+    let pf = get(&fast, "prefiltered");
+    let exc = js_sys::Float64Array::from(get(&pf, "excitation")).to_vec();
+    assert_eq!(exc.len(), slow["prefiltered"]["excitation"].as_array().unwrap().len() * 2);
+    let subs = from_js(get(&fast, "subsystems"));
+    assert_eq!(subs, slow["subsystems"]);
 }
 
 #[wasm_bindgen_test]
