@@ -8,7 +8,7 @@ use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use crate::design::{is_controllable, validate_poles, Pole};
-use crate::error::{Error, Result};
+use crate::error::{Error, Num, Result};
 use crate::linalg::{eigenvalues, C64};
 use crate::robot::RobotParams;
 use crate::solver::Method;
@@ -291,7 +291,7 @@ const SUB_NAMES: [&str; 2] = ["sub1", "sub2"];
 
 fn check_number(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<()> {
     if !(v.is_finite() && v >= lo && v <= hi) {
-        return Err(Error::invalid(field, format!("must be between {lo} and {hi}{unit} (got {v})")));
+        return Err(Error::invalid(field, format!("must be between {} and {}{unit} (got {})", Num(lo), Num(hi), Num(v))));
     }
     Ok(())
 }
@@ -349,7 +349,7 @@ impl Config {
                 return Err(Error::invalid(field, format!("must have {} entries (got {})", SUB_STATES[s], g.len())));
             }
             if let Some(x) = g.iter().find(|x| !x.is_finite()) {
-                return Err(Error::invalid(field, format!("has a non-finite entry ({x})")));
+                return Err(Error::invalid(field, format!("has a non-finite entry ({})", Num(*x))));
             }
             gains.push(DMatrix::from_row_slice(1, g.len(), g));
         }
@@ -458,9 +458,12 @@ impl Config {
         if !value.is_object() {
             return Err(Error::invalid("config", "must be a JSON object"));
         }
-        let mut base = serde_json::to_value(Config::default()).map_err(|e| Error::Internal(e.to_string()))?;
+        // Through text rather than `to_value`/`from_value`: one serde_json code path for every
+        // type (the WebAssembly module is noticeably smaller), at a cost of microseconds.
+        let defaults = serde_json::to_string(&Config::default()).map_err(|e| Error::Internal(e.to_string()))?;
+        let mut base: serde_json::Value = serde_json::from_str(&defaults).map_err(|e| Error::Internal(e.to_string()))?;
         merge_json(&mut base, value);
-        serde_json::from_value(base).map_err(|e| Error::invalid("config", format!("is not valid: {e}")))
+        serde_json::from_str(&base.to_string()).map_err(|e| Error::invalid("config", format!("is not valid: {e}")))
     }
 }
 

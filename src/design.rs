@@ -4,7 +4,7 @@
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Num, Result, Sig};
 use crate::linalg::{eigenvalues, matlab_sort, poly_from_roots, svd, C64};
 
 /// A pole as written in JSON: a real number, or `[re, im]`.
@@ -52,7 +52,7 @@ pub fn validate_poles(poles: &[C64], n: usize, field: &str) -> Result<()> {
         if p.norm() >= 1.0 {
             return Err(Error::invalid(
                 field,
-                format!("pole {} is not strictly inside the unit circle (|p| = {:.6})", format_complex(*p), p.norm()),
+                format!("pole {} is not strictly inside the unit circle (|p| = {})", format_complex(*p), Sig(p.norm(), 6)),
             ));
         }
     }
@@ -83,11 +83,11 @@ pub fn validate_poles(poles: &[C64], n: usize, field: &str) -> Result<()> {
 /// Formats a complex number as the page and CLI accept it back (`0.3+0.2i`, `0.5`).
 pub fn format_complex(z: C64) -> String {
     if z.im == 0.0 {
-        format!("{}", z.re)
+        format!("{}", Num(z.re))
     } else if z.im > 0.0 {
-        format!("{}+{}i", z.re, z.im)
+        format!("{}+{}i", Num(z.re), Num(z.im))
     } else {
-        format!("{}-{}i", z.re, -z.im)
+        format!("{}-{}i", Num(z.re), Num(-z.im))
     }
 }
 
@@ -227,7 +227,7 @@ pub fn place(a: &DMatrix<f64>, b: &DMatrix<f64>, poles: &[C64]) -> Result<DMatri
     matlab_sort(&mut want);
     let err = got.iter().zip(&want).map(|(g, w)| (g - w).norm()).fold(0.0, f64::max);
     if err > 1e-6 {
-        return Err(Error::NoSolution(format!("pole placement is ill-conditioned: placed poles miss the targets by {err:.2e}")));
+        return Err(Error::NoSolution(format!("pole placement is ill-conditioned: placed poles miss the targets by {}", Sig(err, 3))));
     }
     Ok(f)
 }

@@ -53,3 +53,68 @@ impl Error {
         }
     }
 }
+
+/// A number for messages: the shortest decimal that reads back to the same `f64` (`0.1`,
+/// `-2.5e-7`, `NaN`, `inf`).
+///
+/// Formatting goes through serde_json's float writer, so messages show exactly the digits the
+/// JSON output and input use for the same value.
+#[derive(Debug, Clone, Copy)]
+pub struct Num(pub f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let x = self.0;
+        if x.is_nan() {
+            f.write_str("NaN")
+        } else if x.is_infinite() {
+            f.write_str(if x > 0.0 { "inf" } else { "-inf" })
+        } else {
+            match serde_json::to_string(&x) {
+                Ok(s) => f.write_str(s.strip_suffix(".0").unwrap_or(&s)),
+                Err(_) => f.write_str("?"),
+            }
+        }
+    }
+}
+
+/// A number rounded to `digits` significant digits, in scientific notation when it is very
+/// large or small (`1.23e-5`, `0.0457`, `3.14e6`).
+#[derive(Debug, Clone, Copy)]
+pub struct Sig(pub f64, pub i32);
+
+impl std::fmt::Display for Sig {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (x, digits) = (self.0, self.1.max(1));
+        if !x.is_finite() || x == 0.0 {
+            return Num(x).fmt(f);
+        }
+        let e = x.abs().log10().floor() as i32;
+        let scale = 10f64.powi(digits - 1 - e);
+        let rounded = (x * scale).round() / scale;
+        if (-3..5).contains(&e) {
+            Num(rounded).fmt(f)
+        } else {
+            let mantissa = (x / 10f64.powi(e) * 10f64.powi(digits - 1)).round() / 10f64.powi(digits - 1);
+            write!(f, "{}e{}", Num(mantissa), e)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_in_messages_read_back_and_round_to_significant_digits() {
+        assert_eq!(Num(0.1).to_string(), "0.1");
+        assert_eq!(Num(-2.0).to_string(), "-2");
+        assert_eq!(Num(f64::NAN).to_string(), "NaN");
+        assert_eq!(Num(f64::NEG_INFINITY).to_string(), "-inf");
+        assert_eq!(Num(6.0355e-5).to_string().parse::<f64>().unwrap().to_bits(), 6.0355e-5_f64.to_bits());
+        assert_eq!(Sig(0.045678, 3).to_string(), "0.0457");
+        assert_eq!(Sig(1.23456e-7, 3).to_string(), "1.23e-7");
+        assert_eq!(Sig(3.14159e6, 3).to_string(), "3.14e6");
+        assert_eq!(Sig(-12.345, 2).to_string(), "-12");
+    }
+}

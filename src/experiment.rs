@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::{rows_of, Config, ExcitationConfig, ExcitationKind, Feedback, TargetKind, ValidConfig};
 use crate::design::place;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, Sig};
 use crate::linalg::{eigenvalues, C64};
 use crate::metrics::{metrics, Metrics};
 use crate::rng::Rng;
@@ -123,8 +123,8 @@ pub fn simulate(c: &Constants, gains: &[DMatrix<f64>; 2], v: &DMatrix<f64>, h: f
                 *xi += noise[(i, k)];
             }
         }
-        let u1: f64 = f1.iter().zip(&SUBSYSTEM_STATES[0][..]).map(|(f, &i)| f * fb[i]).sum::<f64>() + v[(0, k)];
-        let u2: f64 = f2.iter().zip(&SUBSYSTEM_STATES[1][..]).map(|(f, &i)| f * fb[i]).sum::<f64>() + v[(1, k)];
+        let u1: f64 = f1.iter().zip(SUBSYSTEM_STATES[0]).map(|(f, &i)| f * fb[i]).sum::<f64>() + v[(0, k)];
+        let u2: f64 = f2.iter().zip(SUBSYSTEM_STATES[1]).map(|(f, &i)| f * fb[i]).sum::<f64>() + v[(1, k)];
         let u = [u1, u2];
         inputs[(0, k)] = u1;
         inputs[(1, k)] = u2;
@@ -134,7 +134,7 @@ pub fn simulate(c: &Constants, gains: &[DMatrix<f64>; 2], v: &DMatrix<f64>, h: f
         if x.iter().any(|s| !s.is_finite()) || x[1].abs() > FALL_ANGLE {
             return Err(Error::invalid(
                 "initialGain",
-                format!("does not stabilise the robot: the body falls past 90° at t = {:.1} s; use a stabilising gain", (k + 1) as f64 * h),
+                format!("does not stabilise the robot: the body falls past 90° at t = {} s; use a stabilising gain", Sig((k + 1) as f64 * h, 3)),
             ));
         }
         for i in 0..6 {
@@ -169,9 +169,8 @@ pub fn models(v: &ValidConfig) -> Result<Models> {
         (TargetKind::Canonical, _) => [crate::design::canonical_pair(&v.poles[0]), crate::design::canonical_pair(&v.poles[1])],
         (TargetKind::Nominal, _) => {
             let mut out = Vec::new();
-            for s in 0..2 {
-                let nm = &nominal[s];
-                let f = place(&nm.a, &nm.b, &v.poles[s]).map_err(|e| Error::invalid("target.kind", format!("\"nominal\" failed: {e}")))?;
+            for (nm, poles) in nominal.iter().zip(&v.poles) {
+                let f = place(&nm.a, &nm.b, poles).map_err(|e| Error::invalid("target.kind", format!("\"nominal\" failed: {e}")))?;
                 out.push((&nm.a + &nm.b * f, nm.b.clone()));
             }
             let mut it = out.into_iter();
@@ -393,7 +392,27 @@ pub fn window_data(measured: &DMatrix<f64>, inputs: &DMatrix<f64>, sub: usize, s
 }
 
 /// Per-subsystem solves and metrics (the part of a run after the data exist).
-fn analyse(v: &ValidConfig, models: &Models, measured: &DMatrix<f64>, traj: &Trajectory, exc: &DMatrix<f64>) -> Result<(Vec<SubsystemResult>, String, Vec<String>)> {
+/// A factorisation kept between runs of a [`Lab`], valid while the data do not change.
+#[derive(Debug, Clone)]
+struct CachedFactorization {
+    sub: usize,
+    order: usize,
+    start: usize,
+    length: usize,
+    ad: DMatrix<f64>,
+    bd: DMatrix<f64>,
+    factorization: Result<Factorization>,
+    used: bool,
+}
+
+fn analyse(
+    v: &ValidConfig,
+    models: &Models,
+    measured: &DMatrix<f64>,
+    traj: &Trajectory,
+    exc: &DMatrix<f64>,
+    cache: &mut Vec<CachedFactorization>,
+) -> Result<(Vec<SubsystemResult>, String, Vec<String>)> {
     let c = &v.config;
     let h = c.sampling_period;
     let w = &c.experiment.window;
@@ -412,13 +431,26 @@ fn analyse(v: &ValidConfig, models: &Models, measured: &DMatrix<f64>, traj: &Tra
         let (ad, bd) = &models.target[s];
         let truth = &models.truth[s];
         let nominal = &models.nominal[s];
-        let mut factorizations: Vec<(usize, Result<Factorization>)> = Vec::new();
         let mut solves = Vec::new();
         for &(method, order) in &variants {
-            if !factorizations.iter().any(|(o, _)| *o == order) {
-                factorizations.push((order, Factorization::new(&x0, &u0, ad, bd, order)));
+            let hit = |e: &CachedFactorization| e.sub == s && e.order == order && e.start == w.start && e.length == w.length && e.ad == *ad && e.bd == *bd;
+            if !cache.iter().any(hit) {
+                cache.push(CachedFactorization {
+                    sub: s,
+                    order,
+                    start: w.start,
+                    length: w.length,
+                    ad: ad.clone(),
+                    bd: bd.clone(),
+                    factorization: Factorization::new(&x0, &u0, ad, bd, order),
+                    used: false,
+                });
             }
-            let fact = factorizations.iter().find(|(o, _)| *o == order).map(|(_, f)| f);
+            let entry = cache.iter_mut().find(|e| hit(e));
+            let fact = entry.map(|e| {
+                e.used = true;
+                &e.factorization
+            });
             let result: Result<(Solution, Metrics)> = match fact {
                 Some(Ok(f)) => f.solve(method).and_then(|sol| {
                     let met = metrics(&truth.a, &truth.b, &sol.f, &sol.a, &sol.b, &v.poles[s], h)?;
@@ -453,8 +485,9 @@ fn analyse(v: &ValidConfig, models: &Models, measured: &DMatrix<f64>, traj: &Tra
         let ratio = excitation_ratio(&v_win, pf_order);
         if pf_order > 1 && ratio < EXCITATION_WARNING_RATIO {
             warnings.push(format!(
-                "eq. (46): the order-{pf_order} prefilter removes most of the exciting signal v{} (RMS ratio {ratio:.3}); choose another order or excitation",
-                s + 1
+                "eq. (46): the order-{pf_order} prefilter removes most of the exciting signal v{} (RMS ratio {}); choose another order or excitation",
+                s + 1,
+                Sig(ratio, 3)
             ));
         }
         let initial = metrics(&truth.a, &truth.b, &v.initial_gain[s], &nominal.a, &nominal.b, &v.poles[s], h)?;
@@ -475,23 +508,45 @@ fn analyse(v: &ValidConfig, models: &Models, measured: &DMatrix<f64>, traj: &Tra
     Ok((subs, selected, warnings))
 }
 
-/// Cache key of the clean simulation: everything the trajectory depends on.
-fn simulation_key(c: &Config) -> String {
+/// Everything the clean simulation depends on (its cache key).
+#[derive(Debug, Clone, PartialEq)]
+struct SimulationInputs {
+    robot: crate::robot::RobotParams,
+    sampling_period: f64,
+    initial_gain: crate::config::PerSubsystem<Vec<f64>>,
+    samples: usize,
+    substeps: usize,
+    excitation: ExcitationConfig,
+    excitation_seed: u32,
+    /// With measured feedback the noise enters the trajectory: its σ and seed.
+    measured_noise: Option<([f64; 6], u32)>,
+}
+
+fn simulation_inputs(v: &ValidConfig) -> SimulationInputs {
+    let c = &v.config;
     let e = &c.experiment;
-    let noise_part = if e.feedback == Feedback::Measured {
-        serde_json::to_string(&(&e.noise_std, e.noise_scale, e.seeds.noise)).unwrap_or_default()
-    } else {
-        String::new()
-    };
-    serde_json::to_string(&(&c.robot, c.sampling_period, &c.initial_gain, e.samples, e.substeps, e.feedback, &e.excitation, e.seeds.excitation, noise_part))
-        .unwrap_or_default()
+    SimulationInputs {
+        robot: c.robot.clone(),
+        sampling_period: c.sampling_period,
+        initial_gain: c.initial_gain.clone(),
+        samples: e.samples,
+        substeps: e.substeps,
+        excitation: e.excitation.clone(),
+        excitation_seed: e.seeds.excitation,
+        measured_noise: (e.feedback == Feedback::Measured).then_some((v.noise_std, e.seeds.noise)),
+    }
 }
 
 /// A stateful handle that caches the pipeline's stages between runs.
 #[derive(Debug, Default)]
 pub struct Lab {
-    simulation: Option<(String, DMatrix<f64>, Trajectory)>,
+    simulation: Option<(SimulationInputs, DMatrix<f64>, Trajectory)>,
     noise: Option<((usize, u32), DMatrix<f64>)>,
+    /// What the measured data were computed from, for the factorisation cache.
+    data_key: Option<(SimulationInputs, [f64; 6], u32)>,
+    /// Factorisations of the current data used by the last run (order 1 serves LS and TLS;
+    /// the prefilter order is recomputed when it changes).
+    factorizations: Vec<CachedFactorization>,
     /// How many times the robot has been integrated (for tests of the cache).
     pub simulations: usize,
 }
@@ -526,7 +581,8 @@ impl Lab {
         let h = c.sampling_period;
         let z = self.standard_noise(e.samples, e.seeds.noise);
         let noise = DMatrix::from_fn(6, e.samples + 1, |i, k| v.noise_std[i] * z[(i, k)]);
-        let key = simulation_key(c);
+        let key = simulation_inputs(&v);
+        let data_key = (key.clone(), v.noise_std, e.seeds.noise);
         let cached = matches!(&self.simulation, Some((k, _, _)) if *k == key);
         if !cached {
             let exc = excitation_signal(&e.excitation, e.samples, h, e.seeds.excitation);
@@ -540,7 +596,16 @@ impl Lab {
             return Err(Error::Internal("simulation cache is empty".into()));
         };
         let measured = &traj.states + &noise;
-        let (subsystems, selected, warnings) = analyse(&v, &models, &measured, traj, exc)?;
+        if self.data_key.as_ref() != Some(&data_key) {
+            self.factorizations.clear();
+            self.data_key = Some(data_key);
+        }
+        let (subsystems, selected, warnings) = analyse(&v, &models, &measured, traj, exc, &mut self.factorizations)?;
+        // Keep only what this run used, so the cache stays small.
+        self.factorizations.retain(|f| f.used);
+        for f in &mut self.factorizations {
+            f.used = false;
+        }
         let m_pf = c.solver.prefilter.order;
         let pf_noise = moving_average(&noise, m_pf);
         let pf_exc = moving_average(exc, m_pf);

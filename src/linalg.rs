@@ -12,7 +12,7 @@
 
 use nalgebra::{Complex, DMatrix, DVector};
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Num, Result};
 
 /// Complex number type used for poles and eigenvalues.
 pub type C64 = Complex<f64>;
@@ -323,7 +323,9 @@ pub fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<C64>> {
     let scale = 1.0 + a.iter().map(|x| x.abs()).fold(0.0, f64::max) * n as f64;
     if (sum - trace).abs() > 1e-9 * scale || eig.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
         return Err(Error::Numerical(format!(
-            "eigenvalue check failed: sum {sum} differs from trace {trace}"
+            "eigenvalue check failed: sum {} differs from trace {}",
+            Num(sum),
+            Num(trace)
         )));
     }
     Ok(eig)

@@ -7,7 +7,7 @@
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Num, Result, Sig};
 use crate::linalg::{expm, solve};
 
 /// Names of the six robot states, in order.
@@ -120,12 +120,12 @@ impl RobotParams {
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(Error::invalid(name, format!("must be a positive number (got {v})")));
+                return Err(Error::invalid(name, format!("must be a positive number (got {})", Num(v))));
             }
         }
         for (name, v) in [("motorFriction", self.motor_friction), ("floorFriction", self.floor_friction)] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(Error::invalid(name, format!("must be a non-negative number (got {v})")));
+                return Err(Error::invalid(name, format!("must be a non-negative number (got {})", Num(v))));
             }
         }
         let c = self.constants(1.0);
@@ -133,7 +133,7 @@ impl RobotParams {
         if !(det.is_finite() && det > 0.0) {
             return Err(Error::invalid(
                 "bodyLength",
-                format!("makes the inertia matrix J1 singular (det {det:.3e}); check the masses and lengths"),
+                format!("makes the inertia matrix J1 singular (det {}); check the masses and lengths", Sig(det, 3)),
             ));
         }
         Ok(())
@@ -326,8 +326,8 @@ mod tests {
             }
         }
         let f = c.derivative(&[0.0; 6], &[1.0, 0.0]);
-        for i in 0..4 {
-            assert!((f[i] - l1.b[(i, 0)]).abs() < 1e-12);
+        for (i, fi) in f.iter().take(4).enumerate() {
+            assert!((fi - l1.b[(i, 0)]).abs() < 1e-12);
         }
         let f = c.derivative(&[0.0; 6], &[0.0, 1.0]);
         assert!((f[5] - l2.b[(1, 0)]).abs() < 1e-12);

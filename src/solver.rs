@@ -15,7 +15,7 @@
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Num, Result, Sig};
 use crate::linalg::{all_finite, singular_values, solve, svd, Svd};
 
 /// How to solve Χη = 𝒰.
@@ -89,7 +89,7 @@ struct Sizes {
 fn check_finite(a: &DMatrix<f64>, field: &str) -> Result<()> {
     if let Some(pos) = a.iter().position(|x| !x.is_finite()) {
         let (r, c) = (pos % a.nrows(), pos / a.nrows());
-        return Err(Error::invalid(field, format!("has a non-finite value ({}) at row {r}, column {c}", a[(r, c)])));
+        return Err(Error::invalid(field, format!("has a non-finite value ({}) at row {r}, column {c}", Num(a[(r, c)]))));
     }
     Ok(())
 }
@@ -279,6 +279,8 @@ impl Factorization {
     /// # Errors
     /// [`Error::Data`] for rank-deficient data (LS), [`Error::NoSolution`] when TLS has no
     /// (unique) solution or `T` is singular.
+    // `!(a > b)` on purpose: a NaN must fail the check.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn solve(&self, method: Method) -> Result<Solution> {
         let Sizes { n, m, .. } = self.sizes;
         let k = (n + m) * n;
@@ -291,8 +293,9 @@ impl Factorization {
             Method::Ls => {
                 if !(smin > 1e-13 * smax) {
                     return Err(Error::Data(format!(
-                        "rank-deficient data: Χ has condition number {condition_x:.3e}, so the equations do not determine T and F \
-                         (is the exciting signal zero, or the prefilter removing it?)"
+                        "rank-deficient data: Χ has condition number {}, so the equations do not determine T and F \
+                         (is the exciting signal zero, or the prefilter removing it?)",
+                        Sig(condition_x, 3)
                     )));
                 }
                 match &self.chi_svd {
@@ -322,9 +325,11 @@ impl Factorization {
                 let (group, next) = (s[first], s[first - 1]);
                 if next - group <= 1e-12 * s[0] {
                     return Err(Error::NoSolution(format!(
-                        "the TLS solution is not unique: singular values {} and {} of [Χ 𝒰] coincide ({next:.6e}, {group:.6e})",
+                        "the TLS solution is not unique: singular values {} and {} of [Χ 𝒰] coincide ({}, {})",
                         first,
-                        first + 1
+                        first + 1,
+                        Sig(next, 7),
+                        Sig(group, 7)
                     )));
                 }
                 // η = −V12 V22ᵀ / ‖V22‖² with V2 = [V12; V22] the last d + 1 right singular
@@ -334,9 +339,9 @@ impl Factorization {
                 let norm2 = v22.norm_squared();
                 if norm2.sqrt() <= 1e-12 {
                     return Err(Error::NoSolution(format!(
-                        "the TLS solution does not exist: the smallest right singular vector of [Χ 𝒰] has last component {:.3e} \
+                        "the TLS solution does not exist: the smallest right singular vector of [Χ 𝒰] has last component {} \
                          (the data are rank-deficient or the excitation is too weak)",
-                        norm2.sqrt()
+                        Sig(norm2.sqrt(), 3)
                     )));
                 }
                 (0..k).map(|i| -(v2.row(i).dot(&v22)) / norm2).collect() // eq. (29)
@@ -359,6 +364,7 @@ impl Factorization {
 
 /// Unpacks `η = [t_1 … t_n f_1 … f_m]` (rows of T, then rows of F, eq. (19)) and builds
 /// `Â = T⁻¹ Ad T − T⁻¹ Bd F`, `B̂ = T⁻¹ Bd` (eq. (22)), refusing a singular T.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 fn model_from_eta(eta: &[f64], n: usize, m: usize, ad: &DMatrix<f64>, bd: &DMatrix<f64>) -> Result<(Solution, f64)> {
     if eta.iter().any(|x| !x.is_finite()) {
         return Err(Error::Numerical("the solution has non-finite entries".into()));
@@ -370,7 +376,8 @@ fn model_from_eta(eta: &[f64], n: usize, m: usize, ad: &DMatrix<f64>, bd: &DMatr
     let cond_t = if tmin > 0.0 { tmax / tmin } else { f64::INFINITY };
     if !(tmin > 1e-12 * tmax) {
         return Err(Error::NoSolution(format!(
-            "T is singular (condition number {cond_t:.3e}): the data do not determine a model; try more excitation or another target"
+            "T is singular (condition number {}): the data do not determine a model; try more excitation or another target",
+            Sig(cond_t, 3)
         )));
     }
     let a = solve(&t, &(ad * &t - bd * &f), "T")?; // eq. (22)

@@ -83,7 +83,7 @@ pub fn table2(seeds: usize, target: TargetKind) -> Result<Table> {
         return Err(Error::invalid("--seeds", "must be at least 1 (got 0)"));
     }
     let presets = presets();
-    let mut values: Vec<Vec<Vec<f64>>> = vec![vec![Vec::with_capacity(seeds); 10]; 6];
+    let mut values: Vec<Vec<Vec<f64>>> = (0..6).map(|_| (0..10).map(|_| Vec::with_capacity(seeds)).collect()).collect();
     let mut failures = vec![[0usize; 10]; 6];
     let mut lab = Lab::new();
     for j in 0..seeds {

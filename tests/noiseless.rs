@@ -40,10 +40,10 @@ fn random_system(rng: &mut Rng, n: usize, m: usize) -> (DMatrix<f64>, DMatrix<f6
 /// A self-conjugate pole set of size n: complex pairs, real poles, and one near zero.
 fn random_poles(rng: &mut Rng, n: usize, case: usize) -> Vec<C64> {
     let mut p = Vec::new();
-    if case % 3 == 0 {
+    if case.is_multiple_of(3) {
         p.push(C64::new(1e-6, 0.0)); // a pole near 0
     }
-    while p.len() + 2 <= n && (case % 2 == 0 || p.len() + 2 < n) {
+    while p.len() + 2 <= n && (case.is_multiple_of(2) || p.len() + 2 < n) {
         let r = 0.2 + 0.6 * rng.uniform();
         let th = 0.2 + 2.5 * rng.uniform();
         p.push(C64::new(r * th.cos(), r * th.sin()));

@@ -141,6 +141,7 @@ fn lab_reuses_the_simulation_unless_what_it_depends_on_changes() {
     let second = lab.run(&c).unwrap();
     assert_eq!(lab.simulations, 1, "solver, target, poles and noise changes must not re-integrate");
     assert_eq!(first.states, second.states);
+    assert_eq!(second, ddpp::run(&c).unwrap(), "cached factorisations must be dropped when the noise changes");
     c.experiment.seeds.excitation = 8;
     lab.run(&c).unwrap();
     assert_eq!(lab.simulations, 2);
