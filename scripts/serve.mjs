@@ -92,18 +92,17 @@ function handle(req, res) {
 
 /** Listens on `port`, or on the next ports when it is busy. */
 function listen(server, port, triesLeft) {
-  server.once('error', (err) => {
+  const onError = (err) => {
     if (err.code === 'EADDRINUSE' && port !== 0 && triesLeft > 1) {
       listen(server, port + 1, triesLeft - 1);
     } else {
       console.error(`ddpp: cannot listen on ${HOST}:${port}: ${err.message}`);
       process.exit(1);
     }
-  });
-  server.listen(port, HOST, () => {
-    const actual = server.address().port;
-    console.log(`ddpp is running at http://${HOST}:${actual}/www/`);
-  });
+  };
+  server.once('error', onError);
+  server.listen(port, HOST);
+  server.once('listening', () => server.off('error', onError));
 }
 
 const requested = process.env.PORT === undefined || process.env.PORT === '' ? 8000 : Number(process.env.PORT);
@@ -111,4 +110,6 @@ if (!Number.isInteger(requested) || requested < 0 || requested > 65535) {
   console.error(`ddpp: PORT must be an integer between 0 and 65535 (got "${process.env.PORT}")`);
   process.exit(1);
 }
-listen(http.createServer(handle), requested, PORT_TRIES);
+const server = http.createServer(handle);
+server.once('listening', () => console.log(`ddpp is running at http://${HOST}:${server.address().port}/www/`));
+listen(server, requested, PORT_TRIES);

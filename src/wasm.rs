@@ -124,14 +124,6 @@ impl Lab {
         to_js(&self.inner.run(&c).map_err(js_err)?)
     }
 
-    /// Runs and returns the result as a JSON string (faster to cross for large records).
-    #[wasm_bindgen(js_name = runJson)]
-    pub fn run_json(&mut self, config_json: &str) -> Result<String, JsError> {
-        let c = crate::config::Config::from_json(config_json).map_err(js_err)?;
-        let r = self.inner.run(&c).map_err(js_err)?;
-        serde_json::to_string(&r).map_err(|e| JsError::new(&format!("internal error (please report): {e}")))
-    }
-
     /// Runs the pipeline like [`Lab::run`], but returns the time series as flat `Float64Array`s
     /// (sample-major: `states[k * 6 + i]` is state i at sample k; `inputs`, `excitation`: 2 per
     /// sample) instead of arrays of rows. Copying a typed array is a memcpy, where parsing

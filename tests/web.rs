@@ -95,10 +95,6 @@ fn the_same_seeds_give_the_same_numbers_as_natively() {
             close(&got["subsystems"][s]["solves"][i]["outcome"]["metrics"], &solve["outcome"]["metrics"], "metrics");
         }
     }
-    // runJson crosses the same data as a string.
-    let text = lab.run_json(&native["config"].to_string()).unwrap();
-    let via_json: serde_json::Value = serde_json::from_str(&text).unwrap();
-    close(&via_json["measured"], &native["result"]["measured"], "runJson.measured");
 }
 
 #[wasm_bindgen_test]

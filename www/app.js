@@ -10,6 +10,7 @@ import { clone, sameJson } from './paths.js';
 import { matrixText } from './format.js';
 
 const byId = (id) => document.getElementById(id);
+const HASH_DELAY = 250;
 
 /** Everything the page keeps between events. */
 const state = {
@@ -29,7 +30,7 @@ const state = {
   needDraw: false,
   framePending: false,
   renderCount: 0,
-  runCount: 0,
+  hashTimer: 0,
   lastRunMs: 0,
 };
 
@@ -83,8 +84,7 @@ function onFrame() {
       if (state.result) renderAll();
     }
   } catch (e) {
-    setStatus(`internal error (please report): ${e?.message ?? e}`, 'error');
-    console.warn(e);
+    reportBug(e);
   }
 }
 
@@ -99,7 +99,7 @@ function update() {
   const t0 = performance.now();
   let result;
   try {
-    result = state.lab.run(config);
+    result = runLab(config);
   } catch (e) {
     const message = e?.message ?? String(e);
     const id = fieldIdForPath(message.split(/\s/)[0]);
@@ -107,14 +107,18 @@ function update() {
     return;
   }
   state.lastRunMs = performance.now() - t0;
-  state.runCount += 1;
   state.result = result;
   state.config = config;
   state.fromLink = false;
-  writeHash();
+  scheduleHash();
   renderAll();
   const sims = state.lab.simulations();
   setStatus(`${state.notice}Updated in ${state.lastRunMs.toFixed(1)} ms · selected solve ${result.selected} · ${sims} simulation${sims === 1 ? '' : 's'} so far`, state.notice ? 'error' : 'ok');
+}
+
+/** Runs the Lab: runFast (time series as Float64Arrays) when the package has it, else run. */
+function runLab(config) {
+  return typeof state.lab.runFast === 'function' ? state.lab.runFast(config) : state.lab.run(config);
 }
 
 /** Shows input errors beside their controls and in the status line; falls back to the defaults for a bad link. */
@@ -136,27 +140,41 @@ function fallBackToDefaults(notice) {
   setStatus(notice, 'error');
 }
 
-/** Redraws every table and figure from the current result. */
-function renderAll() {
+/** Redraws every table and figure from the current result; `force` also redraws plots whose data did not change. */
+function renderAll(force = false) {
   const r = state.result;
   const c = state.config;
+  drawFigures(r, c, force); // first: reading canvas sizes after the tables change would force a layout
   renderMetrics(byId('metrics'), r, paperColumn());
   renderPoleTable(byId('pole-table'), r);
   renderMatrices(byId('matrices'), r);
   renderDiagnostics(byId('diagnostics'), byId('warnings'), r);
   byId('model-label').textContent = `${r.selected} solve`;
-  drawFigures(r, c);
   state.renderCount += 1;
   if (state.renderCount === 1) performance.mark('ddpp:first-results');
 }
 
-/** Draws the pole maps and Figs. 2–4. */
-function drawFigures(r, c) {
+/** What the last drawing of each canvas showed (data key and size), to skip redrawing unchanged plots. */
+const drawnKeys = new WeakMap();
+
+/** Calls draw() unless `canvas` already shows `key` at its current size. */
+function drawIfChanged(canvas, key, force, draw) {
+  const full = `${key}|${canvas.clientWidth}x${canvas.clientHeight}@${window.devicePixelRatio}`;
+  if (!force && drawnKeys.get(canvas) === full) return;
+  draw();
+  drawnKeys.set(canvas, full);
+}
+
+/** Draws the pole maps and Figs. 2–4 (the time series only when the data they show changed). */
+function drawFigures(r, c, force) {
   const zoom = byId('pole-zoom').checked;
   r.subsystems.forEach((sub, s) => drawPoleMap(byId(`fig-pole-sub${s + 1}`), sub, r.selected, { zoom }));
-  for (const i of [0, 1, 4]) drawNoise(byId(`fig-noise-${i}`), r, c, i);
-  for (const i of [0, 1]) drawExcitation(byId(`fig-exc-${i}`), r, c, i);
-  for (let i = 0; i < 6; i++) drawState(byId(`fig-state-${i}`), r, c, i);
+  // The records depend on these settings only; solver, poles and target change the solves alone.
+  const data = JSON.stringify([c.robot, c.samplingPeriod, c.initialGain, c.experiment]);
+  const filtered = `${data}|M=${c.solver.prefilter.order}`;
+  for (const i of [0, 1, 4]) drawIfChanged(byId(`fig-noise-${i}`), filtered, force, () => drawNoise(byId(`fig-noise-${i}`), r, c, i));
+  for (const i of [0, 1]) drawIfChanged(byId(`fig-exc-${i}`), filtered, force, () => drawExcitation(byId(`fig-exc-${i}`), r, c, i));
+  for (let i = 0; i < 6; i++) drawIfChanged(byId(`fig-state-${i}`), data, force, () => drawState(byId(`fig-state-${i}`), r, c, i));
 }
 
 /** The paper's Table 2 column for the active preset, as {label, values: {metricKey: value}}, or null. */
@@ -202,8 +220,18 @@ function loadFromHash() {
   }
 }
 
+/** Writes the hash soon, at most once per HASH_DELAY ms (browsers throttle frequent history updates). */
+function scheduleHash() {
+  if (state.hashTimer) return;
+  state.hashTimer = setTimeout(() => {
+    state.hashTimer = 0;
+    guarded(writeHash)();
+  }, HASH_DELAY);
+}
+
 /** Writes the current configuration into the URL hash (without adding history entries). */
 function writeHash() {
+  if (!state.config) return;
   const plain = sameJson(state.config, state.defaults) && state.activePreset === defaultPreset(state.defaults);
   const hash = plain ? '' : encodeHash(state.defaults, state.config, state.activePreset);
   const url = `${location.pathname}${location.search}${hash ? `#${hash}` : ''}`;
@@ -223,7 +251,7 @@ function buildPresetButtons() {
     b.title = `${p.label}: ${p.description}`;
     b.setAttribute('aria-pressed', 'false');
     b.setAttribute('aria-label', `Preset ${p.label}`);
-    b.addEventListener('click', () => applyPreset(p.id));
+    b.addEventListener('click', guarded(() => applyPreset(p.id)));
     return b;
   }));
 }
@@ -281,19 +309,36 @@ function newSeed(button) {
   input.dispatchEvent(new Event('input', { bubbles: true }));
 }
 
+/** Reports an unexpected exception in the status line instead of letting it escape. */
+function reportBug(e) {
+  setStatus(`internal error (please report): ${e?.message ?? e}`, 'error');
+  console.error(e);
+}
+
+/** Wraps an event handler so that no exception escapes it. */
+function guarded(fn) {
+  return (...args) => {
+    try {
+      fn(...args);
+    } catch (e) {
+      reportBug(e);
+    }
+  };
+}
+
 /** Attaches every event listener. */
 function attachListeners() {
   const form = byId('controls');
-  form.addEventListener('input', onControlInput);
-  form.addEventListener('change', onControlInput);
+  form.addEventListener('input', guarded(onControlInput));
+  form.addEventListener('change', guarded(onControlInput));
   form.addEventListener('submit', (e) => e.preventDefault());
-  for (const b of document.querySelectorAll('.seed-button')) b.addEventListener('click', () => newSeed(b));
-  byId('reset').addEventListener('click', () => {
+  for (const b of document.querySelectorAll('.seed-button')) b.addEventListener('click', guarded(() => newSeed(b)));
+  byId('reset').addEventListener('click', guarded(() => {
     state.notice = '';
     loadConfig(clone(state.defaults), defaultPreset(state.defaults));
-  });
+  }));
   byId('pole-zoom').addEventListener('change', scheduleDraw);
-  window.addEventListener('hashchange', loadFromHash);
+  window.addEventListener('hashchange', guarded(loadFromHash));
   window.addEventListener('resize', scheduleDraw);
   if (typeof ResizeObserver === 'function') new ResizeObserver(scheduleDraw).observe(byId('results'));
 }
@@ -309,7 +354,7 @@ function exposeHooks() {
     /** Redraws every table and figure from the current result; returns the time taken in ms. */
     redraw() {
       const t = performance.now();
-      if (state.result) renderAll();
+      if (state.result) renderAll(true);
       return performance.now() - t;
     },
     /** Reads the controls, runs and redraws synchronously; returns the time taken in ms. */
@@ -321,6 +366,8 @@ function exposeHooks() {
     get result() { return state.result; },
     get config() { return state.config; },
     get renderCount() { return state.renderCount; },
+    /** Time (ms) the last Lab.run took. */
+    get lastRunMs() { return state.lastRunMs; },
     get activePreset() { return state.activePreset; },
     simulations: () => state.lab.simulations(),
   };

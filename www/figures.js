@@ -1,7 +1,7 @@
 // The page's figures (pole map, Figs. 2–4), drawn from a RunResult with the helpers of plots.js.
 
 import {
-  COLORS, prepareCanvas, makeFrame, linearScale, niceTicks, extent, drawAxes, drawMarker, drawMarkers, clipTo, drawLegend, legendWidth, timeSeriesPlot,
+  COLORS, prepareCanvas, linearScale, niceTicks, extent, drawAxes, drawMarkers, clipTo, drawLegend, legendWidth, timeSeriesPlot,
 } from './plots.js';
 
 /** State names and units, in the order of the robot state x = [θw, θb, θ̇w, θ̇b, φ, φ̇]. */
@@ -23,10 +23,15 @@ const SOLVE_MARKERS = {
 };
 const SELECTED_STYLE = { marker: 'dot', color: COLORS.vermillion, size: 10 };
 
-/** Column i of an array of rows, as a Float64Array. */
-export function column(rows, i) {
-  const out = new Float64Array(rows.length);
-  for (let k = 0; k < rows.length; k++) out[k] = rows[k][i];
+/** Channel i of a time series with `width` values per sample, given flat (Lab.runFast) or as rows (Lab.run). */
+export function channel(series, width, i) {
+  if (ArrayBuffer.isView(series)) {
+    const out = new Float64Array(Math.floor(series.length / width));
+    for (let k = 0; k < out.length; k++) out[k] = series[k * width + i];
+    return out;
+  }
+  const out = new Float64Array(series.length);
+  for (let k = 0; k < series.length; k++) out[k] = series[k][i];
   return out;
 }
 
@@ -131,28 +136,28 @@ export function drawNoise(canvas, result, config, i) {
   const pf = result.prefiltered;
   const st = STATES[i];
   timeSeriesPlot(canvas, [
-    { x: result.time, y: column(result.noise, i), color: COLORS.lightGrey, width: 1, label: 'raw' },
-    { x: pf.noiseTime, y: column(pf.noise, i), color: COLORS.blue, width: 1.5, label: `prefiltered, M = ${pf.order}` },
+    { x: result.time, y: channel(result.noise, 6, i), color: COLORS.lightGrey, width: 1, label: 'raw' },
+    { x: pf.noiseTime, y: channel(pf.noise, 6, i), color: COLORS.blue, width: 1.5, label: `prefiltered, M = ${pf.order}` },
   ], { title: `ε on ${st.name}`, xLabel: 'time', xUnit: 's', yLabel: `ε ${st.name}`, yUnit: st.unit, band: windowBand(config), tightX: true });
 }
 
 /** Fig. 3: raw and prefiltered exciting signal v_{i+1}. */
 export function drawExcitation(canvas, result, config, i) {
   const pf = result.prefiltered;
-  const t = result.time.slice(0, result.excitation.length);
+  const v = channel(result.excitation, 2, i);
   timeSeriesPlot(canvas, [
-    { x: t, y: column(result.excitation, i), color: COLORS.lightGrey, width: 1, label: 'raw' },
-    { x: pf.excitationTime, y: column(pf.excitation, i), color: COLORS.vermillion, width: 1.5, label: `prefiltered, M = ${pf.order}` },
+    { x: result.time.slice(0, v.length), y: v, color: COLORS.lightGrey, width: 1, label: 'raw' },
+    { x: pf.excitationTime, y: channel(pf.excitation, 2, i), color: COLORS.vermillion, width: 1.5, label: `prefiltered, M = ${pf.order}` },
   ], { title: `v${i + 1}`, xLabel: 'time', xUnit: 's', yLabel: `v${i + 1}`, yUnit: 'V', band: windowBand(config), tightX: true });
 }
 
 /** Fig. 4: true and measured closed-loop response of state `i`. */
 export function drawState(canvas, result, config, i) {
   const st = STATES[i];
-  const noisy = result.noise.some((row) => row[i] !== 0);
+  const noisy = channel(result.noise, 6, i).some((x) => x !== 0);
   const series = [];
-  if (noisy) series.push({ x: result.time, y: column(result.measured, i), color: COLORS.lightGrey, width: 1, label: 'measured' });
-  series.push({ x: result.time, y: column(result.states, i), color: COLORS.green, width: 1.6, label: 'true' });
+  if (noisy) series.push({ x: result.time, y: channel(result.measured, 6, i), color: COLORS.lightGrey, width: 1, label: 'measured' });
+  series.push({ x: result.time, y: channel(result.states, 6, i), color: COLORS.green, width: 1.6, label: 'true' });
   timeSeriesPlot(canvas, series, { title: `${st.name} (${st.what})`, xLabel: 'time', xUnit: 's', yLabel: st.name, yUnit: st.unit, band: windowBand(config), tightX: true });
 }
 
@@ -165,4 +170,3 @@ export function drawMessage(canvas, text) {
   ctx.fillText(text, width / 2, height / 2);
 }
 
-export { drawMarker };

@@ -92,6 +92,7 @@ export function syncSliders() {
   for (const [sliderId, s] of Object.entries(SLIDERS)) {
     const v = Number(byId(s.target).value);
     if (Number.isFinite(v)) byId(sliderId).value = String(s.toSlider(v));
+    byId(sliderId).setAttribute('aria-valuetext', byId(s.target).value);
   }
 }
 
@@ -100,6 +101,7 @@ export function syncFromSlider(el) {
   const s = SLIDERS[el.id];
   if (!s) return false;
   byId(s.target).value = s.fromSlider(Number(el.value));
+  el.setAttribute('aria-valuetext', byId(s.target).value);
   return true;
 }
 
@@ -136,6 +138,11 @@ function parseMatrix(text, path) {
   return lines.map((l) => parseNumbers(l, path));
 }
 
+/** The message for an empty number input (which is also what a browser reports for unparsable text). */
+function emptyMessage(field, input) {
+  return input.validity?.badInput ? `${field.path} is not a number` : `${field.path} is empty: enter a number`;
+}
+
 /** Reads one control into a configuration value; throws an Error naming the field path. */
 function readControl(field, input, parsePoles) {
   const raw = input.value.trim();
@@ -150,7 +157,8 @@ function readControl(field, input, parsePoles) {
       return v;
     }
     case 'int': {
-      const v = raw === '' ? NaN : Number(raw);
+      if (raw === '') throw new Error(emptyMessage(field, input));
+      const v = Number(raw);
       const max = field.max ?? Number.MAX_SAFE_INTEGER;
       if (!Number.isInteger(v) || v < field.min || v > max) {
         throw new Error(`${field.path} must be a whole number between ${field.min} and ${max} (got "${raw}")`);
@@ -158,7 +166,8 @@ function readControl(field, input, parsePoles) {
       return v;
     }
     default: {
-      const v = raw === '' ? NaN : Number(raw);
+      if (raw === '') throw new Error(emptyMessage(field, input));
+      const v = Number(raw);
       if (!Number.isFinite(v)) throw new Error(`${field.path} must be a number (got "${raw}")`);
       return v;
     }

@@ -155,7 +155,7 @@ export function drawAxes(ctx, frame, sx, sy, opts) {
   ctx.textBaseline = 'middle';
   ctx.fillText(withUnit(opts.yLabel, opts.yUnit, yl.suffix), 0, 0);
   ctx.restore();
-  if (opts.title) drawTitle(ctx, frame, opts.title);
+  if (opts.title) drawTitle(ctx, frame, opts.title, opts.titleLift);
 }
 
 /** "θb (×10⁻³ rad)" from a label, a unit and a power-of-ten suffix. */
@@ -165,13 +165,13 @@ function withUnit(label, unit, suffix) {
 }
 
 /** Writes a title above the frame. */
-export function drawTitle(ctx, frame, title) {
+export function drawTitle(ctx, frame, title, lift = 5) {
   ctx.save();
   ctx.font = `600 ${FONT}`;
   ctx.fillStyle = COLORS.text;
   ctx.textAlign = 'left';
   ctx.textBaseline = 'bottom';
-  ctx.fillText(title, frame.left, frame.top - 5);
+  ctx.fillText(title, frame.left, frame.top - lift);
   ctx.restore();
 }
 
@@ -327,6 +327,25 @@ export function drawLegend(ctx, x, y, items, opts = {}) {
   return h;
 }
 
+/** Width of a one-line legend of `items`. */
+export function legendRowWidth(ctx, items) {
+  ctx.save();
+  ctx.font = SMALL_FONT;
+  const w = items.reduce((sum, it) => sum + ctx.measureText(it.label).width + 28, 0) - 6;
+  ctx.restore();
+  return w;
+}
+
+/** Width of a plot title. */
+function titleWidth(ctx, title) {
+  if (!title) return 0;
+  ctx.save();
+  ctx.font = `600 ${FONT}`;
+  const w = ctx.measureText(title).width;
+  ctx.restore();
+  return w;
+}
+
 /** Draws a one-line legend of line items ending at x (right-aligned), centred on y. */
 export function drawLegendRow(ctx, right, y, items) {
   ctx.save();
@@ -355,7 +374,9 @@ export function drawLegendRow(ctx, right, y, items) {
 /** A complete time-series plot: series are {x, y, color, width, dash, label}; opts as drawAxes plus band [x0, x1]. */
 export function timeSeriesPlot(canvas, series, opts) {
   const { ctx, width, height } = prepareCanvas(canvas);
-  const frame = makeFrame(width, height, opts.margin);
+  const items = series.filter((s) => s.label).map((s) => ({ label: s.label, color: s.color, width: s.width, dash: s.dash }));
+  const twoLines = items.length > 0 && titleWidth(ctx, opts.title) + legendRowWidth(ctx, items) + 6 > width - 58 - 12;
+  const frame = makeFrame(width, height, { ...(twoLines ? { top: 36 } : {}), ...opts.margin });
   const xs = extent(series.map((s) => s.x)) ?? [0, 1];
   const ys = extent(series.map((s) => s.y)) ?? [-1, 1];
   const xTicks = niceTicks(xs[0], xs[1], Math.max(2, Math.floor(frame.width / 70)));
@@ -366,11 +387,10 @@ export function timeSeriesPlot(canvas, series, opts) {
   const sy = linearScale(yTicks.lo, yTicks.hi, frame.top + frame.height, frame.top);
   xTicks.ticks = xTicks.ticks.filter((t) => t >= x0 - 1e-9 && t <= x1 + 1e-9);
   if (opts.band) shadeBand(ctx, frame, sx, opts.band[0], opts.band[1]);
-  drawAxes(ctx, frame, sx, sy, { ...opts, xTicks, yTicks });
+  drawAxes(ctx, frame, sx, sy, { ...opts, xTicks, yTicks, titleLift: twoLines ? 20 : 5 });
   clipTo(ctx, frame);
   for (const s of series) drawLine(ctx, s.x, s.y, sx, sy, s);
   ctx.restore();
-  const items = series.filter((s) => s.label).map((s) => ({ label: s.label, color: s.color, width: s.width, dash: s.dash }));
   if (items.length) drawLegendRow(ctx, frame.left + frame.width, frame.top - 9, items);
   return { frame, sx, sy };
 }

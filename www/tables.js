@@ -28,6 +28,31 @@ export function el(tag, opts = {}, children = []) {
   return e;
 }
 
+/** Copies `source`'s attributes onto `target`, touching only those that differ. */
+function syncAttributes(target, source) {
+  for (const { name } of [...target.attributes]) if (!source.hasAttribute(name)) target.removeAttribute(name);
+  for (const { name, value } of source.attributes) if (target.getAttribute(name) !== value) target.setAttribute(name, value);
+}
+
+/** Makes `parent`'s children equal to `children`, changing only what differs (keeps style and layout work small). */
+export function setChildren(parent, children) {
+  const old = [...parent.childNodes];
+  const same = old.length === children.length && old.every((n, i) => n.nodeName === children[i].nodeName);
+  if (!same) {
+    parent.replaceChildren(...children);
+    return;
+  }
+  old.forEach((n, i) => {
+    const m = children[i];
+    if (n.nodeType === Node.TEXT_NODE) {
+      if (n.nodeValue !== m.nodeValue) n.nodeValue = m.nodeValue;
+      return;
+    }
+    syncAttributes(n, m);
+    setChildren(n, [...m.childNodes]);
+  });
+}
+
 /** Solve labels in the order the result lists them (union over both subsystems). */
 export function solveLabels(result) {
   const labels = [];
@@ -93,7 +118,7 @@ export function renderMetrics(table, result, paperColumn) {
     if (paperColumn) tr.append(el('td', { cls: 'num paper', text: paperText(paperColumn.values[row.paper]), attrs: { 'data-col': 'paper', 'data-metric': row.paper } }));
     body.append(tr);
   });
-  table.replaceChildren(metricsHeader(result, labels, paperColumn), body);
+  setChildren(table, [metricsHeader(result, labels, paperColumn), body]);
 }
 
 /** Eigenvalues sorted as the metrics compare them: all-real by value, otherwise by modulus then angle. */
@@ -130,7 +155,7 @@ export function renderPoleTable(table, result) {
       ]));
     });
   });
-  table.replaceChildren(head, body);
+  setChildren(table, [head, body]);
 }
 
 /** A matrix (array of rows) as a bracketed table with a name. */
@@ -156,13 +181,13 @@ export function renderMatrices(container, result) {
     ]));
     return box;
   });
-  container.replaceChildren(...blocks);
+  setChildren(container, blocks);
 }
 
 /** Diagnostic rows: label and a function of a solve outcome. */
 const DIAG_ROWS = [
-  { label: 'σ₂ smallest of [Χ 𝒰]', get: (o) => o.diagnostics.singularValues.at(-2) },
-  { label: 'σ₁ smallest of [Χ 𝒰]', get: (o) => o.diagnostics.singularValues.at(-1) },
+  { label: '2nd-smallest singular value of [Χ 𝒰]', get: (o) => o.diagnostics.singularValues.at(-2) },
+  { label: 'smallest singular value of [Χ 𝒰]', get: (o) => o.diagnostics.singularValues.at(-1) },
   { label: 'cond(Χ)', get: (o) => o.diagnostics.conditionX },
   { label: 'cond(T)', get: (o) => o.diagnostics.conditionT },
   { label: 'equations × unknowns', get: (o) => `${o.diagnostics.equations} × ${o.diagnostics.unknowns}`, text: true },
@@ -189,7 +214,7 @@ export function renderDiagnostics(table, list, result) {
       el('td', { cls: 'num', text: fmt(sub.excitationRatio, 3), attrs: { colspan: String(labels.length) } }),
     ]));
   });
-  table.replaceChildren(head, body);
+  setChildren(table, [head, body]);
   const warnings = result.warnings.length ? result.warnings.map((w) => el('li', { cls: 'warning', text: `⚠ ${w}` })) : [el('li', { cls: 'ok', text: 'No warnings (eq. (46) satisfied).' })];
-  list.replaceChildren(...warnings);
+  setChildren(list, warnings);
 }

@@ -20,6 +20,7 @@ export function startServer() {
       env: { ...process.env, PORT: '0' },
       stdio: ['ignore', 'pipe', 'inherit'],
     });
+    process.on('exit', () => child.kill()); // also when the caller dies of an exception
     let out = '';
     const timer = setTimeout(() => reject(new Error(`server did not start: ${out}`)), 10000);
     child.on('exit', (code) => reject(new Error(`server exited with ${code}: ${out}`)));

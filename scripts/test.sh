@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The one command that sets up and runs every test: lints, native tests (cargo test), the same
+# core tests and the boundary tests under wasm32 in node (wasm-pack test --node), and the browser
+# end-to-end test in Debian's Chromium (Playwright). Installs whatever is missing first.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export PATH="$HOME/.cargo/bin:$PATH"
+step() { printf '\n\033[1m== %s\033[0m\n' "$*"; }
+start=$(date +%s)
+
+step "setup"
+bash scripts/setup.sh --browser
+
+step "lint (clippy -D warnings, native and wasm32)"
+cargo clippy --quiet --all-targets -- -D warnings
+cargo clippy --quiet --all-targets --target wasm32-unknown-unknown -- -D warnings
+
+step "native tests (cargo test)"
+cargo test
+
+step "wasm32 tests in node (wasm-pack test --node)"
+wasm-pack test --node --release --mode no-install
+
+step "build pkg/"
+bash scripts/build.sh
+
+step "browser end-to-end test (Chromium)"
+node tests/e2e/e2e.mjs
+
+echo
+echo "all test layers passed in $(( $(date +%s) - start )) s"
