@@ -127,9 +127,19 @@ fn fmt(x: f64) -> String {
     } else if !(1e-3..1e4).contains(&a) {
         format!("{x:.2e}")
     } else {
-        let digits = (4 - (a.log10().floor() as i32 + 1)).max(0) as usize;
+        let digits = (3 - (a.log10().floor() as i32 + 1)).max(0) as usize;
         format!("{x:.digits$}")
     }
+}
+
+/// Four significant digits (the paper prints Table 2 to four decimals or digits).
+fn fmt4(x: f64) -> String {
+    let a = x.abs();
+    if !x.is_finite() || a == 0.0 || !(1e-3..1e4).contains(&a) {
+        return if a == 0.0 { "0".into() } else { format!("{x:.3e}") };
+    }
+    let digits = (4 - (a.log10().floor() as i32 + 1)).max(0) as usize;
+    format!("{x:.digits$}")
 }
 
 fn cmd_table2(args: &[String]) -> Result<String> {
@@ -165,7 +175,7 @@ fn cmd_table2(args: &[String]) -> Result<String> {
     }
     let labels = ["(initial)", "(a) LS", "(b) LS", "(c) TLS", "(d) TLS+PF", "(e) TLS+PF"];
     let sub = ["-", "noiseless random", "noisy random", "noisy random", "noisy random", "noisy chirp"];
-    let w = 25;
+    let w = 27;
     let mut out = format!(
         "Table 2 of Shwe & Yamamoto (2017): the paper's single run vs. our median [10 %, 90 %] over {seeds} seeds\n(target: {}; (initial) does not depend on the seed)\n\n",
         match target {
@@ -186,11 +196,12 @@ fn cmd_table2(args: &[String]) -> Result<String> {
         let cells: Vec<_> = (0..COLUMNS.len()).map(|c| &t.rows[c * METRICS.len() + k]).collect();
         out.push_str(&format!("{metric:<7}paper "));
         for r in &cells {
-            out.push_str(&format!("{:<w$}", fmt(r.paper)));
+            out.push_str(&format!("{:<w$}", fmt4(r.paper)));
         }
         out.push_str(&format!("\n{:<7}ours  ", ""));
         for (c, r) in cells.iter().enumerate() {
-            let cell = if c == 0 { fmt(r.median) } else { format!("{} [{}, {}]", fmt(r.median), fmt(r.p10), fmt(r.p90)) };
+            // The (initial) column is exact: print it to the paper's digits.
+            let cell = if c == 0 { fmt4(r.median) } else { format!("{} [{}, {}]", fmt(r.median), fmt(r.p10), fmt(r.p90)) };
             out.push_str(&format!("{cell:<w$}"));
         }
         out.push('\n');

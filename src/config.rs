@@ -269,6 +269,9 @@ impl Default for Config {
     }
 }
 
+/// Largest number of RK4 steps one experiment may take (`samples × substeps`).
+pub const MAX_INTEGRATION_STEPS: usize = 2_000_000;
+
 /// A configuration that passed [`Config::validate`]: typed, checked, ready to run.
 #[derive(Debug, Clone)]
 pub struct ValidConfig {
@@ -394,6 +397,15 @@ impl Config {
         let e = &self.experiment;
         check_count("experiment.samples", e.samples, 10, 100_000)?;
         check_count("experiment.substeps", e.substeps, 1, 1000)?;
+        if e.samples * e.substeps > MAX_INTEGRATION_STEPS {
+            return Err(Error::invalid(
+                "experiment.substeps",
+                format!(
+                    "times experiment.samples must be at most {MAX_INTEGRATION_STEPS} RK4 steps, about a second of computing (got {} × {})",
+                    e.substeps, e.samples
+                ),
+            ));
+        }
         if e.noise_std.len() != 6 {
             return Err(Error::invalid("experiment.noiseStd", format!("must have 6 entries, one per state (got {})", e.noise_std.len())));
         }

@@ -76,6 +76,10 @@ pub struct Solution {
     pub diagnostics: Diagnostics,
 }
 
+/// Largest state dimension accepted: the factorisation is O(n⁶) in it, and beyond a dozen
+/// states a browser tab would appear to hang.
+pub const MAX_STATES: usize = 12;
+
 /// Checked problem sizes shared by both paths.
 #[derive(Debug, Clone, Copy)]
 struct Sizes {
@@ -103,8 +107,14 @@ fn check(x0: &DMatrix<f64>, u0: &DMatrix<f64>, ad: &DMatrix<f64>, bd: &DMatrix<f
     if n == 0 || x0.ncols() < 2 {
         return Err(Error::invalid("x0", format!("must have at least one state and two samples (got {}×{})", x0.nrows(), x0.ncols())));
     }
+    if n > MAX_STATES {
+        return Err(Error::invalid("x0", format!("may have at most {MAX_STATES} states (got {n})")));
+    }
     let samples = x0.ncols() - 1;
     let m = u0.nrows();
+    if m > n {
+        return Err(Error::invalid("u0", format!("may have at most as many inputs as x0 has states, {n} (got {m}); B must have full column rank")));
+    }
     if m == 0 || u0.ncols() != samples {
         return Err(Error::invalid(
             "u0",
@@ -216,7 +226,6 @@ impl Factorization {
         // D = Φᵀ [X0P1ᵀ X0P2ᵀ U0ᵀ]: row j is the mean of raw rows j..j+M-1 (eq. (33)).
         // Column-major: column s of D is the moving average of one data channel.
         let mut dbuf = Vec::with_capacity(rows * p);
-        let scale = 1.0 / order as f64;
         let mut raw = vec![0.0; samples];
         for c in 0..p {
             for (t, r) in raw.iter_mut().enumerate() {
@@ -228,7 +237,7 @@ impl Factorization {
                     u0[(c - 2 * n, t)] // U0
                 };
             }
-            dbuf.extend(raw.windows(order).map(|w| w.iter().sum::<f64>() * scale));
+            moving_mean_into(&raw, order, &mut dbuf);
         }
         let d = DMatrix::from_vec(rows, p, dbuf);
         let rd = d.qr().r();
@@ -403,6 +412,31 @@ pub fn solve_data(x0: &DMatrix<f64>, u0: &DMatrix<f64>, ad: &DMatrix<f64>, bd: &
     Factorization::new(x0, u0, ad, bd, order)?.solve(method)
 }
 
+/// Appends the order-`order` moving means of `x` (`x.len() − order + 1` values) to `out`.
+///
+/// Short windows (the usual M ≤ 32) are summed directly, which is exact to rounding; long ones
+/// use a running sum, re-summed from scratch every 256 outputs so rounding cannot accumulate, to
+/// keep the cost O(N) rather than O(N·M) for any M a user can type.
+pub fn moving_mean_into(x: &[f64], order: usize, out: &mut Vec<f64>) {
+    if order == 0 || order > x.len() {
+        return;
+    }
+    let scale = 1.0 / order as f64;
+    if order <= 32 {
+        out.extend(x.windows(order).map(|w| w.iter().sum::<f64>() * scale));
+        return;
+    }
+    let mut sum = 0.0;
+    for j in 0..=(x.len() - order) {
+        if j % 256 == 0 {
+            sum = x[j..j + order].iter().sum();
+        } else {
+            sum += x[j + order - 1] - x[j - 1];
+        }
+        out.push(sum * scale);
+    }
+}
+
 /// RMS ratio of the prefiltered to the raw exciting signal, `(‖VΦ‖_F/√(N−M+1)) / (‖V‖_F/√N)`:
 /// the check of eq. (46) that the prefilter does not remove the excitation. `v` is `m × N`.
 /// Returns 1 for `order = 1` and 0 for a zero signal.
@@ -416,14 +450,8 @@ pub fn excitation_ratio(v: &DMatrix<f64>, order: usize) -> f64 {
         return 0.0;
     }
     let rows = samples - order + 1;
-    let mut acc = 0.0;
-    for i in 0..v.nrows() {
-        for j in 0..rows {
-            let mean: f64 = (j..j + order).map(|t| v[(i, t)]).sum::<f64>() / order as f64; // eq. (46)
-            acc += mean * mean;
-        }
-    }
-    (acc.sqrt() / (rows as f64).sqrt()) / raw
+    let filtered = moving_average(v, order); // eq. (46)
+    (filtered.norm() / (rows as f64).sqrt()) / raw
 }
 
 /// Moving average of order `order` along the columns of a `channels × samples` signal,
@@ -434,7 +462,16 @@ pub fn moving_average(x: &DMatrix<f64>, order: usize) -> DMatrix<f64> {
         return DMatrix::zeros(x.nrows(), 0);
     }
     let rows = samples - order + 1;
-    DMatrix::from_fn(x.nrows(), rows, |i, j| (j..j + order).map(|t| x[(i, t)]).sum::<f64>() / order as f64)
+    let mut data = Vec::with_capacity(rows * x.nrows());
+    let mut channel = vec![0.0; samples];
+    for i in 0..x.nrows() {
+        for (t, c) in channel.iter_mut().enumerate() {
+            *c = x[(i, t)];
+        }
+        moving_mean_into(&channel, order, &mut data);
+    }
+    // `data` is channel-major; the result is channels × rows.
+    DMatrix::from_row_slice(x.nrows(), rows, &data)
 }
 
 /// The literal, dense formulation, kept as the reference the fast path is tested against.
@@ -512,6 +549,10 @@ mod tests {
         assert!((&y - &dense).norm() < 1e-13);
         let c = DMatrix::from_element(1, 12, 2.5);
         assert!(moving_average(&c, 4).iter().all(|v| (v - 2.5).abs() < 1e-15));
+        // Long windows take the running-sum path; it must agree with the dense Φ too.
+        let long = DMatrix::from_fn(2, 1500, |i, j| (i as f64) - 0.5 + (0.37 * j as f64).sin());
+        let dense = &long * reference::prefilter_matrix(1500, 100);
+        assert!((moving_average(&long, 100) - dense).amax() < 1e-13);
         // Columns of Φ sum to one (DC gain 1).
         let phi = reference::prefilter_matrix(12, 4);
         for j in 0..phi.ncols() {

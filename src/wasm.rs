@@ -62,8 +62,8 @@ pub fn presets() -> Result<JsValue, JsError> {
     to_js(&crate::config::presets())
 }
 
-/// The paper's Table 2 values, `{column: {metric: value}}` rows in [`crate::table::METRICS`]
-/// order.
+/// The paper's Table 2 values as `{columns, metrics, values}`: `values[c][k]` is metric
+/// `metrics[k]` (the order of [`crate::table::METRICS`]) of column `columns[c]`.
 #[wasm_bindgen(js_name = paperTable)]
 pub fn paper_table() -> Result<JsValue, JsError> {
     #[derive(Serialize)]

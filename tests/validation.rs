@@ -55,6 +55,7 @@ fn each_config_error_names_its_field_and_value() {
         (json!({"target": {"kind": "explicit", "explicit": {"sub1": {"ad": [[0,1,0,0],[0,0,1,0],[0,0,0,1],[0.0,0.1,0.2,0.3]], "bd": [[0],[0],[0],[1]]}, "sub2": {"ad": [[0.5, 0.0], [0.0, 0.4]], "bd": [[0.0], [1.0]]}}}}), "target.explicit.sub2", "controllable"),
         (json!({"experiment": {"samples": 5}}), "experiment.samples", "got 5"),
         (json!({"experiment": {"substeps": 0}}), "experiment.substeps", "got 0"),
+        (json!({"experiment": {"substeps": 1000, "samples": 50000}}), "experiment.substeps", "1000 × 50000"),
         (json!({"experiment": {"noiseStd": [0.1, 0.1]}}), "experiment.noiseStd", "got 2"),
         (json!({"experiment": {"noiseStd": [0.1, -0.1, 0, 0, 0, 0]}}), "experiment.noiseStd[1]", "-0.1"),
         (json!({"experiment": {"noiseScale": -2.0}}), "experiment.noiseScale", "-2"),
@@ -116,6 +117,11 @@ fn solver_input_errors_name_the_field() {
     let mut bad = u.clone();
     bad[(0, 4)] = f64::INFINITY;
     assert!(msg(solve_data(&x, &bad, &ad, &bd, Method::Tls, 1)).contains("u0 has a non-finite value (inf) at row 0, column 4"));
+    let big = DMatrix::zeros(13, 200);
+    let e = msg(solve_data(&big, &DMatrix::zeros(1, 199), &DMatrix::zeros(13, 13), &DMatrix::zeros(13, 1), Method::Tls, 1));
+    assert!(e.contains("x0 may have at most 12 states (got 13)"), "{e}");
+    let e = msg(solve_data(&x, &DMatrix::zeros(3, 20), &ad, &DMatrix::zeros(2, 3), Method::Tls, 1));
+    assert!(e.contains("u0") && e.contains("(got 3)"), "{e}");
     let e = msg(solve_data(&x, &u, &ad, &bd, Method::Tls, 18));
     assert!(e.contains("not enough data") && e.contains("M = 18"), "{e}");
 }
