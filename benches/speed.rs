@@ -67,10 +67,53 @@ fn main() {
         let b = cfg.clone();
         let mut flip = false;
         // Alternating the prefilter order keeps the cached simulation and redoes everything after it.
-        bench("solve-and-metrics (cached simulation)", budget, || {
+        bench("solve-and-metrics, M changed (order-1 factorisations cached)", budget, || {
             flip = !flip;
             black_box(lab.run(if flip { &a } else { &b }).ok());
         });
+    }
+    if want("solve") {
+        let mut lab = Lab::new();
+        let mut a = cfg.clone();
+        a.experiment.seeds.noise = 2;
+        let b = cfg.clone();
+        let mut flip = false;
+        // A new noise draw keeps the trajectory (feedback from the true state) but changes the
+        // data, so all four factorisations, six solves and the metrics are recomputed.
+        bench("solve-and-metrics, new noise (nothing cached but the trajectory)", budget, || {
+            flip = !flip;
+            black_box(lab.run(if flip { &a } else { &b }).ok());
+        });
+    }
+    if want("stage") {
+        // The solve-and-metrics stage alone: from the windowed data of both subsystems to LS,
+        // TLS and TLS+PF with all metrics (four factorisations, six solves), nothing cached.
+        let r = ddpp::experiment::run(&cfg).ok();
+        let v = cfg.validate().ok();
+        if let (Some(r), Some(v)) = (r, v) {
+            let models = ddpp::experiment::models(&v).ok();
+            let measured = nalgebra::DMatrix::from_fn(6, r.measured.len(), |i, k| r.measured[k][i]);
+            let inputs = nalgebra::DMatrix::from_fn(2, r.inputs.len(), |i, k| r.inputs[k][i]);
+            let data: Vec<_> = (0..2).map(|s| ddpp::experiment::window_data(&measured, &inputs, s, 50, 400)).collect();
+            if let Some(m) = models {
+                bench("solve-and-metrics stage alone (4 factorisations, 6 solves, metrics)", budget, || {
+                    for (s, (x0, u0)) in data.iter().enumerate() {
+                        let (ad, bd) = &m.target[s];
+                        let t = &m.truth[s];
+                        for order in [1, 6] {
+                            if let Ok(f) = ddpp::Factorization::new(x0, u0, ad, bd, order) {
+                                let methods: &[ddpp::Method] = if order == 1 { &[ddpp::Method::Ls, ddpp::Method::Tls] } else { &[ddpp::Method::Tls] };
+                                for &method in methods {
+                                    if let Ok(sol) = f.solve(method) {
+                                        black_box(ddpp::metrics::metrics(&t.a, &t.b, &sol.f, &sol.a, &sol.b, &v.poles[s], 0.1).ok());
+                                    }
+                                }
+                            }
+                        }
+                    }
+                });
+            }
+        }
     }
     if want("parts") {
         let v = cfg.validate().ok();
