@@ -69,5 +69,9 @@ lab.run(config);
 const before = lab.simulations();
 report('solve-only (M alternating), run(obj)', time((i) => lab.run(i % 2 ? config : other)), 1);
 if (hasFast) report('solve-only (M alternating), runFast(obj)', time((i) => lab.runFast(i % 2 ? config : other)), 1);
+const noisy = structuredClone(config);
+noisy.experiment.seeds.noise = config.experiment.seeds.noise + 1;
+// A new noise draw keeps the trajectory but changes the data: every factorisation is redone.
+if (hasFast) report('noise seed alternating, runFast(obj)', time((i) => lab.runFast(i % 2 ? config : noisy)), 1);
 if (lab.simulations() !== before) console.log(`warning: the solve-only runs re-simulated (${lab.simulations() - before} times)`);
 lab.free();
