@@ -107,7 +107,10 @@ fn run_fast_carries_the_same_numbers_as_flat_typed_arrays() {
     assert_eq!(states.len(), 461 * 6);
     for k in [0, 17, 460] {
         for i in 0..6 {
-            assert_eq!(states[k * 6 + i], slow["states"][k][i].as_f64().unwrap());
+            // Within an ulp or two: the test reads `slow` back with serde_json's default
+            // (not exactly rounding) float parser, as the module does.
+            let want = slow["states"][k][i].as_f64().unwrap();
+            assert!((states[k * 6 + i] - want).abs() <= 4.0 * f64::EPSILON * want.abs(), "{} vs {want}", states[k * 6 + i]);
         }
     }
     let pf = get(&fast, "prefiltered");
