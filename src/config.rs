@@ -421,8 +421,11 @@ impl Config {
             check_number(&format!("experiment.excitation.amplitude[{i}]"), a, 0.0, 1e3, " V")?;
         }
         let nyquist = 0.5 / self.sampling_period;
-        check_number("experiment.excitation.chirpStart", ex.chirp_start, 0.0, nyquist, " Hz (the Nyquist frequency)")?;
-        check_number("experiment.excitation.chirpEnd", ex.chirp_end, 0.0, nyquist, " Hz (the Nyquist frequency)")?;
+        // The chirp band matters (and is checked) only when the chirp is selected.
+        if ex.kind == ExcitationKind::Chirp {
+            check_number("experiment.excitation.chirpStart", ex.chirp_start, 0.0, nyquist, " Hz (the Nyquist frequency)")?;
+            check_number("experiment.excitation.chirpEnd", ex.chirp_end, 0.0, nyquist, " Hz (the Nyquist frequency)")?;
+        }
         let w = &e.window;
         check_count("experiment.window.length", w.length, 1, e.samples)?;
         if w.start + w.length > e.samples {

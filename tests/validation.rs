@@ -61,8 +61,8 @@ fn each_config_error_names_its_field_and_value() {
         (json!({"experiment": {"noiseScale": -2.0}}), "experiment.noiseScale", "-2"),
         (json!({"experiment": {"excitation": {"amplitude": [0.5]}}}), "experiment.excitation.amplitude", "got 1"),
         (json!({"experiment": {"excitation": {"amplitude": [0.5, -1.0]}}}), "experiment.excitation.amplitude[1]", "-1"),
-        (json!({"experiment": {"excitation": {"chirpEnd": 9.0}}}), "experiment.excitation.chirpEnd", "got 9"),
-        (json!({"experiment": {"excitation": {"chirpStart": -1.0}}}), "experiment.excitation.chirpStart", "got -1"),
+        (json!({"experiment": {"excitation": {"kind": "chirp", "chirpEnd": 9.0}}}), "experiment.excitation.chirpEnd", "got 9"),
+        (json!({"experiment": {"excitation": {"kind": "chirp", "chirpStart": -1.0}}}), "experiment.excitation.chirpStart", "got -1"),
         (json!({"experiment": {"window": {"length": 0}}}), "experiment.window.length", "got 0"),
         (json!({"experiment": {"window": {"start": 100}}}), "experiment.window.start", "100 + 400"),
         (json!({"solver": {"prefilter": {"order": 0}}}), "solver.prefilter.order", "got 0"),
@@ -77,6 +77,18 @@ fn each_config_error_names_its_field_and_value() {
         assert!(msg.contains(field), "error for {patch} should name {field}: {msg}");
         assert!(msg.contains(value), "error for {patch} should show {value}: {msg}");
     }
+}
+
+#[test]
+fn chirp_band_is_checked_only_for_the_chirp() {
+    // A long sampling period puts the default 1 Hz chirp end above Nyquist; with random
+    // excitation that must not matter.
+    let mut c = Config::default();
+    c.sampling_period = 0.8;
+    assert!(c.validate().is_ok());
+    c.experiment.excitation.kind = ddpp::config::ExcitationKind::Chirp;
+    let e = c.validate().unwrap_err().to_string();
+    assert!(e.contains("experiment.excitation.chirpEnd") && e.contains("0.625 Hz"), "{e}");
 }
 
 #[test]
