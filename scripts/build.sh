@@ -3,7 +3,7 @@
 # wasm-opt -O3 when scripts/node_modules has it) and prints its size.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-export PATH="$HOME/.cargo/bin:$PATH"
+export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 wasm-pack build --target web --profile wasm --mode no-install --out-dir pkg >/dev/null 2>&1 || wasm-pack build --target web --profile wasm --mode no-install --out-dir pkg
 opt=scripts/node_modules/.bin/wasm-opt
 if [ -x "$opt" ]; then

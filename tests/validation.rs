@@ -83,8 +83,7 @@ fn each_config_error_names_its_field_and_value() {
 fn chirp_band_is_checked_only_for_the_chirp() {
     // A long sampling period puts the default 1 Hz chirp end above Nyquist; with random
     // excitation that must not matter.
-    let mut c = Config::default();
-    c.sampling_period = 0.8;
+    let mut c = Config { sampling_period: 0.8, ..Config::default() };
     assert!(c.validate().is_ok());
     c.experiment.excitation.kind = ddpp::config::ExcitationKind::Chirp;
     let e = c.validate().unwrap_err().to_string();
