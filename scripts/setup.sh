@@ -23,7 +23,7 @@ fi
 
 if ! wasm-pack --version 2>/dev/null | grep -q '0\.15\.1'; then
   say "installing wasm-pack 0.15.1 (about 2 minutes)"
-  cargo install wasm-pack --locked --version 0.15.1
+  cargo install --force wasm-pack --locked --version 0.15.1
 fi
 
 # wasm-pack uses the wasm-bindgen on PATH only when it equals the version in Cargo.lock.
@@ -31,7 +31,7 @@ want_bindgen=$(grep -A1 '^name = "wasm-bindgen"$' Cargo.lock | sed -n 's/^versio
 want_bindgen=${want_bindgen:-0.2.130}
 if ! wasm-bindgen --version 2>/dev/null | grep -q " $want_bindgen\$"; then
   say "installing wasm-bindgen-cli $want_bindgen (about 5 minutes; not --locked, see README)"
-  cargo install wasm-bindgen-cli --version "$want_bindgen"
+  cargo install --force wasm-bindgen-cli --version "$want_bindgen"
 fi
 
 if [ ! -x scripts/node_modules/.bin/wasm-opt ]; then
