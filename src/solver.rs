@@ -274,7 +274,6 @@ impl Factorization {
             None => singular_values(&chi_factor)?,
         };
         let rhs = rf.view((0, k), (k, 1)).column(0).into_owned();
-        let _ = samples;
         Ok(Factorization { sizes, ad: ad.clone(), bd: bd.clone(), full, chi_singular_values, chi_factor, rhs, freedom, chi_svd })
     }
 

@@ -73,8 +73,8 @@ pub fn seeds_for(j: usize) -> crate::config::Seeds {
     crate::config::Seeds { excitation: j as u32, noise: j as u32 }
 }
 
-/// Computes Table 2 over `seeds` seeds (`0 … seeds−1`) with the given target kind. `base`
-/// supplies every setting the presets do not change.
+/// Computes Table 2 over `seeds` seeds (`0 … seeds−1`) with the given target kind, from the
+/// six presets. The (initial) column does not depend on the seed (its band has zero width).
 ///
 /// # Errors
 /// A validation error of the base configuration, or an unstable initial gain.
@@ -122,9 +122,6 @@ pub fn table2(seeds: usize, target: TargetKind) -> Result<Table> {
                     }
                 }
             }
-        }
-        if j == 0 {
-            // The (initial) column does not depend on the seed.
         }
     }
     let mut rows = Vec::new();
