@@ -287,7 +287,7 @@ pub struct IdentifyOutput {
 /// # Errors
 /// Field-named errors for malformed input; solver errors for data that do not determine F.
 pub fn identify_json(text: &str) -> Result<String> {
-    let input: IdentifyInput = serde_json::from_str(text).map_err(|e| Error::invalid("input", format!("is not valid: {e}")))?;
+    let input: IdentifyInput = crate::config::parse_with_path(text, "input")?;
     to_json(&identify(&input)?)
 }
 

@@ -478,7 +478,36 @@ impl Config {
         let defaults = serde_json::to_string(&Config::default()).map_err(|e| Error::Internal(e.to_string()))?;
         let mut base: serde_json::Value = serde_json::from_str(&defaults).map_err(|e| Error::Internal(e.to_string()))?;
         merge_json(&mut base, value);
-        serde_json::from_str(&base.to_string()).map_err(|e| Error::invalid("config", format!("is not valid: {e}")))
+        parse_with_path(&base.to_string(), "config")
+    }
+}
+
+/// Deserialises JSON text, naming the path of a mistyped or unknown field in the error
+/// (`experiment.window.length is not valid: invalid type: floating point 12.5, expected usize`);
+/// an error at the top level is named `root` (`config`, `input`).
+///
+/// In the WebAssembly module the path is not tracked (see Cargo.toml) and such errors are named
+/// `root`; the page checks types before it sends a configuration.
+///
+/// # Errors
+/// [`Error::Invalid`] naming the path.
+pub fn parse_with_path<T: serde::de::DeserializeOwned>(text: &str, root: &str) -> Result<T> {
+    let strip = |text: String| -> String {
+        // serde's message ends with "at line 1 column 57", meaningless for a merged object.
+        text.split(" at line ").next().unwrap_or(&text).to_string()
+    };
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let mut de = serde_json::Deserializer::from_str(text);
+        serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            let field = if path.is_empty() || path == "." { root.to_string() } else { path };
+            Error::invalid(field, format!("is not valid: {}", strip(e.into_inner().to_string())))
+        })
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        serde_json::from_str(text).map_err(|e| Error::invalid(root, format!("is not valid: {}", strip(e.to_string()))))
     }
 }
 

@@ -8,13 +8,43 @@ use crate::error::{Error, Num, Result, Sig};
 use crate::linalg::{eigenvalues, matlab_sort, poly_from_roots, svd, C64};
 
 /// A pole as written in JSON: a real number, or `[re, im]`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum Pole {
     /// A real pole.
     Real(f64),
     /// A complex pole `[re, im]`.
     Complex([f64; 2]),
+}
+
+impl<'de> Deserialize<'de> for Pole {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct PoleVisitor;
+        impl<'de> serde::de::Visitor<'de> for PoleVisitor {
+            type Value = Pole;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a pole: a number, or [re, im] for a complex one")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> std::result::Result<Pole, E> {
+                Ok(Pole::Real(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> std::result::Result<Pole, E> {
+                Ok(Pole::Real(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> std::result::Result<Pole, E> {
+                Ok(Pole::Real(v as f64))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<Pole, A::Error> {
+                let re: f64 = seq.next_element()?.ok_or_else(|| serde::de::Error::invalid_length(0, &self))?;
+                let im: f64 = seq.next_element()?.ok_or_else(|| serde::de::Error::invalid_length(1, &self))?;
+                if seq.next_element::<serde::de::IgnoredAny>()?.is_some() {
+                    return Err(serde::de::Error::invalid_length(3, &self));
+                }
+                Ok(Pole::Complex([re, im]))
+            }
+        }
+        d.deserialize_any(PoleVisitor)
+    }
 }
 
 impl Pole {

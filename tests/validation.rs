@@ -95,7 +95,7 @@ fn from_json_reports_unknown_and_mistyped_fields() {
     let e = Config::from_json(r#"{"solver": {"prefilter": {"ordr": 3}}}"#).unwrap_err().to_string();
     assert!(e.contains("ordr"), "{e}");
     let e = Config::from_json(r#"{"experiment": {"samples": "many"}}"#).unwrap_err().to_string();
-    assert!(e.contains("many") || e.contains("invalid type"), "{e}");
+    assert!(e.contains("\"many\""), "{e}");
     assert!(Config::from_json("{}").unwrap() == Config::default());
     // Partial nested objects keep the other defaults.
     let c = Config::from_json(r#"{"desiredPoles": {"sub2": [0.5, 0.4]}, "experiment": {"window": {"start": 10}}}"#).unwrap();
@@ -106,6 +106,23 @@ fn from_json_reports_unknown_and_mistyped_fields() {
     assert!(e.contains("config") && e.contains("object"), "{e}");
     let e = Config::from_json("{").unwrap_err().to_string();
     assert!(e.contains("JSON"), "{e}");
+}
+
+/// Natively, type errors name the path of the field (the wasm module saves that code; the page
+/// checks types itself).
+#[cfg(not(target_arch = "wasm32"))]
+#[test]
+fn type_errors_name_the_field_path() {
+    let e = Config::from_json(r#"{"experiment": {"samples": "many"}}"#).unwrap_err().to_string();
+    assert!(e.starts_with("experiment.samples") && e.contains("\"many\""), "{e}");
+    let e = Config::from_json(r#"{"experiment": {"window": {"length": 12.5}}}"#).unwrap_err().to_string();
+    assert!(e.starts_with("experiment.window.length") && e.contains("12.5"), "{e}");
+    let e = Config::from_json(r#"{"desiredPoles": {"sub2": [0.5, "x"]}}"#).unwrap_err().to_string();
+    assert!(e.starts_with("desiredPoles.sub2[1]") && e.contains("\"x\"") && e.contains("[re, im]"), "{e}");
+    let e = Config::from_json(r#"{"robot": {"mass": 1}}"#).unwrap_err().to_string();
+    assert!(e.starts_with("robot") && e.contains("mass"), "{e}");
+    let e = ddpp::cli::identify_json(r#"{"x0": 3, "u0": []}"#).unwrap_err().to_string();
+    assert!(e.starts_with("x0") && e.contains("integer `3`"), "{e}");
 }
 
 fn line_data(n: usize, samples: usize) -> (DMatrix<f64>, DMatrix<f64>) {
