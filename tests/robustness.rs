@@ -1,0 +1,128 @@
+//! Bad input never panics and never yields NaN: randomised and exhaustive-by-leaf mutations of
+//! the configuration, and random pole text. Native and wasm32 (a panic would kill the module).
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+use ddpp::config::Config;
+use ddpp::rng::Rng;
+use serde_json::Value;
+
+/// Every numeric leaf path of a JSON value, with the value.
+fn numeric_leaves(v: &Value, path: &mut Vec<String>, out: &mut Vec<Vec<String>>) {
+    match v {
+        Value::Object(m) => {
+            for (k, x) in m {
+                path.push(k.clone());
+                numeric_leaves(x, path, out);
+                path.pop();
+            }
+        }
+        Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                path.push(i.to_string());
+                numeric_leaves(x, path, out);
+                path.pop();
+            }
+        }
+        Value::Number(_) => out.push(path.clone()),
+        _ => {}
+    }
+}
+
+fn set(v: &mut Value, path: &[String], x: Value) {
+    let mut cur = v;
+    for p in path {
+        cur = match cur {
+            Value::Object(m) => m.get_mut(p).unwrap(),
+            Value::Array(a) => &mut a[p.parse::<usize>().unwrap()],
+            _ => unreachable!(),
+        };
+    }
+    *cur = x;
+}
+
+/// Runs a configuration text; returns whether it ran. Panics (failing the test) if the result
+/// contains a non-finite number where a number should be.
+fn run_text(text: &str) -> bool {
+    let Ok(cfg) = Config::from_json(text) else { return false };
+    match ddpp::run(&cfg) {
+        Err(e) => {
+            assert!(!e.to_string().is_empty());
+            false
+        }
+        Ok(r) => {
+            let json = serde_json::to_string(&r).unwrap();
+            // serde_json writes NaN and ±inf as null: none may appear in a successful result.
+            assert!(!json.contains("null"), "non-finite number in the result of {text}");
+            true
+        }
+    }
+}
+
+#[test]
+fn every_numeric_field_set_to_hostile_values_gives_a_result_or_an_error() {
+    let base = serde_json::to_value(Config::default()).unwrap();
+    let mut leaves = Vec::new();
+    numeric_leaves(&base, &mut Vec::new(), &mut leaves);
+    assert!(leaves.len() > 40);
+    let hostile = [0.0, -1.0, 1e-300, 1e300, -1e300, 0.5, 7.0, 1e6];
+    let (mut ran, mut refused) = (0, 0);
+    for path in &leaves {
+        for &x in &hostile {
+            let mut v = base.clone();
+            set(&mut v, path, serde_json::json!(x));
+            if run_text(&v.to_string()) {
+                ran += 1;
+            } else {
+                refused += 1;
+            }
+        }
+    }
+    assert!(ran > 0 && refused > 0, "ran {ran}, refused {refused}");
+}
+
+#[test]
+fn random_combinations_of_changes_never_panic() {
+    let base = serde_json::to_value(Config::default()).unwrap();
+    let mut leaves = Vec::new();
+    numeric_leaves(&base, &mut Vec::new(), &mut leaves);
+    let mut rng = Rng::new(99);
+    for _ in 0..150 {
+        let mut v = base.clone();
+        for _ in 0..3 {
+            let path = &leaves[(rng.next_u64() % leaves.len() as u64) as usize];
+            let magnitude = 10f64.powf(rng.uniform() * 12.0 - 6.0);
+            let x = if rng.uniform() < 0.3 { -magnitude } else { magnitude };
+            let x = if rng.uniform() < 0.5 { x.round() } else { x };
+            set(&mut v, path, serde_json::json!(x));
+        }
+        for (key, kinds) in [("kind", ["random", "chirp"]), ("feedback", ["true", "measured"])] {
+            let pick = kinds[(rng.next_u64() % 2) as usize];
+            if key == "kind" {
+                v["experiment"]["excitation"]["kind"] = serde_json::json!(pick);
+            } else {
+                v["experiment"]["feedback"] = serde_json::json!(pick);
+            }
+        }
+        let method = if rng.uniform() < 0.5 { "ls" } else { "tls" };
+        v["solver"]["method"] = serde_json::json!(method);
+        let target = ["canonical", "nominal"][(rng.next_u64() % 2) as usize];
+        v["target"]["kind"] = serde_json::json!(target);
+        run_text(&v.to_string());
+    }
+}
+
+#[test]
+fn random_pole_text_never_panics() {
+    let alphabet: Vec<char> = "0123456789.+-eEij ,;\n()[]x".chars().collect();
+    let mut rng = Rng::new(5);
+    for _ in 0..3000 {
+        let len = (rng.next_u64() % 24) as usize;
+        let text: String = (0..len).map(|_| alphabet[(rng.next_u64() % alphabet.len() as u64) as usize]).collect();
+        if let Ok(p) = ddpp::design::parse_poles(&text, "desiredPoles.sub2") {
+            assert!(p.iter().all(|z| z.re.is_finite() && z.im.is_finite()), "{text:?} gave {p:?}");
+            let _ = ddpp::design::validate_poles(&p, 2, "desiredPoles.sub2");
+        }
+    }
+}
