@@ -490,7 +490,13 @@ fn analyse(
                 Sig(ratio, 3)
             ));
         }
-        let initial = metrics(&truth.a, &truth.b, &v.initial_gain[s], &nominal.a, &nominal.b, &v.poles[s], h)?;
+        let initial = metrics(&truth.a, &truth.b, &v.initial_gain[s], &nominal.a, &nominal.b, &v.poles[s], h).map_err(|e| match e {
+            Error::Numerical(_) => Error::invalid(
+                "robot",
+                "parameters give a model so unstable that the Table 2 metrics of the nominal model overflow; check the masses, lengths and samplingPeriod",
+            ),
+            other => other,
+        })?;
         subs.push(SubsystemResult {
             name: format!("sub{}", s + 1),
             states: SUBSYSTEM_STATES[s].to_vec(),

@@ -3,7 +3,7 @@
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use crate::error::Result;
+use crate::error::{Error, Result, Sig};
 use crate::linalg::{eigenvalues, matlab_sort, C64};
 
 /// The five metrics of one subsystem, plus the literal eq. (68).
@@ -60,18 +60,29 @@ fn impulse_sum_of_squares(a: &DMatrix<f64>, b: &DMatrix<f64>, a_hat: &DMatrix<f6
 /// ```
 ///
 /// # Errors
-/// When an eigenvalue computation fails its checks.
+/// When an eigenvalue computation fails its checks, or a metric overflows (a wildly unstable
+/// identified model: its ten-step impulse response exceeds the range of `f64`).
 pub fn metrics(a: &DMatrix<f64>, b: &DMatrix<f64>, f: &DMatrix<f64>, a_hat: &DMatrix<f64>, b_hat: &DMatrix<f64>, poles: &[C64], h: f64) -> Result<Metrics> {
     let closed = eigenvalues(&(a + b * f))?;
+    let model_poles = eigenvalues(a_hat)?;
     let sum = impulse_sum_of_squares(a, b, a_hat, b_hat);
-    Ok(Metrics {
+    let m = Metrics {
         pole_error: max_sorted_distance(&closed, poles), // eq. (65)
         a_error: (a - a_hat).norm(),                     // eq. (66)
         b_error: (b - b_hat).norm(),
-        model_pole_error: max_sorted_distance(&eigenvalues(a)?, &eigenvalues(a_hat)?), // eq. (67)
+        model_pole_error: max_sorted_distance(&eigenvalues(a)?, &model_poles), // eq. (67)
         impulse_error: sum.sqrt() / h,
         impulse_error_eq68: sum, // eq. (68) literally
-    })
+    };
+    let values = [m.pole_error, m.a_error, m.b_error, m.model_pole_error, m.impulse_error, m.impulse_error_eq68];
+    if values.iter().any(|x| !x.is_finite()) {
+        let radius = model_poles.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        return Err(Error::Numerical(format!(
+            "the identified model is so far off that its errors overflow (spectral radius of Â = {}); the data do not determine it",
+            Sig(radius, 3)
+        )));
+    }
+    Ok(m)
 }
 
 #[cfg(test)]
@@ -94,5 +105,15 @@ mod tests {
         assert!((m.impulse_error_eq68 - 10.0 * 1e-4).abs() < 1e-15);
         assert!((m.impulse_error - (10.0_f64 * 1e-4).sqrt() / 0.1).abs() < 1e-13);
         assert!((m.b_error - 0.01).abs() < 1e-15);
+    }
+
+    #[test]
+    fn an_overflowing_impulse_response_is_an_error_not_infinity() {
+        let a = DMatrix::from_element(1, 1, 0.5);
+        let b = DMatrix::from_element(1, 1, 1.0);
+        let f = DMatrix::from_element(1, 1, 0.0);
+        let a_hat = DMatrix::from_element(1, 1, 1e40);
+        let e = metrics(&a, &b, &f, &a_hat, &b, &[C64::new(0.5, 0.0)], 0.1).unwrap_err().to_string();
+        assert!(e.contains("overflow") && e.contains("1e40"), "{e}");
     }
 }

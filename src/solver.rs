@@ -45,7 +45,7 @@ impl Method {
 pub struct Diagnostics {
     /// All singular values of `[Χ 𝒰]`, descending; the last two decide TLS.
     pub singular_values: Vec<f64>,
-    /// `σ_max(Χ) / σ_min(Χ)`.
+    /// `σ_max(Χ) / σ_min(Χ)` (`f64::MAX` when infinite).
     pub condition_x: f64,
     /// `σ_max(T) / σ_min(T)`.
     pub condition_t: f64,
@@ -357,7 +357,8 @@ impl Factorization {
         };
         let mut diagnostics = Diagnostics {
             singular_values: self.full.s.clone(),
-            condition_x,
+            // An infinite condition number is reported as f64::MAX (JSON has no infinity).
+            condition_x: condition_x.min(f64::MAX),
             condition_t: f64::NAN,
             equations: n * self.sizes.rows,
             unknowns: k,
@@ -365,7 +366,7 @@ impl Factorization {
             structural_freedom: d,
         };
         let (sol, cond_t) = model_from_eta(&eta, n, m, &self.ad, &self.bd)?;
-        diagnostics.condition_t = cond_t;
+        diagnostics.condition_t = cond_t.min(f64::MAX);
         Ok(Solution { diagnostics, ..sol })
     }
 }
