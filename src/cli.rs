@@ -21,6 +21,9 @@ usage:
   ddpp identify FILE.json|-          F, T, A, B from recorded data {x0, u0, ad, bd | poles, method, prefilterOrder}
   ddpp sweep --prefilter-order FROM..TO [--seeds K] [--json]
   ddpp run [CONFIG.json|-] [--preset ID]   the full pipeline, result as JSON
+  ddpp lqr [--q1 W,W,W,W] [--q2 W,W] [--r R] [CONFIG.json|-]
+                                     LQR gains on the nominal model and their closed-loop poles,
+                                     as a config patch {initialGain, desiredPoles}
   ddpp defaults | ddpp presets       print the default configuration / the Table 2 presets
   ddpp --version | --help
 CONFIG.json holds any subset of the configuration (missing fields take the paper's defaults);
@@ -66,6 +69,7 @@ pub fn main_with(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>
             let r = crate::experiment::run(&cfg.unwrap_or_default())?;
             to_json(&r)
         }
+        "lqr" => cmd_lqr(rest, read),
         "defaults" => to_json(&Config::default()),
         "presets" => to_json(&presets()),
         other => Err(Error::invalid("command", format!("\"{other}\" is unknown\n{USAGE}"))),
@@ -380,6 +384,64 @@ pub fn sweep(from: usize, to: usize, seeds: usize) -> Result<Vec<SweepRow>> {
         out.push(SweepRow { prefilter_order: from + idx, dl_ad1: stat(&a), dl_ad2: stat(&b), failures });
     }
     Ok(out)
+}
+
+fn parse_weights(args: &[String], flag: &str, default: &[f64]) -> Result<Vec<f64>> {
+    let Some(text) = flag_value(args, flag)? else { return Ok(default.to_vec()) };
+    let w: Vec<f64> = text
+        .split(',')
+        .map(|t| t.trim().parse::<f64>())
+        .collect::<std::result::Result<_, _>>()
+        .map_err(|_| Error::invalid(flag, format!("must be {} comma-separated numbers (got \"{text}\")", default.len())))?;
+    if w.len() != default.len() || w.iter().any(|x| !(x.is_finite() && *x >= 0.0)) {
+        return Err(Error::invalid(flag, format!("must be {} non-negative numbers (got \"{text}\")", default.len())));
+    }
+    Ok(w)
+}
+
+/// `ddpp lqr`: discrete LQR on the nominal model with diagonal weights (the paper's design
+/// step, Sec. 4.2; the defaults Q1 = diag(10, 50, 0, 0), Q2 = diag(50, 0), R = 1 reproduce
+/// eq. (64)), printed as a configuration patch with the gains and their nominal closed-loop
+/// poles.
+fn cmd_lqr(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>) -> Result<String> {
+    let mut positional = None;
+    let mut i = 0;
+    while i < args.len() {
+        match args[i].as_str() {
+            "--q1" | "--q2" | "--r" => i += 2,
+            a if a.starts_with("--") => return Err(Error::invalid("argument", format!("\"{a}\" is not understood\n{USAGE}"))),
+            a => {
+                positional = Some(a.to_string());
+                i += 1;
+            }
+        }
+    }
+    let cfg = match positional {
+        Some(p) => load_config(Some(&p), read)?,
+        None => Config::default(),
+    };
+    cfg.validate()?;
+    let q = [parse_weights(args, "--q1", &[10.0, 50.0, 0.0, 0.0])?, parse_weights(args, "--q2", &[50.0, 0.0])?];
+    let r = parse_weights(args, "--r", &[1.0])?;
+    if r[0] <= 0.0 {
+        return Err(Error::invalid("--r", format!("must be positive (got {})", crate::error::Num(r[0]))));
+    }
+    let models = crate::robot::discrete_models(&cfg.robot, cfg.nominal_inertia_divisor, cfg.sampling_period)?;
+    let mut gains = Vec::new();
+    let mut poles = Vec::new();
+    for (s, model) in models.iter().enumerate() {
+        let qm = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(q[s].clone()));
+        let f = crate::design::dlqr(&model.a, &model.b, &qm, &DMatrix::from_element(1, 1, r[0]))
+            .map_err(|e| e.in_field(if s == 0 { "--q1" } else { "--q2" }))?;
+        let mut eig = crate::linalg::eigenvalues(&(&model.a + &model.b * &f))?;
+        crate::linalg::matlab_sort(&mut eig);
+        gains.push(f.iter().copied().collect::<Vec<f64>>());
+        poles.push(eig.into_iter().map(Pole::from_complex).collect::<Vec<Pole>>());
+    }
+    to_json(&serde_json::json!({
+        "initialGain": {"sub1": gains[0], "sub2": gains[1]},
+        "desiredPoles": {"sub1": poles[0], "sub2": poles[1]},
+    }))
 }
 
 fn cmd_sweep(args: &[String]) -> Result<String> {

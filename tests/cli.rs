@@ -138,3 +138,24 @@ fn defaults_and_presets_round_trip_through_the_config_type() {
     let p: Vec<ddpp::Preset> = serde_json::from_str(&out).unwrap();
     assert_eq!(p.iter().map(|p| p.id.as_str()).collect::<Vec<_>>(), ddpp::config::COLUMNS.to_vec());
 }
+
+#[test]
+fn lqr_reproduces_eq64_and_its_output_is_a_config_patch() {
+    let (code, out, err) = ddpp(&["lqr"], None);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let printed = [1.5216, 124.181, 2.3915, 18.3089];
+    for (g, p) in v["initialGain"]["sub1"].as_array().unwrap().iter().zip(printed) {
+        assert!(((g.as_f64().unwrap() - p) / p).abs() < 2e-3, "{g} vs {p}");
+    }
+    // The patch runs as it is.
+    let (code, out, err) = ddpp(&["run", "-"], Some(&out));
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("\"subsystems\""));
+    let (code, _, err) = ddpp(&["lqr", "--q1", "1,2,3"], None);
+    assert_ne!(code, 0);
+    assert!(err.starts_with("error: --q1"), "{err}");
+    let (code, _, err) = ddpp(&["lqr", "--r", "0"], None);
+    assert_ne!(code, 0);
+    assert!(err.starts_with("error: --r"), "{err}");
+}
