@@ -9,7 +9,7 @@
 //! `[Χ 𝒰] = (I_n ⊗ Q_D) [Χ_r 𝒰_r]` with orthonormal `I_n ⊗ Q_D`. The reduced matrix has the same
 //! singular values and right singular vectors and the same LS residual, at `n(2n+m)` rows instead
 //! of `nN`. A second QR brings it to a square triangular factor, on which the (checked) Jacobi
-//! SVD runs. [`reference`] builds the dense Φ and the Kronecker products literally; the tests
+//! SVD runs. [`mod@reference`] builds the dense Φ and the Kronecker products literally; the tests
 //! require both paths to agree.
 
 use nalgebra::DMatrix;
