@@ -13,7 +13,7 @@ use crate::config::{rows_of, Config, ExcitationConfig, ExcitationKind, Feedback,
 use crate::design::place;
 use crate::error::{Error, Result, Sig};
 use crate::linalg::{eigenvalues, C64};
-use crate::metrics::{metrics, Metrics};
+use crate::metrics::{metrics, metrics_and_poles, Metrics};
 use crate::rng::Rng;
 use crate::robot::{discrete_models, Constants, LinearModel, SUBSYSTEM_STATES};
 use crate::solver::{excitation_ratio, moving_average, Factorization, Method, Solution};
@@ -451,9 +451,9 @@ fn analyse(
                 e.used = true;
                 &e.factorization
             });
-            let result: Result<(Solution, Metrics)> = match fact {
+            let result: Result<(Solution, (Metrics, crate::metrics::Poles))> = match fact {
                 Some(Ok(f)) => f.solve(method).and_then(|sol| {
-                    let met = metrics(&truth.a, &truth.b, &sol.f, &sol.a, &sol.b, &v.poles[s], h)?;
+                    let met = metrics_and_poles(&truth.a, &truth.b, &sol.f, &sol.a, &sol.b, &v.poles[s], h)?;
                     Ok((sol, met))
                 }),
                 Some(Err(e)) => Err(e.clone()),
@@ -461,14 +461,14 @@ fn analyse(
             };
             let label = solve_label(method, order);
             let report = match result {
-                Ok((sol, met)) => SolveReport {
+                Ok((sol, (met, poles))) => SolveReport {
                     label,
                     method,
                     prefilter_order: order,
                     error: None,
                     outcome: Some(SolveOutcome {
-                        closed_loop_poles: pairs(&eigenvalues(&(&truth.a + &truth.b * &sol.f))?),
-                        model_poles: pairs(&eigenvalues(&sol.a)?),
+                        closed_loop_poles: pairs(&poles.closed_loop),
+                        model_poles: pairs(&poles.model),
                         f: rows_of(&sol.f),
                         t: rows_of(&sol.t),
                         a: rows_of(&sol.a),

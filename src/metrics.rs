@@ -63,6 +63,25 @@ fn impulse_sum_of_squares(a: &DMatrix<f64>, b: &DMatrix<f64>, a_hat: &DMatrix<f6
 /// When an eigenvalue computation fails its checks, or a metric overflows (a wildly unstable
 /// identified model: its ten-step impulse response exceeds the range of `f64`).
 pub fn metrics(a: &DMatrix<f64>, b: &DMatrix<f64>, f: &DMatrix<f64>, a_hat: &DMatrix<f64>, b_hat: &DMatrix<f64>, poles: &[C64], h: f64) -> Result<Metrics> {
+    metrics_and_poles(a, b, f, a_hat, b_hat, poles, h).map(|(m, _)| m)
+}
+
+/// The poles the metrics are computed from: the achieved closed loop `eig(A + BF)` and the
+/// identified open loop `eig(Â)`.
+#[derive(Debug, Clone)]
+pub struct Poles {
+    /// `eig(A + BF)` with the true (A, B).
+    pub closed_loop: Vec<C64>,
+    /// `eig(Â)`.
+    pub model: Vec<C64>,
+}
+
+/// As [`metrics`], also returning the eigenvalues it computed, so callers that show them do not
+/// compute them again.
+///
+/// # Errors
+/// As [`metrics`].
+pub fn metrics_and_poles(a: &DMatrix<f64>, b: &DMatrix<f64>, f: &DMatrix<f64>, a_hat: &DMatrix<f64>, b_hat: &DMatrix<f64>, poles: &[C64], h: f64) -> Result<(Metrics, Poles)> {
     let closed = eigenvalues(&(a + b * f))?;
     let model_poles = eigenvalues(a_hat)?;
     let sum = impulse_sum_of_squares(a, b, a_hat, b_hat);
@@ -82,7 +101,7 @@ pub fn metrics(a: &DMatrix<f64>, b: &DMatrix<f64>, f: &DMatrix<f64>, a_hat: &DMa
             Sig(radius, 3)
         )));
     }
-    Ok(m)
+    Ok((m, Poles { closed_loop: closed, model: model_poles }))
 }
 
 #[cfg(test)]
