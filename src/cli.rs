@@ -2,13 +2,13 @@
 //! its parsing and output are unit-tested; `src/bin/ddpp.rs` only forwards arguments.
 
 use nalgebra::DMatrix;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
-use crate::config::{matrix_from_ragged, preset, presets, rows_of, Config, TargetKind, COLUMNS};
-use crate::design::{canonical_pair, validate_poles, Pole};
+use crate::config::{preset, presets, rows_of, Config, TargetKind, COLUMNS};
+use crate::design::Pole;
 use crate::error::{Error, Result};
 use crate::experiment::{excitation_signal, simulate, standard_noise};
-use crate::solver::{Factorization, Method};
+use crate::solver::Method;
 use crate::table::{percentile, seeds_for, table2, METRICS};
 
 /// Usage text.
@@ -18,7 +18,8 @@ ddpp — data-driven pole placement (Shwe & Yamamoto 2017)
 usage:
   ddpp table2 [--seeds K] [--target canonical|nominal] [--json]
   ddpp simulate CONFIG.json|-        experiment data as JSON {x, u, v, config}
-  ddpp identify FILE.json|-          F, T, A, B from recorded data {x0, u0, ad, bd | poles, method, prefilterOrder}
+  ddpp identify FILE.json|-          F, T, A, B from recorded data
+                                     {x0, u0, ad, bd | poles [, target: canonical|data], method, prefilterOrder}
   ddpp sweep --prefilter-order FROM..TO [--seeds K] [--json]
   ddpp run [CONFIG.json|-] [--preset ID]   the full pipeline, result as JSON
   ddpp lqr [--q1 W,W,W,W] [--q2 W,W] [--r R] [CONFIG.json|-]
@@ -50,7 +51,7 @@ pub fn main_with(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>
         "identify" => {
             let path = rest.first().ok_or_else(|| Error::invalid("FILE.json", "is missing: ddpp identify FILE.json"))?;
             let text = read_input(path, read)?;
-            identify_json(&text)
+            to_json(&crate::identify::identify_json(&text)?)
         }
         "sweep" => cmd_sweep(rest),
         "run" => {
@@ -239,98 +240,6 @@ fn cmd_simulate(cfg: &Config) -> Result<String> {
     to_json(&Out { x: cols(&measured), u: cols(&traj.inputs), v: cols(&exc), config: cfg })
 }
 
-/// Input of `ddpp identify`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(rename_all = "camelCase", deny_unknown_fields)]
-pub struct IdentifyInput {
-    /// Measured states, one array of n per sample, N + 1 samples.
-    pub x0: Vec<Vec<f64>>,
-    /// Inputs, one array of m per sample, N samples.
-    pub u0: Vec<Vec<f64>>,
-    /// Target Ad (n × n), with `bd`.
-    #[serde(default)]
-    pub ad: Option<Vec<Vec<f64>>>,
-    /// Target Bd (n × m), with `ad`.
-    #[serde(default)]
-    pub bd: Option<Vec<Vec<f64>>>,
-    /// Desired poles, in place of `ad`/`bd` (canonical pair; single input only).
-    #[serde(default)]
-    pub poles: Option<Vec<Pole>>,
-    /// `ls` or `tls` (default `tls`).
-    #[serde(default)]
-    pub method: Method,
-    /// Prefilter order M (default 1 = none).
-    #[serde(default = "one")]
-    pub prefilter_order: usize,
-}
-
-fn one() -> usize {
-    1
-}
-
-/// Output of `ddpp identify`.
-#[derive(Debug, Clone, Serialize)]
-#[serde(rename_all = "camelCase")]
-pub struct IdentifyOutput {
-    /// F, m × n.
-    pub f: Vec<Vec<f64>>,
-    /// T, n × n.
-    pub t: Vec<Vec<f64>>,
-    /// Â, n × n.
-    pub a: Vec<Vec<f64>>,
-    /// B̂, n × m.
-    pub b: Vec<Vec<f64>>,
-    /// Singular values of [Χ 𝒰], descending.
-    pub singular_values: Vec<f64>,
-    /// Condition numbers and sizes.
-    pub diagnostics: crate::solver::Diagnostics,
-}
-
-/// `ddpp identify` on a JSON text.
-///
-/// # Errors
-/// Field-named errors for malformed input; solver errors for data that do not determine F.
-pub fn identify_json(text: &str) -> Result<String> {
-    let input: IdentifyInput = crate::config::parse_with_path(text, "input")?;
-    to_json(&identify(&input)?)
-}
-
-/// Solves an [`IdentifyInput`].
-///
-/// # Errors
-/// As [`identify_json`].
-pub fn identify(input: &IdentifyInput) -> Result<IdentifyOutput> {
-    let x0 = matrix_from_ragged(&input.x0, "x0")?.transpose();
-    let u0 = matrix_from_ragged(&input.u0, "u0")?.transpose();
-    let n = x0.nrows();
-    let m = u0.nrows();
-    let (ad, bd) = match (&input.ad, &input.bd, &input.poles) {
-        (Some(ad), Some(bd), None) => (
-            crate::config::matrix_from_rows(ad, n, n, "ad")?,
-            crate::config::matrix_from_rows(bd, n, m, "bd")?,
-        ),
-        (None, None, Some(p)) => {
-            let p: Vec<_> = p.iter().map(|q| q.to_complex()).collect();
-            validate_poles(&p, n, "poles")?;
-            if m != 1 {
-                return Err(Error::invalid("poles", format!("give a canonical pair only for one input (u0 has {m}); give ad and bd instead")));
-            }
-            canonical_pair(&p)
-        }
-        _ => return Err(Error::invalid("ad", "and bd together, or poles alone, must be given")),
-    };
-    let fact = Factorization::new(&x0, &u0, &ad, &bd, input.prefilter_order)?;
-    let sol = fact.solve(input.method)?;
-    Ok(IdentifyOutput {
-        f: rows_of(&sol.f),
-        t: rows_of(&sol.t),
-        a: rows_of(&sol.a),
-        b: rows_of(&sol.b),
-        singular_values: sol.diagnostics.singular_values.clone(),
-        diagnostics: sol.diagnostics,
-    })
-}
-
 /// One line of `ddpp sweep`.
 #[derive(Debug, Clone, Serialize)]
 #[serde(rename_all = "camelCase")]
@@ -432,7 +341,13 @@ fn cmd_lqr(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>) -> R
     for (s, model) in models.iter().enumerate() {
         let qm = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(q[s].clone()));
         let f = crate::design::dlqr(&model.a, &model.b, &qm, &DMatrix::from_element(1, 1, r[0]))
-            .map_err(|e| e.in_field(if s == 0 { "--q1" } else { "--q2" }))?;
+            .map_err(|e| {
+                let flag = if s == 0 { "--q1" } else { "--q2" };
+                match e {
+                    Error::NoSolution(why) => Error::invalid(flag, format!("with --r {} gives no stabilising gain for subsystem {}: {why}", crate::error::Num(r[0]), s + 1)),
+                    other => other.in_field(flag),
+                }
+            })?;
         let mut eig = crate::linalg::eigenvalues(&(&model.a + &model.b * &f))?;
         crate::linalg::matlab_sort(&mut eig);
         gains.push(f.iter().copied().collect::<Vec<f64>>());

@@ -428,7 +428,9 @@ impl Config {
         }
         let w = &e.window;
         check_count("experiment.window.length", w.length, 1, e.samples)?;
-        if w.start + w.length > e.samples {
+        // Checked: `start + length` wraps for starts near usize::MAX (4294967295 in the
+        // 32-bit WebAssembly module), which once let an out-of-range window through.
+        if w.start.checked_add(w.length).is_none_or(|end| end > e.samples) {
             return Err(Error::invalid(
                 "experiment.window.start",
                 format!("plus window.length must not exceed experiment.samples = {} (got {} + {})", e.samples, w.start, w.length),
@@ -459,10 +461,10 @@ impl Config {
     /// rejected.
     ///
     /// # Errors
-    /// [`Error::Invalid`] with serde's message, which names the unknown or mistyped field.
+    /// [`Error::Invalid`]: malformed JSON with its line and column, or serde's message naming
+    /// the unknown or mistyped field.
     pub fn from_json(text: &str) -> Result<Config> {
-        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| Error::invalid("config", format!("is not valid JSON: {e}")))?;
-        Config::from_value(value)
+        Config::from_value(parse_json(text, "config")?)
     }
 
     /// As [`Config::from_json`], from an already parsed JSON value.
@@ -473,16 +475,31 @@ impl Config {
         if !value.is_object() {
             return Err(Error::invalid("config", "must be a JSON object"));
         }
-        // Through text rather than `to_value`/`from_value`: one serde_json code path for every
-        // type (the WebAssembly module is noticeably smaller), at a cost of microseconds.
-        let defaults = serde_json::to_string(&Config::default()).map_err(|e| Error::Internal(e.to_string()))?;
-        let mut base: serde_json::Value = serde_json::from_str(&defaults).map_err(|e| Error::Internal(e.to_string()))?;
+        let mut base = serde_json::to_value(Config::default()).map_err(|e| Error::Internal(e.to_string()))?;
         merge_json(&mut base, value);
-        parse_with_path(&base.to_string(), "config")
+        from_value_with_path(base, "config")
     }
 }
 
-/// Deserialises JSON text, naming the path of a mistyped or unknown field in the error
+/// Parses JSON text a user supplied; a syntax error names `root`, the line and the column
+/// (`input is not valid JSON: key must be a string at line 1 column 2`).
+///
+/// # Errors
+/// [`Error::Invalid`] naming `root`.
+pub fn parse_json(text: &str, root: &str) -> Result<serde_json::Value> {
+    serde_json::from_str(text).map_err(|e| Error::invalid(root, format!("is not valid JSON: {e}")))
+}
+
+/// Deserialises JSON text, naming the path of a mistyped or unknown field in the error; a
+/// syntax error gives its line and column (see [`parse_json`]).
+///
+/// # Errors
+/// [`Error::Invalid`] naming the path.
+pub fn parse_with_path<T: serde::de::DeserializeOwned>(text: &str, root: &str) -> Result<T> {
+    from_value_with_path(parse_json(text, root)?, root)
+}
+
+/// Deserialises a parsed JSON value into `T`, naming the path of a mistyped or unknown field
 /// (`experiment.window.length is not valid: invalid type: floating point 12.5, expected usize`);
 /// an error at the top level is named `root` (`config`, `input`).
 ///
@@ -491,23 +508,18 @@ impl Config {
 ///
 /// # Errors
 /// [`Error::Invalid`] naming the path.
-pub fn parse_with_path<T: serde::de::DeserializeOwned>(text: &str, root: &str) -> Result<T> {
-    let strip = |text: String| -> String {
-        // serde's message ends with "at line 1 column 57", meaningless for a merged object.
-        text.split(" at line ").next().unwrap_or(&text).to_string()
-    };
+pub fn from_value_with_path<T: serde::de::DeserializeOwned>(value: serde_json::Value, root: &str) -> Result<T> {
     #[cfg(not(target_arch = "wasm32"))]
     {
-        let mut de = serde_json::Deserializer::from_str(text);
-        serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        serde_path_to_error::deserialize(value).map_err(|e| {
             let path = e.path().to_string();
             let field = if path.is_empty() || path == "." { root.to_string() } else { path };
-            Error::invalid(field, format!("is not valid: {}", strip(e.into_inner().to_string())))
+            Error::invalid(field, format!("is not valid: {}", e.into_inner()))
         })
     }
     #[cfg(target_arch = "wasm32")]
     {
-        serde_json::from_str(text).map_err(|e| Error::invalid(root, format!("is not valid: {}", strip(e.to_string()))))
+        serde_json::from_value(value).map_err(|e| Error::invalid(root, format!("is not valid: {e}")))
     }
 }
 

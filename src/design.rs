@@ -5,7 +5,9 @@ use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Num, Result, Sig};
-use crate::linalg::{eigenvalues, matlab_sort, poly_from_roots, svd, C64};
+use crate::linalg::{eigenvalues, poly_from_roots, svd, C64};
+#[cfg(test)]
+use crate::linalg::matlab_sort;
 
 /// A pole as written in JSON: a real number, or `[re, im]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -218,13 +220,55 @@ pub fn canonical_pair(poles: &[C64]) -> (DMatrix<f64>, DMatrix<f64>) {
     (ad, bd)
 }
 
+/// `φ(M) = M^n + c_1 M^{n−1} + … + c_n I` for the monic coefficients `[1, c_1, …, c_n]`, by
+/// Horner's rule.
+pub fn polynomial_of_matrix(coeffs: &[f64], m: &DMatrix<f64>) -> DMatrix<f64> {
+    let n = m.nrows();
+    let mut phi = DMatrix::<f64>::zeros(n, n);
+    for &ck in coeffs {
+        phi = m * phi + DMatrix::<f64>::identity(n, n) * ck;
+    }
+    phi
+}
+
+/// Relative Cayley–Hamilton residual `‖φ(M)‖_F / Σ_k |c_k| ‖M‖_F^{n−k}` of a desired
+/// characteristic polynomial `φ` (coefficients `[1, c_1, …, c_n]`) at `M`.
+///
+/// For a cyclic `M` (every single-input closed loop `A + bf` with `(A, b)` controllable is),
+/// `φ(M) = 0` exactly when `φ` is the characteristic polynomial of `M`, whatever the
+/// multiplicities of its roots. This is a backward-error test: unlike a comparison of
+/// eigenvalues it does not fail for a k-fold root, whose computed eigenvalues scatter by
+/// `ε^{1/k}` (deadbeat poles `0, 0, 0, 0` are the textbook case).
+pub fn characteristic_residual(coeffs: &[f64], m: &DMatrix<f64>) -> f64 {
+    let norm = m.norm();
+    let n = coeffs.len().saturating_sub(1);
+    let scale: f64 = coeffs.iter().enumerate().map(|(k, c)| c.abs() * norm.powi((n - k) as i32)).sum();
+    let r = polynomial_of_matrix(coeffs, m).norm();
+    if scale > 0.0 {
+        r / scale
+    } else {
+        r
+    }
+}
+
+/// Tolerance on [`characteristic_residual`] for a placement to count as done.
+pub const PLACEMENT_TOLERANCE: f64 = 1e-9;
+
 /// State feedback `F` placing the eigenvalues of `a + b F` at `poles` (single input, Ackermann's
 /// formula `F = −e_nᵀ C⁻¹ φ(A)` with `C` the controllability matrix and `φ` the desired
-/// characteristic polynomial); the result is checked by computing `eig(a + b F)`.
+/// characteristic polynomial).
+///
+/// The result is checked by the Cayley–Hamilton residual of `φ` at `a + b F`
+/// ([`characteristic_residual`] ≤ [`PLACEMENT_TOLERANCE`]), which accepts repeated poles
+/// (deadbeat control) that an eigenvalue comparison would refuse.
 ///
 /// # Errors
-/// [`Error::NotSupported`] for more than one input; [`Error::NoSolution`] when `(a, b)` is not
-/// controllable or the placed poles miss the targets by more than 1e-6.
+/// [`Error::NotSupported`] for more than one input (see [`place_multi`]); [`Error::NoSolution`]
+/// when `(a, b)` is not controllable or the placement is too ill-conditioned to meet the check.
+///
+/// ## Reference
+/// J. Ackermann, "Der Entwurf linearer Regelungssysteme im Zustandsraum",
+/// Regelungstechnik 20 (1972) \[Ack72\].
 pub fn place(a: &DMatrix<f64>, b: &DMatrix<f64>, poles: &[C64]) -> Result<DMatrix<f64>> {
     let n = a.nrows();
     if b.ncols() != 1 {
@@ -241,25 +285,82 @@ pub fn place(a: &DMatrix<f64>, b: &DMatrix<f64>, poles: &[C64]) -> Result<DMatri
     }
     let c = controllability_matrix(a, b);
     let coeffs = poly_from_roots(poles);
-    // φ(A) = A^n + a_1 A^{n−1} + … + a_n I by Horner.
-    let mut phi = DMatrix::<f64>::identity(n, n);
-    for &ck in coeffs.iter().skip(1) {
-        phi = a * phi + DMatrix::<f64>::identity(n, n) * ck;
-    }
+    let phi = polynomial_of_matrix(&coeffs, a);
     let mut en = DMatrix::zeros(1, n);
     en[(0, n - 1)] = 1.0;
     // Solve Cᵀ y = e_n, then F = −yᵀ φ(A).
     let y = crate::linalg::solve(&c.transpose(), &en.transpose(), "the controllability matrix")?;
     let f = -(y.transpose() * phi);
-    let mut got = eigenvalues(&(a + b * &f))?;
-    let mut want = poles.to_vec();
-    matlab_sort(&mut got);
-    matlab_sort(&mut want);
-    let err = got.iter().zip(&want).map(|(g, w)| (g - w).norm()).fold(0.0, f64::max);
-    if err > 1e-6 {
-        return Err(Error::NoSolution(format!("pole placement is ill-conditioned: placed poles miss the targets by {}", Sig(err, 3))));
+    let residual = characteristic_residual(&coeffs, &(a + b * &f));
+    if residual.is_nan() || residual > PLACEMENT_TOLERANCE {
+        return Err(Error::NoSolution(format!(
+            "pole placement is ill-conditioned: the placed closed loop misses the desired characteristic polynomial (relative residual {})",
+            Sig(residual, 3)
+        )));
     }
     Ok(f)
+}
+
+/// State feedback `F` (m × n) placing the eigenvalues of `a + b F` at `poles`, for any number
+/// of inputs.
+///
+/// One input is [`place`]. With several, Heymann's construction reduces the problem to one
+/// input: pick `g` (m × 1) with `(a, b g)` controllable and place with `f` on it, `F = g f`. The
+/// candidates for `g` are the unit vectors, then fixed pseudo-random combinations (seeded, so
+/// the result is reproducible); when `a` itself is not cyclic (a repeated eigenvalue with
+/// several Jordan blocks), no `g` works, and a fixed pseudo-random pre-feedback `K0` makes
+/// `a + b K0` cyclic first (`F = K0 + g f`). The result passes the check of [`place`].
+///
+/// # Errors
+/// [`Error::NoSolution`] when `(a, b)` is not controllable or no candidate meets the check.
+///
+/// ## Reference
+/// M. Heymann, "Comments on pole assignment in multi-input controllable linear systems",
+/// IEEE Trans. Automatic Control 13 (1968) 748–749 \[Hey68\].
+pub fn place_multi(a: &DMatrix<f64>, b: &DMatrix<f64>, poles: &[C64]) -> Result<DMatrix<f64>> {
+    let (n, m) = (a.nrows(), b.ncols());
+    if m == 1 {
+        return place(a, b, poles);
+    }
+    if poles.len() != n {
+        return Err(Error::Internal("place_multi: pole count differs from the state dimension".into()));
+    }
+    if !is_controllable(a, b)? {
+        return Err(Error::NoSolution("the model is not controllable: its poles cannot be placed".into()));
+    }
+    let mut rng = crate::rng::Rng::new(0x5EED_0F4E);
+    let scale = (a.norm() / b.norm().max(f64::MIN_POSITIVE)).max(1e-3);
+    let mut last = None;
+    for attempt in 0..(m + 24) {
+        // Unit vectors first, then pseudo-random directions; after m + 8 attempts, also a
+        // pseudo-random pre-feedback (needed when `a` is not cyclic).
+        let g = if attempt < m {
+            DMatrix::from_fn(m, 1, |i, _| if i == attempt { 1.0 } else { 0.0 })
+        } else {
+            DMatrix::from_fn(m, 1, |_, _| 2.0 * rng.uniform() - 1.0)
+        };
+        let k0 = if attempt >= m + 8 { DMatrix::from_fn(m, n, |_, _| (2.0 * rng.uniform() - 1.0) * scale) } else { DMatrix::zeros(m, n) };
+        let a0 = a + b * &k0;
+        match place(&a0, &(b * &g), poles) {
+            Ok(f) => {
+                let full = k0 + &g * f;
+                let residual = characteristic_residual(&poly_from_roots(poles), &(a + b * &full));
+                if residual <= PLACEMENT_TOLERANCE {
+                    return Ok(full);
+                }
+            }
+            Err(e) => last = Some(e),
+        }
+    }
+    Err(last.unwrap_or_else(|| Error::NoSolution("pole placement failed for every input direction tried".into())))
+}
+
+/// Largest eigenvalue modulus of `a`.
+///
+/// # Errors
+/// When the eigenvalue computation fails its checks.
+pub fn spectral_radius(a: &DMatrix<f64>) -> Result<f64> {
+    Ok(eigenvalues(a)?.iter().map(|z| z.norm()).fold(0.0, f64::max))
 }
 
 /// Discrete-time LQR: the gain `F` (closed loop `a + b F`, so `F = −K`) minimising
@@ -267,10 +368,12 @@ pub fn place(a: &DMatrix<f64>, b: &DMatrix<f64>, poles: &[C64]) -> Result<DMatri
 /// `P = Q + AᵀPA − AᵀPB (R + BᵀPB)⁻¹ BᵀPA`, found by fixed-point iteration from `P = Q`
 /// (at most 100 000 iterations, stopping at 1e-14 relative change).
 ///
+/// The gain is returned only if it stabilises the model (spectral radius of `a + b F` below 1).
+///
 /// # Errors
 /// [`Error::Invalid`] for mis-sized or non-symmetric weights; [`Error::NoSolution`] when the
-/// iteration does not converge (the pair is not stabilisable, or Q does not detect an unstable
-/// mode).
+/// iteration does not converge (the pair is not stabilisable) or converges to a gain that does
+/// not stabilise (Q does not weight an unstable mode, e.g. Q = 0).
 pub fn dlqr(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DMatrix<f64>, r: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     let n = a.nrows();
     let m = b.ncols();
@@ -298,7 +401,17 @@ pub fn dlqr(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DMatrix<f64>, r: &DMatrix<f6
         }
         if change <= 1e-14 * (1.0 + p.norm()) {
             let btp = b.transpose() * &p;
-            return Ok(-crate::linalg::solve(&(r + &btp * b), &(&btp * a), "R + BᵀPB")?);
+            let f = -crate::linalg::solve(&(r + &btp * b), &(&btp * a), "R + BᵀPB")?;
+            // A converged iteration is not enough: with Q = 0, P = 0 is a fixed point and F = 0
+            // "converges" at once, leaving an unstable plant unstable.
+            let rho = spectral_radius(&(a + b * &f))?;
+            if rho.is_nan() || rho >= 1.0 {
+                return Err(Error::NoSolution(format!(
+                    "the LQR gain does not stabilise the model (closed-loop spectral radius {}): Q must weight every unstable mode",
+                    Sig(rho, 4)
+                )));
+            }
+            return Ok(f);
         }
     }
     Err(Error::NoSolution("the Riccati iteration did not converge: check that (A, B) is stabilisable and Q weights every unstable mode".into()))
@@ -307,6 +420,64 @@ pub fn dlqr(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DMatrix<f64>, r: &DMatrix<f6
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    fn pseudo_random(rows: usize, cols: usize, seed: u64) -> DMatrix<f64> {
+        let mut rng = crate::rng::Rng::new(seed);
+        DMatrix::from_fn(rows, cols, |_, _| 2.0 * rng.uniform() - 1.0)
+    }
+
+    #[test]
+    fn deadbeat_placement_is_accepted_and_makes_the_closed_loop_nilpotent() {
+        // A k-fold pole: the computed eigenvalues of A + bF scatter by ~ε^(1/4) ≈ 1e-4 around 0,
+        // yet F is right: (A + bF)^4 = 0 to rounding (Cayley–Hamilton with φ(z) = z^4).
+        let a = pseudo_random(4, 4, 31) * 1.5;
+        let b = pseudo_random(4, 1, 32);
+        let f = place(&a, &b, &[C64::new(0.0, 0.0); 4]).unwrap();
+        let cl = &a + &b * &f;
+        let p4 = &cl * &cl * &cl * &cl;
+        assert!(p4.norm() < 1e-10 * cl.norm().powi(4).max(1.0), "‖(A+bF)^4‖ = {}", p4.norm());
+        // The same check refuses a gain that is merely close.
+        let mut wrong = f.clone();
+        wrong[(0, 0)] += 1e-6 * f.norm();
+        assert!(characteristic_residual(&poly_from_roots(&[C64::new(0.0, 0.0); 4]), &(&a + &b * &wrong)) > PLACEMENT_TOLERANCE);
+    }
+
+    #[test]
+    fn place_multi_places_several_inputs_and_non_cyclic_plants() {
+        let poles = vec![C64::new(0.2, 0.3), C64::new(0.2, -0.3), C64::new(-0.4, 0.0), C64::new(0.5, 0.0), C64::new(0.1, 0.0)];
+        let a = pseudo_random(5, 5, 41);
+        let b = pseudo_random(5, 2, 42);
+        let f = place_multi(&a, &b, &poles).unwrap();
+        assert_eq!(f.shape(), (2, 5));
+        let mut got = eigenvalues(&(&a + &b * &f)).unwrap();
+        let mut want = poles.clone();
+        matlab_sort(&mut got);
+        matlab_sort(&mut want);
+        for (g, w) in got.iter().zip(&want) {
+            assert!((g - w).norm() < 1e-7, "{got:?} vs {want:?}");
+        }
+        // A = I (not cyclic: no single input direction controls it) with B = I₃ (controllable).
+        let eye = DMatrix::<f64>::identity(3, 3);
+        let p3 = vec![C64::new(0.1, 0.0), C64::new(0.2, 0.0), C64::new(0.3, 0.0)];
+        let f = place_multi(&eye, &eye, &p3).unwrap();
+        let residual = characteristic_residual(&poly_from_roots(&p3), &(&eye + &f));
+        assert!(residual < PLACEMENT_TOLERANCE, "{residual}");
+    }
+
+    #[test]
+    fn lqr_with_zero_state_weight_on_an_unstable_plant_is_refused() {
+        // Q = 0 makes P = 0 a fixed point of the iteration: F = 0 "converges" at once.
+        let a = DMatrix::from_row_slice(2, 2, &[1.2, 0.1, 0.0, 0.5]);
+        let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
+        let e = dlqr(&a, &b, &DMatrix::zeros(2, 2), &DMatrix::from_element(1, 1, 1.0)).unwrap_err();
+        assert!(matches!(e, Error::NoSolution(_)) && e.to_string().contains("spectral radius 1.2"), "{e}");
+        // With a weight on the unstable state it works, and stabilises.
+        let q = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![1.0, 0.0]));
+        let f = dlqr(&a, &b, &q, &DMatrix::from_element(1, 1, 1.0)).unwrap();
+        assert!(spectral_radius(&(&a + &b * f)).unwrap() < 1.0);
+    }
 
     #[test]
     fn canonical_pair_has_the_requested_eigenvalues() {

@@ -8,7 +8,7 @@
 //!
 //! Layers, dependencies pointing one way:
 //! - numerics: [`linalg`], [`rng`], [`robot`], [`design`], [`solver`], [`metrics`];
-//! - experiment: [`config`], [`experiment`], [`table`];
+//! - experiment: [`config`], [`experiment`], [`identify`] (own data), [`table`];
 //! - the WebAssembly boundary (`wasm`, compiled for `wasm32` only).
 //!
 //! ## References
@@ -20,6 +20,10 @@
 //! - \[DV92\] J. Demmel, K. Veselić, "Jacobi's method is more accurate than QR", SIAM J. Matrix
 //!   Anal. Appl. 13 (1992).
 //! - \[NR07\] W. H. Press et al., Numerical Recipes, 3rd ed., Cambridge (2007), §11.
+//! - \[Ack72\] J. Ackermann, "Der Entwurf linearer Regelungssysteme im Zustandsraum",
+//!   Regelungstechnik 20 (1972) 297–300.
+//! - \[Hey68\] M. Heymann, "Comments on pole assignment in multi-input controllable linear
+//!   systems", IEEE Trans. Automatic Control 13 (1968) 748–749.
 //! - \[BV21\] D. Blackman, S. Vigna, "Scrambled linear pseudorandom number generators", ACM TOMS
 //!   47 (2021).
 #![warn(missing_docs)]
@@ -30,6 +34,7 @@ pub mod config;
 pub mod design;
 pub mod error;
 pub mod experiment;
+pub mod identify;
 pub mod linalg;
 pub mod metrics;
 pub mod rng;

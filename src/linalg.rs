@@ -151,26 +151,17 @@ pub fn svd(a: &DMatrix<f64>) -> Result<Svd> {
     }
 }
 
-/// Singular values only (descending), checked: nalgebra's iteration without vectors, accepted
-/// when the values are finite, non-negative and their squares sum to `‖a‖_F²` (to 1e-10);
-/// otherwise the values of the full checked [`svd`].
+/// Singular values only (descending), from the checked [`svd`].
+///
+/// The vectors are computed too, because they are what the check needs: a reconstruction
+/// residual `‖A − UΣVᵀ‖ ≤ 1e-11 ‖A‖` with orthonormal factors bounds the error of *every*
+/// singular value by `1e-11 ‖A‖` (Weyl), including the small ones that decide rank and TLS
+/// well-posedness. A check on the values alone (`Σσ² = ‖A‖_F²`) cannot see an error `δ` in a
+/// value `σ`: it moves the sum by only `2σδ`.
 ///
 /// # Errors
 /// As [`svd`].
 pub fn singular_values(a: &DMatrix<f64>) -> Result<Vec<f64>> {
-    if !all_finite(a) {
-        return Err(Error::Numerical("singular values of non-finite data".into()));
-    }
-    if let Some(d) = a.clone().try_svd(false, false, 1e-15, 200) {
-        let s: Vec<f64> = d.singular_values.iter().copied().collect();
-        let energy: f64 = s.iter().map(|x| x * x).sum();
-        let want = a.norm_squared();
-        if s.iter().all(|x| x.is_finite() && *x >= 0.0) && (energy - want).abs() <= 1e-10 * want.max(f64::MIN_POSITIVE) {
-            let order = descending_order(&s);
-            let s = order.iter().map(|&i| s[i]).collect();
-            return Ok(s);
-        }
-    }
     Ok(svd(a)?.s)
 }
 
@@ -732,6 +723,25 @@ mod tests {
         for (got, want) in d.s.iter().zip(want) {
             assert!((got - want).abs() < 1e-12 * 1e3, "{got} vs {want}");
         }
+    }
+
+    #[test]
+    fn a_wrong_small_singular_value_fails_the_check_that_a_sum_of_squares_would_pass() {
+        let want = [2.0, 1.0, 1e-3, 1e-6];
+        let q1 = pseudo_random_matrix(6, 4, 51).qr().q();
+        let q2 = pseudo_random_matrix(4, 4, 52).qr().q();
+        let a = &q1 * DMatrix::from_diagonal(&DVector::from_row_slice(&want)) * q2.transpose();
+        let good = svd(&a).unwrap();
+        assert!(svd_is_valid(&a, &good));
+        // The smallest value off by a factor of 11 (1e-6 → 1.1e-5): Σσ² moves by ~1e-10 of ‖A‖²,
+        // inside a 1e-10 energy tolerance, yet rank and TLS decisions read exactly this value.
+        let mut bad = good.clone();
+        bad.s[3] = 1.1e-5;
+        let energy: f64 = bad.s.iter().map(|x| x * x).sum();
+        assert!((energy - a.norm_squared()).abs() <= 1e-10 * a.norm_squared());
+        assert!(!svd_is_valid(&a, &bad));
+        let got = singular_values(&a).unwrap();
+        assert!((got[3] - 1e-6).abs() < 1e-12, "{got:?}");
     }
 
     fn companion(roots: &[C64]) -> DMatrix<f64> {

@@ -59,7 +59,35 @@ pub struct Diagnostics {
     /// target (Ad, Bd) alone (see [`structural_freedom`]); 0 for one input. When it is positive
     /// the minimum-norm member is returned; A, B and eig(A + BF) do not depend on the choice.
     pub structural_freedom: usize,
+    /// For a positive structural freedom with several inputs: the check that the target is
+    /// reachable from the plant (see [`reachability`]); absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reachability: Option<Reachability>,
+    /// Warnings in words about this solve (a target that may not be reachable, …).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
+
+/// The check that a multi-input target is reachable from the plant behind the data (see
+/// [`reachability`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Reachability {
+    /// Relative residual `r` of the exact equations `T B̂ = Bd`, `T Â − Ad T + Bd F = 0` at the
+    /// least-squares model `(Â, B̂)` of the data: 0 for a reachable target and exact data.
+    pub residual: f64,
+    /// Estimated relative error `ε` of that model (its standard error from the fit residuals).
+    pub model_uncertainty: f64,
+    /// `z = r / max(ε, 1e-10)`: how many model uncertainties the residual is.
+    pub statistic: f64,
+}
+
+/// [`Reachability::statistic`] above which a target counts as unreachable and the solve is
+/// refused. For reachable targets it stayed below 0.9 in 240 noisy trials (n = 3 … 8,
+/// m = 2, 3, σ/signal = 1e-4 … 1e-1, `tests/multi_input.rs`).
+pub const UNREACHABLE_STATISTIC: f64 = 5.0;
+/// [`Reachability::residual`] below which a target is reachable to rounding (exact data).
+pub const EXACT_RESIDUAL: f64 = 1e-9;
 
 /// The answer of one solve: the gain, the transformation and the identified model.
 #[derive(Debug, Clone, PartialEq)]
@@ -88,6 +116,10 @@ struct Sizes {
     samples: usize,
     order: usize,
     rows: usize,
+}
+
+fn list(values: &[f64]) -> String {
+    values.iter().map(|v| Sig(*v, 3).to_string()).collect::<Vec<_>>().join(", ")
 }
 
 fn check_finite(a: &DMatrix<f64>, field: &str) -> Result<()> {
@@ -144,6 +176,16 @@ fn check(x0: &DMatrix<f64>, u0: &DMatrix<f64>, ad: &DMatrix<f64>, bd: &DMatrix<f
             n * rows
         )));
     }
+    // The target must be controllable (eq. (7)): otherwise no nonsingular T maps the plant onto
+    // it, and the structural analysis below degenerates (Bd = 0 makes every (T, F) direction
+    // free).
+    let bd_s = svd(bd)?.s;
+    if !(bd_s.last().copied().unwrap_or(0.0) > 1e-12 * bd_s[0].max(f64::MIN_POSITIVE) && bd_s[0] > 0.0) {
+        return Err(Error::invalid("bd", format!("must have full column rank {m} (its singular values are {})", list(&bd_s))));
+    }
+    if !crate::design::is_controllable(ad, bd)? {
+        return Err(Error::invalid("ad", "and bd must form a controllable pair (the target closed loop of eq. (7)); (ad, bd) is not controllable"));
+    }
     Ok(Sizes { n, m, samples, order, rows })
 }
 
@@ -166,6 +208,8 @@ pub struct Factorization {
     freedom: usize,
     /// Full SVD of the triangular factor of `Χ`, only when `freedom > 0`.
     chi_svd: Option<Svd>,
+    /// See [`reachability`].
+    reachability: Option<Reachability>,
 }
 
 /// Dimension of `{(T', F') : T' Bd = 0, T' Ad − Ad T' + Bd F' = 0}`.
@@ -181,6 +225,15 @@ pub struct Factorization {
 /// # Errors
 /// When the SVD fails its checks.
 pub fn structural_freedom(ad: &DMatrix<f64>, bd: &DMatrix<f64>) -> Result<usize> {
+    let s = svd(&target_equations(ad, bd, ad, bd))?.s;
+    let top = s.first().copied().unwrap_or(0.0);
+    Ok(s.iter().filter(|&&x| x <= 1e-12 * top).count())
+}
+
+/// The matrix of the linear map `(T, F) ↦ (T a − ad T + bd F, T b)` on `η = [rows of T, rows
+/// of F]`, `(n² + nm)` square: the exact-data equations of eq. (15) for a plant `(a, b)`
+/// (`T B = Bd`, `T A − Ad T + Bd F = 0`, right-hand side `(0, Bd)`).
+pub fn target_equations(a: &DMatrix<f64>, b: &DMatrix<f64>, ad: &DMatrix<f64>, bd: &DMatrix<f64>) -> DMatrix<f64> {
     let n = ad.nrows();
     let m = bd.ncols();
     let k = n * n + m * n;
@@ -194,15 +247,51 @@ pub fn structural_freedom(ad: &DMatrix<f64>, bd: &DMatrix<f64>) -> Result<usize>
             let j = idx - n * n;
             f[(j / n, j % n)] = 1.0;
         }
-        let r1 = &t * ad - ad * &t + bd * &f;
-        let r2 = &t * bd;
+        let r1 = &t * a - ad * &t + bd * &f;
+        let r2 = &t * b;
         for (row, value) in r1.iter().chain(r2.iter()).enumerate() {
             map[(row, idx)] = *value;
         }
     }
-    let s = svd(&map)?.s;
-    let top = s.first().copied().unwrap_or(0.0);
-    Ok(s.iter().filter(|&&x| x <= 1e-12 * top).count())
+    map
+}
+
+/// Whether a multi-input target `(ad, bd)` is reachable from the plant behind the data `x0`
+/// (n × (N+1)), `u0` (m × N); `freedom` is its [`structural_freedom`] `d > 0`.
+///
+/// With several inputs an arbitrary target is generically *not* reachable: the exact-data
+/// equations `T B = Bd`, `T A − Ad T + Bd F = 0` ([`target_equations`]) have rank
+/// `n² + nm − d` and are consistent only when `d` invariants of `(Ad, Bd)` under the group
+/// `(T, F)` equal the plant's, i.e. when `(Ad, Bd) = (T(A + BF)T⁻¹, TB)`. A solve with an
+/// unreachable target returns a model that can be wrong by hundreds of percent on exact data.
+///
+/// The check solves those equations at the least-squares model `(Â, B̂)` of the same data
+/// ([`least_squares_model`], no prefilter), dropping the `d` structural directions, and
+/// compares the relative residual `r` with the model's estimated relative error `ε`. For a
+/// reachable target `r` comes only from the model error (`r/ε` stayed below 0.9 in the trials of
+/// `tests/multi_input.rs`); an unreachable one leaves `r` at the size of the mismatch whatever
+/// the noise. A test on the singular values of `[Χ 𝒰]` instead was too weak: an unstructured
+/// perturbation of `Χ` of noise size absorbs the mismatch.
+///
+/// # Errors
+/// When the data do not determine a least-squares model, or a decomposition fails its checks.
+pub fn reachability(x0: &DMatrix<f64>, u0: &DMatrix<f64>, ad: &DMatrix<f64>, bd: &DMatrix<f64>, freedom: usize) -> Result<Reachability> {
+    let model = least_squares_model(x0, u0, 1)?;
+    let map = target_equations(&model.a, &model.b, ad, bd);
+    let (n, m) = (ad.nrows(), bd.ncols());
+    let mut g = nalgebra::DVector::zeros(n * n + n * m);
+    for (i, v) in bd.iter().enumerate() {
+        g[n * n + i] = *v; // the right-hand side (0, Bd)
+    }
+    let d = svd(&map)?;
+    let keep = d.s.len().saturating_sub(freedom);
+    let mut projected = nalgebra::DVector::zeros(g.len());
+    for i in 0..keep {
+        projected += d.u.column(i) * d.u.column(i).dot(&g);
+    }
+    let residual = (&g - projected).norm() / g.norm().max(f64::MIN_POSITIVE);
+    let statistic = residual / model.relative_uncertainty.max(1e-10);
+    Ok(Reachability { residual, model_uncertainty: model.relative_uncertainty, statistic })
 }
 
 impl Factorization {
@@ -268,18 +357,28 @@ impl Factorization {
         let full = svd(&rf)?;
         let chi_factor = rf.view((0, 0), (k, k)).into_owned();
         let freedom = if m > 1 { structural_freedom(ad, bd)? } else { 0 };
+        if freedom >= k {
+            return Err(Error::invalid("bd", format!("leaves every unknown free (structural freedom {freedom} of {k}): the target does not constrain T and F")));
+        }
+        let reachability = if freedom > 0 { Some(reachability(x0, u0, ad, bd, freedom)?) } else { None };
         let chi_svd = if freedom > 0 { Some(svd(&chi_factor)?) } else { None };
         let chi_singular_values = match &chi_svd {
             Some(d) => d.s.clone(),
             None => singular_values(&chi_factor)?,
         };
         let rhs = rf.view((0, k), (k, 1)).column(0).into_owned();
-        Ok(Factorization { sizes, ad: ad.clone(), bd: bd.clone(), full, chi_singular_values, chi_factor, rhs, freedom, chi_svd })
+        Ok(Factorization { sizes, ad: ad.clone(), bd: bd.clone(), full, chi_singular_values, chi_factor, rhs, freedom, chi_svd, reachability })
     }
 
     /// Singular values of `[Χ 𝒰]`, descending.
     pub fn singular_values(&self) -> &[f64] {
         &self.full.s
+    }
+
+    /// The reachability check of the target, for several inputs with a positive structural
+    /// freedom (see [`reachability`]).
+    pub fn reachability(&self) -> Option<Reachability> {
+        self.reachability
     }
 
     /// Solves by `method` and builds the model of eq. (22).
@@ -293,6 +392,36 @@ impl Factorization {
         let Sizes { n, m, .. } = self.sizes;
         let k = (n + m) * n;
         let d = self.freedom;
+        if d >= k {
+            return Err(Error::Internal("structural freedom covers every unknown".into()));
+        }
+        let mut warnings = Vec::new();
+        if let Some(check) = self.reachability {
+            let plural = if d == 1 { "" } else { "s" };
+            if !(check.statistic <= UNREACHABLE_STATISTIC) {
+                return Err(Error::NoSolution(format!(
+                    "the target (Ad, Bd) is not reachable from these data, so any model computed with it would be wrong: \
+                     with {m} inputs a target must equal (T(A + BF)T⁻¹, TB) for the plant (A, B), and {d} invariant{plural} of (Ad, Bd) \
+                     under (T, F) must equal the plant's. At the least-squares model of the data the equations T B = Bd, \
+                     T A − Ad T + Bd F = 0 leave a relative residual of {}, {} times that model's uncertainty {}. \
+                     Use a target built from a model of the plant (for own data: target \"data\", from a least-squares model of the same data)",
+                    Sig(check.residual, 3),
+                    Sig(check.statistic, 3),
+                    Sig(check.model_uncertainty, 3)
+                )));
+            }
+            if check.residual > EXACT_RESIDUAL {
+                warnings.push(format!(
+                    "with {m} inputs the target must be reachable from the plant ({d} invariant{plural} of (Ad, Bd) must match), and noisy data cannot \
+                     confirm that: the residual at the least-squares model, {}, is {} times its uncertainty {}, which a reachable target explains, \
+                     but a mismatch up to about {} would go unseen and could make the model wrong by many times that; target \"data\" is reachable by construction",
+                    Sig(check.residual, 3),
+                    Sig(check.statistic, 2),
+                    Sig(check.model_uncertainty, 3),
+                    Sig(UNREACHABLE_STATISTIC * check.model_uncertainty.max(1e-10), 2)
+                ));
+            }
+        }
         let smax = self.chi_singular_values.first().copied().unwrap_or(0.0);
         // The smallest singular value the data must determine (the last d are structural).
         let smin = self.chi_singular_values.get(k - 1 - d).copied().unwrap_or(0.0);
@@ -364,6 +493,8 @@ impl Factorization {
             unknowns: k,
             prefilter_order: self.sizes.order,
             structural_freedom: d,
+            reachability: self.reachability,
+            warnings,
         };
         let (sol, cond_t) = model_from_eta(&eta, n, m, &self.ad, &self.bd)?;
         diagnostics.condition_t = cond_t.min(f64::MAX);
@@ -402,8 +533,107 @@ fn model_from_eta(eta: &[f64], n: usize, m: usize, ad: &DMatrix<f64>, bd: &DMatr
         unknowns: 0,
         prefilter_order: 0,
         structural_freedom: 0,
+        reachability: None,
+        warnings: Vec::new(),
     };
     Ok((Solution { f, t, a, b, diagnostics: placeholder }, cond_t))
+}
+
+/// The conventional first step of two-step identification: `(Â, B̂)` by least squares from the
+/// same window, `[Â B̂] = X0P1Φ · [X0P2Φ; U0Φ]⁺` (with the order-`order` prefilter Φ of eq. (33);
+/// 1 = none).
+///
+/// `x0` is `n × (N+1)`, `u0` is `m × N`. Solved through a QR factorisation of
+/// `[X0P2Φ; U0Φ]ᵀ` and the checked SVD of its triangular factor.
+///
+/// The relative uncertainty is the standard error of the fit,
+/// `sqrt(Σ_i s_i² · trace((ZZᵀ)⁻¹)) / ‖[Â B̂]‖_F` with `Z = [X0P2Φ; U0Φ]` and `s_i²` the residual
+/// variance of state `i` (`‖residual_i‖² / (L − n − m)`, `L = N − M + 1`). It ignores the bias
+/// that noise in the regressors causes, so it is an order of magnitude, not a bound.
+///
+/// # Errors
+/// [`Error::Invalid`] for mis-shaped or non-finite data or an out-of-range order;
+/// [`Error::Data`] when `[X0P2Φ; U0Φ]` does not have full row rank `n + m` (the data do not
+/// determine `(A, B)`: too few samples, or an input that does not excite).
+pub fn least_squares_model(x0: &DMatrix<f64>, u0: &DMatrix<f64>, order: usize) -> Result<LeastSquaresModel> {
+    let n = x0.nrows();
+    let m = u0.nrows();
+    if n == 0 || x0.ncols() < 2 {
+        return Err(Error::invalid("x0", format!("must have at least one state and two samples (got {}×{})", x0.nrows(), x0.ncols())));
+    }
+    let samples = x0.ncols() - 1;
+    if m == 0 || u0.ncols() != samples {
+        return Err(Error::invalid("u0", format!("must be m×N with N = {samples} one fewer than the samples in x0 (got {}×{})", u0.nrows(), u0.ncols())));
+    }
+    check_finite(x0, "x0")?;
+    check_finite(u0, "u0")?;
+    if order < 1 || order > samples {
+        return Err(Error::invalid("prefilterOrder", format!("must be between 1 and N = {samples} (got {order})")));
+    }
+    let rows = samples - order + 1;
+    if rows < n + m {
+        return Err(Error::Data(format!(
+            "not enough data for a least-squares model: N − M + 1 = {rows} filtered samples for {} regressors (n + m)",
+            n + m
+        )));
+    }
+    // Columns: the regressors [X0P2Φ; U0Φ]ᵀ, then the targets (X0P1Φ)ᵀ.
+    let mut buf = Vec::with_capacity(rows * (2 * n + m));
+    let mut raw = vec![0.0; samples];
+    for c in 0..(2 * n + m) {
+        for (t, r) in raw.iter_mut().enumerate() {
+            *r = if c < n {
+                x0[(c, t)]
+            } else if c < n + m {
+                u0[(c - n, t)]
+            } else {
+                x0[(c - n - m, t + 1)]
+            };
+        }
+        moving_mean_into(&raw, order, &mut buf);
+    }
+    let d = DMatrix::from_vec(rows, 2 * n + m, buf);
+    let r = d.qr().r();
+    let p = n + m;
+    let rz = r.view((0, 0), (p, p)).into_owned();
+    let ry = r.view((0, p), (p, n)).into_owned();
+    // The residual of target column i is the part of its QR column below the regressors.
+    let residual_squares: f64 = if r.nrows() > p { r.view((p, p), (r.nrows() - p, n)).norm_squared() } else { 0.0 };
+    let dz = svd(&rz)?;
+    let smax = dz.s.first().copied().unwrap_or(0.0);
+    let rank = dz.s.iter().filter(|&&x| x > 1e-12 * smax).count();
+    if rank < p {
+        return Err(Error::Data(format!(
+            "the data do not determine (A, B): [X0P2; U0] has rank {rank}, fewer than n + m = {p} (is the input exciting?)"
+        )));
+    }
+    // Θᵀ = R_Z⁻¹ R_Y with R_Z = U Σ Vᵀ: Θᵀ = V Σ⁻¹ Uᵀ R_Y.
+    let mut theta_t = DMatrix::zeros(p, n);
+    for i in 0..p {
+        let coef = dz.u.column(i).transpose() * &ry / dz.s[i];
+        theta_t += dz.v.column(i) * coef;
+    }
+    let theta = theta_t.transpose();
+    let a = theta.columns(0, n).into_owned();
+    let b = theta.columns(n, m).into_owned();
+    if !(all_finite(&a) && all_finite(&b)) {
+        return Err(Error::Numerical("the least-squares model has non-finite entries".into()));
+    }
+    let dof = rows.saturating_sub(p).max(1) as f64;
+    let trace_inverse: f64 = dz.s.iter().map(|x| 1.0 / (x * x)).sum();
+    let relative_uncertainty = (residual_squares / dof * trace_inverse).sqrt() / theta.norm().max(f64::MIN_POSITIVE);
+    Ok(LeastSquaresModel { a, b, relative_uncertainty })
+}
+
+/// A least-squares model `(Â, B̂)` and the estimated relative error of `[Â B̂]`.
+#[derive(Debug, Clone)]
+pub struct LeastSquaresModel {
+    /// `Â`, n × n.
+    pub a: DMatrix<f64>,
+    /// `B̂`, n × m.
+    pub b: DMatrix<f64>,
+    /// Standard error of `[Â B̂]` relative to its Frobenius norm (see [`least_squares_model`]).
+    pub relative_uncertainty: f64,
 }
 
 /// Solves one data-driven pole-placement problem (see [`Factorization::new`] and

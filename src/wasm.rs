@@ -99,8 +99,8 @@ pub fn validate_config(config: JsValue) -> Result<(), JsError> {
 /// `identify` input and output shapes).
 #[wasm_bindgen]
 pub fn identify(input: JsValue) -> Result<JsValue, JsError> {
-    let i: crate::cli::IdentifyInput = from_js(input, "input")?;
-    to_js(&crate::cli::identify(&i).map_err(js_err)?)
+    let i: crate::identify::IdentifyInput = from_js(input, "input")?;
+    to_js(&crate::identify::identify(&i).map_err(js_err)?)
 }
 
 /// A stateful lab that caches the pipeline's stages between runs.

@@ -159,3 +159,26 @@ fn lqr_reproduces_eq64_and_its_output_is_a_config_patch() {
     assert_ne!(code, 0);
     assert!(err.starts_with("error: --r"), "{err}");
 }
+
+#[test]
+fn lqr_with_a_weight_that_leaves_the_robot_unstable_fails_instead_of_printing_f_0() {
+    // Q1 = 0: the Riccati iteration "converges" at P = 0, F = 0, an unstable closed loop.
+    let (code, out, err) = ddpp(&["lqr", "--q1", "0,0,0,0"], None);
+    assert_eq!(code, 2, "{out}");
+    assert!(out.is_empty(), "{out}");
+    assert!(err.starts_with("error: --q1") && err.contains("stabilis") && err.contains("spectral radius 1.8"), "{err}");
+}
+
+#[test]
+fn a_huge_window_start_is_an_error_not_a_panic() {
+    let (code, _, err) = ddpp(&["run", "-"], Some(r#"{"experiment":{"window":{"start":18446744073709551615}}}"#));
+    assert_eq!(code, 2, "{err}");
+    assert!(err.starts_with("error: experiment.window.start") && !err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn malformed_identify_json_names_line_and_column() {
+    let (code, _, err) = ddpp(&["identify", "-"], Some("{\n  \"x0\": [[1]],\n  ?\n}"));
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: input is not valid JSON") && err.contains("line 3 column 3"), "{err}");
+}

@@ -121,7 +121,7 @@ fn type_errors_name_the_field_path() {
     assert!(e.starts_with("desiredPoles.sub2[1]") && e.contains("\"x\"") && e.contains("[re, im]"), "{e}");
     let e = Config::from_json(r#"{"robot": {"mass": 1}}"#).unwrap_err().to_string();
     assert!(e.starts_with("robot") && e.contains("mass"), "{e}");
-    let e = ddpp::cli::identify_json(r#"{"x0": 3, "u0": []}"#).unwrap_err().to_string();
+    let e = ddpp::identify::identify_json(r#"{"x0": 3, "u0": []}"#).unwrap_err().to_string();
     assert!(e.starts_with("x0") && e.contains("integer `3`"), "{e}");
 }
 
@@ -186,17 +186,17 @@ fn degenerate_data_give_clear_errors_never_nan() {
 
 #[test]
 fn identify_input_errors_name_the_field() {
-    let e = ddpp::cli::identify_json(r#"{"x0": [[1, 2], [3]], "u0": [[1]], "poles": [0.5, 0.2]}"#).unwrap_err().to_string();
+    let e = ddpp::identify::identify_json(r#"{"x0": [[1, 2], [3]], "u0": [[1]], "poles": [0.5, 0.2]}"#).unwrap_err().to_string();
     assert!(e.contains("x0") && e.contains("row 1"), "{e}");
-    let e = ddpp::cli::identify_json(r#"{"x0": [[1, 2]], "u0": [[1]]}"#).unwrap_err().to_string();
+    let e = ddpp::identify::identify_json(r#"{"x0": [[1, 2]], "u0": [[1]]}"#).unwrap_err().to_string();
     assert!(e.contains("ad") && e.contains("poles"), "{e}");
-    let e = ddpp::cli::identify_json(r#"{"x0": [[1, 2], [2, 3], [3, 1]], "u0": [[1], [2]], "poles": [0.5, 2.0]}"#).unwrap_err().to_string();
+    let e = ddpp::identify::identify_json(r#"{"x0": [[1, 2], [2, 3], [3, 1]], "u0": [[1], [2]], "poles": [0.5, 2.0]}"#).unwrap_err().to_string();
     assert!(e.contains("poles") && e.contains("unit circle"), "{e}");
-    let e = ddpp::cli::identify_json(r#"{"x0": [[1, 2], [2, 3]], "u0": [[1]], "ad": [[1]], "bd": [[1], [0]]}"#).unwrap_err().to_string();
+    let e = ddpp::identify::identify_json(r#"{"x0": [[1, 2], [2, 3]], "u0": [[1]], "ad": [[1]], "bd": [[1], [0]]}"#).unwrap_err().to_string();
     assert!(e.contains("ad must have 2 rows"), "{e}");
-    let e = ddpp::cli::identify_json(r#"{"x0": [[1]], "u0": [], "poles": [0.5], "methd": "ls"}"#).unwrap_err().to_string();
+    let e = ddpp::identify::identify_json(r#"{"x0": [[1]], "u0": [], "poles": [0.5], "methd": "ls"}"#).unwrap_err().to_string();
     assert!(e.contains("methd"), "{e}");
-    let e = ddpp::cli::identify_json(r#"{"x0": [[1], [2], [3]], "u0": [[1], [2]], "poles": [0.5], "prefilterOrder": 0}"#).unwrap_err().to_string();
+    let e = ddpp::identify::identify_json(r#"{"x0": [[1], [2], [3]], "u0": [[1], [2]], "poles": [0.5], "prefilterOrder": 0}"#).unwrap_err().to_string();
     assert!(e.contains("prefilterOrder"), "{e}");
 }
 
@@ -206,4 +206,40 @@ fn pole_text_errors_name_the_field() {
     assert!(e.starts_with("desiredPoles.sub1") && e.contains("0.2+"), "{e}");
     let e = ddpp::design::parse_poles("nan", "desiredPoles.sub2").unwrap_err().to_string();
     assert!(e.contains("desiredPoles.sub2") && e.contains("nan"), "{e}");
+}
+
+#[test]
+fn a_window_start_near_the_integer_limit_is_refused_not_wrapped() {
+    // 4294967295 is usize::MAX in the 32-bit WebAssembly module: start + length used to wrap
+    // there and index past the record (a trap that killed the module).
+    for start in [u32::MAX as u64, usize::MAX as u64, u64::MAX] {
+        let text = format!(r#"{{"experiment": {{"window": {{"start": {start}}}}}}}"#);
+        match Config::from_json(&text) {
+            Ok(c) => {
+                let e = c.validate().unwrap_err().to_string();
+                assert!(e.starts_with("experiment.window.start") && e.contains(&start.to_string()), "{e}");
+            }
+            // u64::MAX does not fit a 32-bit usize: a type error, also naming the field.
+            Err(e) => assert!(e.to_string().contains("experiment.window.start") || e.to_string().starts_with("config"), "{e}"),
+        }
+    }
+}
+
+#[test]
+fn malformed_json_names_the_line_and_column() {
+    let e = ddpp::identify::identify_json("{?}").unwrap_err().to_string();
+    assert!(e.starts_with("input is not valid JSON") && e.contains("line 1 column 2"), "{e}");
+    let e = Config::from_json("{\n  \"experiment\": {\n    \"samples\": 460,\n  }\n}").unwrap_err().to_string();
+    assert!(e.starts_with("config is not valid JSON") && e.contains("line 4 column 3"), "{e}");
+}
+
+#[test]
+fn the_nominal_target_accepts_deadbeat_poles() {
+    // A 4-fold pole at 0: computed eigenvalues scatter by ~ε^(1/4), which an absolute
+    // eigenvalue tolerance used to refuse.
+    let c = Config::from_json(r#"{"target": {"kind": "nominal"}, "desiredPoles": {"sub1": [0, 0, 0, 0], "sub2": [0, 0]}}"#).unwrap();
+    let r = ddpp::run(&c).unwrap();
+    for sub in &r.subsystems {
+        assert!(sub.solves.iter().all(|s| s.outcome.is_some()), "{:?}", sub.solves.iter().map(|s| &s.error).collect::<Vec<_>>());
+    }
 }
