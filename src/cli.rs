@@ -21,7 +21,9 @@ usage:
   ddpp identify FILE.json|-          F, T, A, B from recorded data
                                      {x0, u0, ad, bd | poles [, target: canonical|data], method, prefilterOrder}
   ddpp sweep --prefilter-order FROM..TO [--seeds K] [--json]
-  ddpp run [CONFIG.json|-] [--preset ID]   the full pipeline, result as JSON
+  ddpp run [CONFIG.json|-] [--preset ID] [--link URL#HASH]
+                                     the full pipeline, result as JSON (--link: a setting
+                                     copied from the page's address bar)
   ddpp lqr [--q1 W,W,W,W] [--q2 W,W] [--r R] [CONFIG.json|-]
                                      LQR gains on the nominal model and their closed-loop poles,
                                      as a config patch {initialGain, desiredPoles}
@@ -61,6 +63,11 @@ pub fn main_with(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>
                 if rest[i] == "--preset" {
                     let id = rest.get(i + 1).ok_or_else(|| Error::invalid("--preset", "needs an identifier"))?;
                     cfg = Some(preset(id)?.config);
+                    i += 2;
+                } else if rest[i] == "--link" {
+                    let link = rest.get(i + 1).ok_or_else(|| Error::invalid("--link", "needs the page's address or its #hash"))?;
+                    let hash = link.split_once('#').map(|(_, h)| h).unwrap_or(link);
+                    cfg = Some(crate::urlstate::decode_hash(hash)?.config);
                     i += 2;
                 } else {
                     cfg = Some(load_config(Some(&rest[i]), read)?);

@@ -104,6 +104,8 @@ impl std::fmt::Display for Sig {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn numbers_in_messages_read_back_and_round_to_significant_digits() {

@@ -8,7 +8,8 @@
 //!
 //! Layers, dependencies pointing one way:
 //! - numerics: [`linalg`], [`rng`], [`robot`], [`design`], [`solver`], [`metrics`];
-//! - experiment: [`config`], [`experiment`], [`identify`] (own data), [`table`];
+//! - experiment: [`config`], [`experiment`], [`identify`] (own data), [`table`], [`urlstate`]
+//!   (the page's URL hash, decoded against an allow-list);
 //! - the WebAssembly boundary (`wasm`, compiled for `wasm32` only).
 //!
 //! ## References
@@ -41,6 +42,7 @@ pub mod rng;
 pub mod robot;
 pub mod solver;
 pub mod table;
+pub mod urlstate;
 
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

@@ -665,6 +665,8 @@ pub fn solve(a: &DMatrix<f64>, b: &DMatrix<f64>, what: &str) -> Result<DMatrix<f
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     fn pseudo_random_matrix(rows: usize, cols: usize, seed: u64) -> DMatrix<f64> {
         let mut rng = crate::rng::Rng::new(seed);

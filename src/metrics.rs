@@ -107,6 +107,8 @@ pub fn metrics_and_poles(a: &DMatrix<f64>, b: &DMatrix<f64>, f: &DMatrix<f64>, a
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn metrics_vanish_for_a_perfect_model_and_scale_with_h() {

@@ -294,6 +294,8 @@ pub fn discrete_models(params: &RobotParams, inertia_divisor: f64, h: f64) -> Re
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn derived_constants_match_spec() {

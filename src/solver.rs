@@ -770,6 +770,8 @@ pub mod reference {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn moving_average_has_unit_dc_gain_and_matches_the_dense_phi() {

@@ -146,6 +146,8 @@ pub fn table2(seeds: usize, target: TargetKind) -> Result<Table> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn percentile_interpolates_linearly() {

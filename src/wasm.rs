@@ -103,6 +103,28 @@ pub fn identify(input: JsValue) -> Result<JsValue, JsError> {
     to_js(&crate::identify::identify(&i).map_err(js_err)?)
 }
 
+/// Decodes a location hash into `{config, presetId}` against the configuration's allow-list
+/// (see [`crate::urlstate`]); throws an `Error` naming the link or the setting.
+#[wasm_bindgen(js_name = decodeHash)]
+pub fn decode_hash(hash: &str) -> Result<JsValue, JsError> {
+    to_js(&crate::urlstate::decode_hash(hash).map_err(js_err)?)
+}
+
+/// The hash (without `#`) for a configuration: `preset=ID`, or its differences from the
+/// defaults.
+#[wasm_bindgen(js_name = encodeHash)]
+pub fn encode_hash(config: JsValue, preset_id: Option<String>) -> Result<String, JsError> {
+    let c = config_from_js(config)?;
+    crate::urlstate::encode_hash(&c, preset_id.as_deref()).map_err(js_err)
+}
+
+/// Panics on purpose, so that the browser tests can check that the page survives a trap of the
+/// module (it re-instantiates it and restores the last good setting). Nothing else calls it.
+#[wasm_bindgen(js_name = trapForTesting)]
+pub fn trap_for_testing() {
+    panic!("trapForTesting was called");
+}
+
 /// A stateful lab that caches the pipeline's stages between runs.
 #[wasm_bindgen]
 pub struct Lab {

@@ -5,9 +5,10 @@
 import { drawPoleMap, drawNoise, drawExcitation, drawState, drawMessage } from './figures.js';
 import { renderMetrics, renderPoleTable, renderMatrices, renderDiagnostics } from './tables.js';
 import { buildNoiseGrid, fillForm, readForm, syncFromSlider, syncSliders, syncDerived, fieldIdForPath, showErrors, clearErrors } from './form.js';
-import { encodeHash, decodeHash } from './urlstate.js';
+import { linkFromHash, hashForConfig } from './urlstate.js';
 import { clone, sameJson } from './paths.js';
 import { matrixText } from './format.js';
+import { isTrap } from './engine.js';
 
 const byId = (id) => document.getElementById(id);
 const HASH_DELAY = 250;
@@ -16,6 +17,11 @@ const HASH_DELAY = 250;
 const state = {
   api: null,
   lab: null,
+  reload: null, // () => Promise<api>: a fresh instance of the module, after a trap
+  restarting: false, // a fresh instance is being loaded; events wait
+  restarts: 0, // how many times the module trapped and was replaced
+  trapNextRun: false, // test hook: make the next run trap, to exercise the recovery
+  lastGood: null, // {config, presetId} of the result on screen
   defaults: null,
   presets: [],
   paper: null,
@@ -34,11 +40,21 @@ const state = {
   lastRunMs: 0,
 };
 
-/** Writes the global status line; `kind` is 'ok', 'error' or 'info'. */
+/**
+ * Writes the global status line (a polite live region); `kind` is 'ok', 'error' or 'info'.
+ * Unchanged text is not rewritten, so a screen reader hears a message once, not on every
+ * slider step; timings go to the separate, silent #timing line.
+ */
 function setStatus(text, kind = 'info') {
   const s = byId('status');
-  s.textContent = text;
-  s.dataset.kind = kind;
+  if (s.textContent !== text) s.textContent = text;
+  if (s.dataset.kind !== kind) s.dataset.kind = kind;
+}
+
+/** Writes the silent timing line (not a live region). */
+function setTiming(text) {
+  const t = byId('timing');
+  if (t && t.textContent !== text) t.textContent = text;
 }
 
 /** Shows an error that stopped the page from starting (e.g. the wasm module failed to load). */
@@ -71,9 +87,10 @@ function requestFrame() {
   requestAnimationFrame(onFrame);
 }
 
-/** Does the pending work of this frame. */
+/** Does the pending work of this frame (nothing while a fresh module instance is loading). */
 function onFrame() {
   state.framePending = false;
+  if (state.restarting) return;
   try {
     if (state.needRun) {
       state.needRun = false;
@@ -91,7 +108,14 @@ function onFrame() {
 /** Reads the controls, runs the Lab and redraws; on any error keeps the last result on screen. */
 function update() {
   clearErrors();
-  const { config, errors } = readForm(state.base, state.api.parsePoles);
+  let read;
+  try {
+    read = readForm(state.base, state.api.parsePoles);
+  } catch (e) {
+    if (isTrap(e)) return void recoverFromTrap(e, 'reading the pole lists');
+    throw e;
+  }
+  const { config, errors } = read;
   if (errors.length) {
     rejectInput(errors, errors.length === 1 ? errors[0].message : `${errors[0].message} (and ${errors.length - 1} more)`);
     return;
@@ -99,8 +123,13 @@ function update() {
   const t0 = performance.now();
   let result;
   try {
+    if (state.trapNextRun) {
+      state.trapNextRun = false;
+      state.api.trapForTesting();
+    }
     result = runLab(config);
   } catch (e) {
+    if (isTrap(e)) return void recoverFromTrap(e, 'computing this setting');
     const message = e?.message ?? String(e);
     const id = fieldIdForPath(message.split(/\s/)[0]);
     rejectInput(id ? [{ id, message }] : [], message);
@@ -109,11 +138,39 @@ function update() {
   state.lastRunMs = performance.now() - t0;
   state.result = result;
   state.config = config;
+  state.lastGood = { config: clone(config), presetId: state.activePreset };
   state.fromLink = false;
   scheduleHash();
   renderAll();
   const sims = state.lab.simulations();
-  setStatus(`${state.notice}Updated in ${state.lastRunMs.toFixed(1)} ms · selected solve ${result.selected} · ${sims} simulation${sims === 1 ? '' : 's'} so far`, state.notice ? 'error' : 'ok');
+  setStatus(`${state.notice}Results are up to date · selected solve ${result.selected}`, state.notice ? 'error' : 'ok');
+  setTiming(`updated in ${state.lastRunMs.toFixed(1)} ms · ${sims} simulation${sims === 1 ? '' : 's'} since the page loaded`);
+}
+
+/**
+ * Replaces a module instance that trapped: loads a fresh one, puts the controls back at the last
+ * setting that worked (the one whose results are on screen, so results and controls agree) and
+ * says what happened. Events wait until it is done.
+ */
+async function recoverFromTrap(error, during) {
+  if (state.restarting) return;
+  state.restarting = true;
+  state.restarts += 1;
+  console.warn('ddpp: the WebAssembly module trapped; loading a fresh instance', error);
+  setStatus(`The computation engine crashed while ${during}; restarting it…`, 'error');
+  try {
+    const api = await state.reload();
+    state.api = api;
+    state.lab = new api.Lab();
+  } catch (e) {
+    state.restarting = false;
+    showFatal(e);
+    return;
+  }
+  state.restarting = false;
+  const good = state.lastGood ?? { config: clone(state.defaults), presetId: defaultPreset(state.defaults) };
+  state.notice = `The computation engine crashed while ${during} (an internal error: please report it) and was restarted; the controls are back at the last setting that worked. `;
+  loadConfig(clone(good.config), good.presetId);
 }
 
 /** Runs the Lab: runFast (time series as Float64Arrays) when the package has it, else run. */
@@ -211,13 +268,16 @@ function loadFromHash() {
     loadConfig(clone(state.defaults), defaultPreset(state.defaults));
     return;
   }
+  let link;
   try {
-    const { config, presetId } = decodeHash(hash, state.defaults, state.presets);
-    state.fromLink = true;
-    loadConfig(config, presetId ?? defaultPreset(config));
+    link = linkFromHash(state.api, hash);
   } catch (e) {
+    if (isTrap(e)) return void recoverFromTrap(e, 'reading the link');
     fallBackToDefaults(`The link's settings are not valid (${e?.message ?? e}); showing the defaults instead. `);
+    return;
   }
+  state.fromLink = true;
+  loadConfig(link.config, link.presetId ?? defaultPreset(link.config));
 }
 
 /** Writes the hash soon, at most once per HASH_DELAY ms (browsers throttle frequent history updates). */
@@ -231,9 +291,15 @@ function scheduleHash() {
 
 /** Writes the current configuration into the URL hash (without adding history entries). */
 function writeHash() {
-  if (!state.config) return;
+  if (!state.config || state.restarting) return;
   const plain = sameJson(state.config, state.defaults) && state.activePreset === defaultPreset(state.defaults);
-  const hash = plain ? '' : encodeHash(state.defaults, state.config, state.activePreset);
+  let hash = '';
+  try {
+    hash = plain ? '' : hashForConfig(state.api, state.config, state.activePreset);
+  } catch (e) {
+    if (isTrap(e)) return void recoverFromTrap(e, 'writing the link');
+    throw e;
+  }
   const url = `${location.pathname}${location.search}${hash ? `#${hash}` : ''}`;
   if (url !== `${location.pathname}${location.search}${location.hash}`) history.replaceState(null, '', url);
   byId('permalink').href = hash ? `#${hash}` : '#';
@@ -309,8 +375,12 @@ function newSeed(button) {
   input.dispatchEvent(new Event('input', { bubbles: true }));
 }
 
-/** Reports an unexpected exception in the status line instead of letting it escape. */
+/** Reports an unexpected exception in the status line instead of letting it escape (a trap restarts the module). */
 function reportBug(e) {
+  if (isTrap(e)) {
+    recoverFromTrap(e, 'updating the page');
+    return;
+  }
   setStatus(`internal error (please report): ${e?.message ?? e}`, 'error');
   console.error(e);
 }
@@ -350,7 +420,7 @@ function drawPlaceholders() {
 
 /** Exposes hooks for the browser tests and benchmarks. */
 function exposeHooks() {
-  window.ddpp = {
+  window.ddpp = Object.freeze({
     /** Redraws every table and figure from the current result; returns the time taken in ms. */
     redraw() {
       const t = performance.now();
@@ -363,20 +433,32 @@ function exposeHooks() {
       update();
       return performance.now() - t;
     },
+    /** Makes the next run trap the module (a deliberate Rust panic), to test the recovery. */
+    trapOnNextRun() {
+      state.trapNextRun = true;
+    },
     get result() { return state.result; },
     get config() { return state.config; },
     get renderCount() { return state.renderCount; },
     /** Time (ms) the last Lab.run took. */
     get lastRunMs() { return state.lastRunMs; },
     get activePreset() { return state.activePreset; },
+    /** How many times the module trapped and was replaced. */
+    get restarts() { return state.restarts; },
+    /** True while a fresh module instance is loading. */
+    get restarting() { return state.restarting; },
     simulations: () => state.lab.simulations(),
-  };
+  });
 }
 
-/** Starts the page with the wasm exports ({Lab, defaults, presets, paperTable, parsePoles, version}). */
-export function start(api) {
+/**
+ * Starts the page with the wasm exports ({Lab, defaults, presets, paperTable, parsePoles,
+ * version, decodeHash, encodeHash}); `reload` resolves to a fresh instance's exports.
+ */
+export function start(api, reload) {
   try {
     state.api = api;
+    state.reload = reload;
     state.defaults = api.defaults();
     state.presets = api.presets();
     state.paper = api.paperTable();

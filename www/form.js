@@ -5,6 +5,7 @@
 import { STATES } from './figures.js';
 import { getPath, setPath, clone } from './paths.js';
 import { poleText, vectorText, matrixText, fmt } from './format.js';
+import { isTrap } from './engine.js';
 
 const U32_MAX = 4294967295;
 const byId = (id) => document.getElementById(id);
@@ -50,16 +51,25 @@ const SLIDERS = {
   },
 };
 
-/** Creates the six σ inputs (one per measured state) with their σ² read-outs. */
+/** Creates the six σ inputs (one per measured state) with their σ² read-outs (DOM calls, no markup). */
 export function buildNoiseGrid() {
   const grid = byId('noise-grid');
   grid.replaceChildren(...STATES.map((s, i) => {
     const wrap = document.createElement('div');
     wrap.className = 'field';
-    wrap.innerHTML = `<label for="sigma-${i}">σ ${s.name} (${s.unit})</label>`
-      + `<input id="sigma-${i}" type="number" min="0" step="any" aria-describedby="sigma-${i}-var sigma-${i}-error noise-hint">`
-      + `<output id="sigma-${i}-var" for="sigma-${i}" class="variance"></output>`
-      + `<p class="error" id="sigma-${i}-error" aria-live="polite"></p>`;
+    const label = document.createElement('label');
+    label.htmlFor = `sigma-${i}`;
+    label.textContent = `σ ${s.name} (${s.unit})`;
+    const input = document.createElement('input');
+    Object.assign(input, { id: `sigma-${i}`, type: 'number', min: '0', step: 'any' });
+    input.setAttribute('aria-describedby', `sigma-${i}-var sigma-${i}-error noise-hint`);
+    const out = document.createElement('output');
+    Object.assign(out, { id: `sigma-${i}-var`, className: 'variance' });
+    out.htmlFor = `sigma-${i}`;
+    const error = document.createElement('p');
+    Object.assign(error, { id: `sigma-${i}-error`, className: 'error' });
+    error.setAttribute('aria-live', 'polite');
+    wrap.append(label, input, out, error);
     return wrap;
   }));
 }
@@ -174,7 +184,7 @@ function readControl(field, input, parsePoles) {
   }
 }
 
-/** Reads the controls over a copy of `base`; returns the configuration and any field errors. */
+/** Reads the controls over a copy of `base`; returns the configuration and any field errors (a module trap is rethrown). */
 export function readForm(base, parsePoles) {
   const config = clone(base);
   const errors = [];
@@ -183,6 +193,7 @@ export function readForm(base, parsePoles) {
     try {
       setPath(config, f.path, readControl(f, byId(f.id), parsePoles));
     } catch (e) {
+      if (isTrap(e)) throw e;
       errors.push({ id: f.id, message: e?.message ?? String(e) });
     }
   }

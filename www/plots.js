@@ -1,24 +1,37 @@
 // Small generic Canvas 2D plotting helpers: high-DPI canvases, nice ticks, axes with labels and
 // units, line series, scatter markers and legends. No plotting library; no knowledge of ddpp.
 
-/** Colour-blind-safe palette (Okabe–Ito) plus greys. */
+/**
+ * Colour-blind-safe palette (Okabe–Ito, with orange and sky darkened) plus greys. Every colour
+ * that draws data has at least 3:1 contrast against the white plot background (WCAG 1.4.11);
+ * DATA_COLORS lists them for the test that checks it.
+ */
 export const COLORS = {
   blue: '#0072B2',
-  orange: '#E69F00',
+  orange: '#B36B00',
   green: '#009E73',
   vermillion: '#D55E00',
   purple: '#CC79A7',
-  sky: '#56B4E9',
+  sky: '#2A8FC7',
   black: '#222222',
-  grey: '#9a9a9a',
-  lightGrey: '#c8c8c8',
+  grey: '#767676',
+  lightGrey: '#8c8c8c',
   grid: '#e6e6e6',
   band: 'rgba(0, 114, 178, 0.08)',
+  bandEdge: '#0072B2',
   text: '#222222',
 };
 
-const FONT = '12px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif';
-const SMALL_FONT = '11px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif';
+/** The colours that carry data (lines, markers, the data-window edges). */
+export const DATA_COLORS = ['blue', 'orange', 'green', 'vermillion', 'purple', 'sky', 'black', 'grey', 'lightGrey', 'bandEdge'];
+
+/** Canvas text follows the reader's font size: 12 px at the page's default 14 px root. */
+function fontPx(base) {
+  const root = typeof document === 'undefined' ? 14 : parseFloat(getComputedStyle(document.documentElement).fontSize) || 14;
+  return `${(base * root) / 14}px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif`;
+}
+let FONT = fontPx(12);
+let SMALL_FONT = fontPx(11);
 const SUPERSCRIPT = { '-': '⁻', 0: '⁰', 1: '¹', 2: '²', 3: '³', 4: '⁴', 5: '⁵', 6: '⁶', 7: '⁷', 8: '⁸', 9: '⁹' };
 
 /** Sizes the canvas backing store for devicePixelRatio and returns a context drawing in CSS pixels. */
@@ -33,6 +46,8 @@ export function prepareCanvas(canvas) {
     canvas.height = h;
   }
   const ctx = canvas.getContext('2d');
+  FONT = fontPx(12);
+  SMALL_FONT = fontPx(11);
   ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
   ctx.clearRect(0, 0, width, height);
   ctx.font = FONT;
@@ -269,7 +284,7 @@ export function drawMarkers(ctx, points, sx, sy, shape, size, color) {
   }
 }
 
-/** Fills the vertical band x0 … x1 of the frame. */
+/** Fills the vertical band x0 … x1 of the frame and marks its edges with dashed lines (the fill alone is too faint to see). */
 export function shadeBand(ctx, frame, sx, x0, x1, color = COLORS.band) {
   const a = Math.max(frame.left, sx(x0));
   const b = Math.min(frame.left + frame.width, sx(x1));
@@ -277,6 +292,17 @@ export function shadeBand(ctx, frame, sx, x0, x1, color = COLORS.band) {
   ctx.save();
   ctx.fillStyle = color;
   ctx.fillRect(a, frame.top, b - a, frame.height);
+  ctx.strokeStyle = COLORS.bandEdge;
+  ctx.lineWidth = 1;
+  ctx.setLineDash([5, 3]);
+  ctx.beginPath();
+  for (const x of [sx(x0), sx(x1)]) {
+    if (x >= frame.left && x <= frame.left + frame.width) {
+      ctx.moveTo(Math.round(x) + 0.5, frame.top);
+      ctx.lineTo(Math.round(x) + 0.5, frame.top + frame.height);
+    }
+  }
+  ctx.stroke();
   ctx.restore();
 }
 

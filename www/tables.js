@@ -18,12 +18,31 @@ export const METRIC_ROWS = [
 
 const SUB_TITLES = ['Subsystem 1 (θw, θb, θ̇w, θ̇b)', 'Subsystem 2 (φ, φ̇)'];
 
-/** Creates an element with optional class, text and attributes. */
+/** Attribute names el() may set: fixed names the code uses, never text from a user or a link. */
+const ATTRIBUTE_NAME = /^(?:scope|colspan|rowspan|title|role|data-(?:col|metric|preset)|aria-(?:label|pressed|hidden))$/;
+
+/** An own property of `opts`, or undefined (an inherited one, e.g. a polluted prototype, is ignored). */
+function own(opts, key) {
+  return opts !== null && typeof opts === 'object' && Object.hasOwn(opts, key) ? opts[key] : undefined;
+}
+
+/**
+ * Creates an element with optional class, text and attributes. Reads only own properties of
+ * `opts`, sets text through textContent (never markup), and only allow-listed attribute names.
+ */
 export function el(tag, opts = {}, children = []) {
   const e = document.createElement(tag);
-  if (opts.cls) e.className = opts.cls;
-  if (opts.text !== undefined) e.textContent = opts.text;
-  for (const [k, v] of Object.entries(opts.attrs ?? {})) e.setAttribute(k, v);
+  const cls = own(opts, 'cls');
+  const text = own(opts, 'text');
+  const attrs = own(opts, 'attrs');
+  if (cls) e.className = cls;
+  if (text !== undefined) e.textContent = text;
+  if (attrs) {
+    for (const k of Object.keys(attrs)) {
+      if (!ATTRIBUTE_NAME.test(k)) throw new Error(`el(): attribute "${k}" is not allowed`);
+      e.setAttribute(k, String(attrs[k]));
+    }
+  }
   for (const c of children) e.append(c);
   return e;
 }
