@@ -407,6 +407,11 @@ function attachListeners() {
     state.notice = '';
     loadConfig(clone(state.defaults), defaultPreset(state.defaults));
   }));
+  // The skip link moves focus without touching the URL hash, which holds the setting.
+  document.querySelector('.skip-link')?.addEventListener('click', (e) => {
+    e.preventDefault();
+    byId('results').focus();
+  });
   byId('pole-zoom').addEventListener('change', scheduleDraw);
   window.addEventListener('hashchange', guarded(loadFromHash));
   window.addEventListener('resize', scheduleDraw);

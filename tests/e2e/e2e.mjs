@@ -4,70 +4,11 @@
 
 import fs from 'node:fs';
 import path from 'node:path';
-import { startServer, launchBrowser, waitForRender, renderCount, ROOT } from './lib.mjs';
+import { startServer, launchBrowser, waitForRender, renderCount, ROOT, results, check, assert, openPage, columnTexts, setValue, setAndRender, canvasPixels, settle } from './lib.mjs';
+import { runHostile } from './hostile.mjs';
 
 const OUT = path.join(ROOT, 'tests', 'e2e', 'out');
 const METRIC_KEYS = ['dlAd1', 'dA1', 'dB1', 'dlA1', 'dG1', 'dlAd2', 'dA2', 'dB2', 'dlA2', 'dG2'];
-const results = { passed: 0, failed: 0 };
-
-/** Runs one named check and prints its outcome. */
-async function check(name, fn) {
-  try {
-    await fn();
-    results.passed += 1;
-    console.log(`ok     ${name}`);
-  } catch (e) {
-    results.failed += 1;
-    console.log(`FAILED ${name}: ${e?.message ?? e}`);
-  }
-}
-
-/** Throws with `message` unless `cond` holds. */
-function assert(cond, message) {
-  if (!cond) throw new Error(message);
-}
-
-/** Opens a page at `hash`, collecting console errors and page errors into `problems`. */
-async function openPage(browser, url, problems, opts = {}) {
-  const page = await browser.newPage({ viewport: { width: opts.width ?? 1400, height: opts.height ?? 900 }, deviceScaleFactor: opts.scale ?? 1 });
-  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
-  page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
-  page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()}`));
-  await page.goto(url);
-  await waitForRender(page, 0, 20000);
-  return page;
-}
-
-/** The text of every metric cell of one column, keyed by metric. */
-function columnTexts(page, col) {
-  return page.$$eval(`#metrics td[data-col="${col}"]`, (cells) => Object.fromEntries(cells.map((c) => [c.dataset.metric, c.textContent])));
-}
-
-/** Sets a control's value and dispatches an input event, as typing would. */
-function setValue(page, selector, value) {
-  return page.$eval(selector, (el, v) => {
-    el.value = v;
-    el.dispatchEvent(new Event('input', { bubbles: true }));
-  }, value);
-}
-
-/** Sets a control and waits for the page to render the new result. */
-async function setAndRender(page, selector, value) {
-  const n = await renderCount(page);
-  await setValue(page, selector, value);
-  await waitForRender(page, n);
-}
-
-/** Pixels of the canvases that must survive a bad input. */
-function canvasPixels(page) {
-  return page.$$eval('canvas.plot', (cs) => cs.map((c) => c.toDataURL()));
-}
-
-/** Waits two animation frames so that a coalesced update has happened. */
-function settle(page) {
-  return page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-}
-
 /** Checks that a bad value in `selector` shows an error naming `field` and keeps the previous result. */
 async function expectRejected(page, selector, value, field, errorSelector, extra) {
   const metrics = await page.$eval('#metrics', (t) => t.textContent);
@@ -308,13 +249,11 @@ async function run(browser, url) {
     await phone.close();
   });
 
-  await check('full-page screenshot of the default page (1400 px) saved', async () => {
+  await check('full-page screenshot of the default page (1400 px) saved to tests/e2e/out', async () => {
     const shot = await openPage(browser, url, problems, { width: 1400, height: 900 });
     await settle(shot);
     fs.mkdirSync(OUT, { recursive: true });
-    fs.mkdirSync(path.join(ROOT, 'docs'), { recursive: true });
-    const png = await shot.screenshot({ fullPage: true, path: path.join(OUT, 'screenshot.png') });
-    fs.writeFileSync(path.join(ROOT, 'docs', 'screenshot.png'), png);
+    await shot.screenshot({ fullPage: true, path: path.join(OUT, 'screenshot.png') });
     await shot.close();
   });
 
@@ -328,6 +267,7 @@ let browser;
 try {
   browser = await launchBrowser();
   await run(browser, server.url);
+  await runHostile(browser, server.url);
 } catch (e) {
   results.failed += 1;
   console.log(`FAILED setup: ${e?.message ?? e}`);

@@ -49,3 +49,75 @@ export async function waitForRender(page, count, timeout = 10000) {
 export function renderCount(page) {
   return page.evaluate(() => (window.ddpp ? window.ddpp.renderCount : 0));
 }
+
+/**
+ * Runs in every page before its scripts: records Content-Security-Policy violations and the
+ * own property names of Object.prototype at start, so tests can tell whether either changed.
+ */
+const WATCH = () => {
+  window.__csp = [];
+  window.__protoBaseline = Object.getOwnPropertyNames(Object.prototype).sort().join(',');
+  document.addEventListener('securitypolicyviolation', (e) => window.__csp.push(`${e.violatedDirective} ${e.blockedURI}`));
+};
+
+export const results = { passed: 0, failed: 0 };
+
+/** Runs one named check and prints its outcome. */
+export async function check(name, fn) {
+  try {
+    await fn();
+    results.passed += 1;
+    console.log(`ok     ${name}`);
+  } catch (e) {
+    results.failed += 1;
+    console.log(`FAILED ${name}: ${e?.message ?? e}`);
+  }
+}
+
+/** Throws with `message` unless `cond` holds. */
+export function assert(cond, message) {
+  if (!cond) throw new Error(message);
+}
+
+/** Opens a page at `hash`, collecting console errors and page errors into `problems`. */
+export async function openPage(browser, url, problems, opts = {}) {
+  const page = await browser.newPage({ viewport: { width: opts.width ?? 1400, height: opts.height ?? 900 }, deviceScaleFactor: opts.scale ?? 1 });
+  await page.addInitScript(WATCH);
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
+  page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
+  page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()}`));
+  await page.goto(url);
+  await waitForRender(page, 0, 20000);
+  return page;
+}
+
+/** The text of every metric cell of one column, keyed by metric. */
+export function columnTexts(page, col) {
+  return page.$$eval(`#metrics td[data-col="${col}"]`, (cells) => Object.fromEntries(cells.map((c) => [c.dataset.metric, c.textContent])));
+}
+
+/** Sets a control's value and dispatches an input event, as typing would. */
+export function setValue(page, selector, value) {
+  return page.$eval(selector, (el, v) => {
+    el.value = v;
+    el.dispatchEvent(new Event('input', { bubbles: true }));
+  }, value);
+}
+
+/** Sets a control and waits for the page to render the new result. */
+export async function setAndRender(page, selector, value) {
+  const n = await renderCount(page);
+  await setValue(page, selector, value);
+  await waitForRender(page, n);
+}
+
+/** Pixels of the canvases that must survive a bad input. */
+export function canvasPixels(page) {
+  return page.$$eval('canvas.plot', (cs) => cs.map((c) => c.toDataURL()));
+}
+
+/** Waits two animation frames so that a coalesced update has happened. */
+export function settle(page) {
+  return page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+}
+

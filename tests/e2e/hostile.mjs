@@ -1,0 +1,223 @@
+// Hostile input in the browser: crafted links, hostile values typed into every control, the
+// Content-Security-Policy, recovery from a trap of the WebAssembly module, and the
+// accessibility fixes. Part of e2e.mjs (same server, browser and "N passed" count).
+
+import path from 'node:path';
+import { pathToFileURL } from 'node:url';
+import { check, assert, openPage, settle, setValue, renderCount, waitForRender, ROOT } from './lib.mjs';
+
+/** Payload that would set window.__pwned if any markup or handler from it ever ran. */
+const XSS = '<img src=x onerror="window.__pwned=1">';
+
+/** Links a stranger could share: prototype paths in several spellings, script in values, junk. */
+const HOSTILE_LINKS = [
+  ['the issue\'s prototype link', `target.explicit.__proto__.attrs=${encodeURIComponent(JSON.stringify({ onmouseover: 'window.__pwned=1', style: 'position:fixed;inset:0' }))}`],
+  ['__proto__ at the top', '__proto__.attrs=%7B%22onclick%22%3A%22window.__pwned%3D1%22%7D'],
+  ['percent-encoded __proto__', '%5F%5Fproto%5F%5F.attrs=1'],
+  ['constructor.prototype', 'constructor.prototype.attrs=1'],
+  ['bracket spelling', 'target[__proto__][attrs]=1'],
+  ['__proto__ inside a JSON value', `target.explicit=${encodeURIComponent('{"__proto__":{"attrs":{"onmouseover":"window.__pwned=1"}}}')}`],
+  ['markup in the pole list', `desiredPoles.sub1=${encodeURIComponent(JSON.stringify([XSS]))}`],
+  ['script in a method name', `solver.method=${encodeURIComponent('<script>window.__pwned=1</script>')}`],
+  ['script in a preset name', `preset=${encodeURIComponent('<svg onload="window.__pwned=1">')}`],
+  ['a start at 2^64 − 1', 'experiment.window.start=18446744073709551615'],
+  ['a broken escape', 'solver.method=%E0%A4%A'],
+  ['a 1 MB hash', `experiment.noiseScale=${'9'.repeat(1 << 20)}`],
+];
+
+/** Values typed into every control. */
+const HOSTILE_VALUES = ['4294967295', '18446744073709551615', '1e308', '-1', 'NaN', XSS];
+
+/** The state a hostile step must leave untouched: no script ran, no prototype changed, no trap. */
+async function assertUnharmed(page, what) {
+  const s = await page.evaluate(() => ({
+    pwned: window.__pwned,
+    protoNow: Object.getOwnPropertyNames(Object.prototype).sort().join(','),
+    protoStart: window.__protoBaseline,
+    attrs: ({}).attrs,
+    handlers: [...document.querySelectorAll('*')].flatMap((e) => [...e.attributes].map((a) => a.name)).filter((n) => n.startsWith('on')),
+    images: document.querySelectorAll('img, svg, iframe, object, embed').length,
+    scripts: document.querySelectorAll('script').length,
+    restarts: window.ddpp?.restarts,
+  }));
+  assert(s.pwned === undefined, `${what}: injected script ran`);
+  assert(s.protoNow === s.protoStart && s.attrs === undefined, `${what}: Object.prototype changed (${s.protoNow})`);
+  assert(s.handlers.length === 0, `${what}: event-handler attributes appeared: ${s.handlers.join(', ')}`);
+  assert(s.images === 0 && s.scripts === 1, `${what}: ${s.images} injected elements, ${s.scripts} scripts`);
+  assert(s.restarts === 0, `${what}: the module trapped (${s.restarts} restarts)`);
+}
+
+/** WCAG relative luminance of a #rrggbb colour. */
+function luminance(hex) {
+  const c = [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16) / 255).map((v) => (v <= 0.04045 ? v / 12.92 : ((v + 0.055) / 1.055) ** 2.4));
+  return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+}
+
+/** The controls a user can type into, by id (visible in the default layout). */
+const CONTROLS = [
+  'poles-sub1', 'poles-sub2', 'method', 'pf-order', 'target-kind', 'sigma-0', 'sigma-1', 'sigma-2', 'sigma-3', 'sigma-4', 'sigma-5',
+  'noise-scale', 'exc-kind', 'amp-0', 'amp-1', 'seed-excitation', 'seed-noise', 'window-start', 'window-length', 'samples',
+  'gain-sub1', 'gain-sub2', 'inertia', 'feedback',
+];
+/** Controls shown only for a chirp and an explicit target. */
+const HIDDEN_CONTROLS = ['chirp-start', 'chirp-end', 'ad-sub1', 'bd-sub1', 'ad-sub2', 'bd-sub2'];
+
+/** Types each hostile value into each control; a refused value must keep the result, and restoring the value must compute again. */
+async function typeHostileValues(page, ids) {
+  for (const id of ids) {
+    const original = await page.inputValue(`#${id}`);
+    const metrics = await page.$eval('#metrics', (t) => t.textContent);
+    let last = metrics; // the last good result on screen
+    for (const value of HOSTILE_VALUES) {
+      const n = await renderCount(page);
+      await setValue(page, `#${id}`, value);
+      await settle(page);
+      await settle(page);
+      await assertUnharmed(page, `#${id} = ${value.slice(0, 24)}`);
+      const rendered = (await renderCount(page)) > n;
+      const status = await page.textContent('#status');
+      const shown = await page.$eval('#metrics', (t) => t.textContent);
+      if (rendered) {
+        last = shown;
+      } else {
+        assert(/Not updated/.test(status), `#${id} = ${value}: neither computed nor refused (status "${status}")`);
+        assert(shown === last, `#${id} = ${value}: the last good result was not kept`);
+      }
+    }
+    const n = await renderCount(page);
+    await setValue(page, `#${id}`, original);
+    await waitForRender(page, n);
+    assert((await page.$eval('#metrics', (t) => t.textContent)) === metrics, `#${id}: restoring "${original}" did not bring the result back`);
+  }
+}
+
+/** All hostile-input checks on one browser. */
+export async function runHostile(browser, url) {
+  const problems = [];
+
+  await check('hostile links: no script runs, Object.prototype stays clean, each bad link is refused with the defaults shown', async () => {
+    const page = await openPage(browser, url, problems);
+    const defaults = await page.$eval('#metrics', (t) => t.textContent);
+    for (const [name, hash] of HOSTILE_LINKS) {
+      // Once as a fresh page, once as a hashchange on an open page.
+      const fresh = await openPage(browser, `${url}#${hash}`, problems);
+      await fresh.mouse.move(400, 500);
+      await fresh.mouse.move(700, 300);
+      await assertUnharmed(fresh, name);
+      const status = await fresh.textContent('#status');
+      assert(/not valid/.test(status) && status.length < 600, `${name}: status "${status.slice(0, 200)}"`);
+      assert((await fresh.$eval('#metrics', (t) => t.textContent)) === defaults, `${name}: the defaults are not shown`);
+      await fresh.close();
+      const n = await renderCount(page);
+      await page.evaluate((h) => { location.hash = h; }, hash);
+      await waitForRender(page, n);
+      await page.mouse.move(500, 400);
+      await assertUnharmed(page, `${name} (hashchange)`);
+      assert(/not valid/.test(await page.textContent('#status')), `${name} (hashchange): not refused`);
+    }
+    await page.close();
+  });
+
+  await check('hostile values typed into every control: refused or computed, never a trap, the last good result kept, computing again once restored', async () => {
+    const page = await openPage(browser, url, problems);
+    // A first edit leaves the preset (its paper column would otherwise vanish at the first value).
+    const n0 = await renderCount(page);
+    await setValue(page, '#noise-scale', '1');
+    await waitForRender(page, n0);
+    await typeHostileValues(page, CONTROLS);
+    for (const [id, value] of [['exc-kind', 'chirp'], ['target-kind', 'explicit']]) {
+      const n = await renderCount(page);
+      await setValue(page, `#${id}`, value);
+      await waitForRender(page, n);
+    }
+    await typeHostileValues(page, HIDDEN_CONTROLS);
+    await page.close();
+  });
+
+  await check('Content-Security-Policy: the page runs under it with no violation, and an injected inline script is blocked', async () => {
+    const own = []; // the deliberate violation is logged as a console error
+    const page = await openPage(browser, url, own);
+    assert((await page.evaluate(() => window.__csp)).length === 0, `violations: ${await page.evaluate(() => window.__csp.join('; '))}`);
+    const policy = await page.getAttribute('meta[http-equiv="Content-Security-Policy"]', 'content');
+    for (const part of ["script-src 'self' 'wasm-unsafe-eval'", "object-src 'none'", "base-uri 'none'"]) assert(policy.includes(part), `policy lacks ${part}`);
+    await page.evaluate(() => {
+      const s = document.createElement('script');
+      s.textContent = 'window.__inline = 1';
+      document.body.append(s);
+    });
+    await settle(page);
+    assert((await page.evaluate(() => window.__inline)) === undefined, 'an inline script ran');
+    const seen = await page.evaluate(() => window.__csp);
+    assert(seen.some((v) => v.startsWith('script-src')), `no violation reported: ${seen}`);
+    const unexpected = own.filter((p) => !/Content Security Policy/.test(p));
+    assert(unexpected.length === 0, unexpected.join('; '));
+    await page.close();
+  });
+
+  await check('a trap of the module: the page loads a fresh instance, restores the last good setting, says so, and computes again', async () => {
+    const page = await openPage(browser, url, []);
+    const before = await page.$eval('#metrics', (t) => t.textContent);
+    const m = await page.inputValue('#pf-order');
+    await page.evaluate(() => window.ddpp.trapOnNextRun());
+    await setValue(page, '#pf-order', '9');
+    await page.waitForFunction(() => window.ddpp.restarts === 1 && !window.ddpp.restarting, null, { timeout: 10000 });
+    await page.waitForFunction(() => /restarted/.test(document.getElementById('status').textContent), null, { timeout: 10000 });
+    assert((await page.inputValue('#pf-order')) === m, `M is ${await page.inputValue('#pf-order')}, not back at ${m}`);
+    assert((await page.$eval('#metrics', (t) => t.textContent)) === before, 'the results do not match the restored controls');
+    const status = await page.textContent('#status');
+    assert(/crashed/.test(status) && /last setting that worked/.test(status), `status "${status}"`);
+    const n = await renderCount(page);
+    await setValue(page, '#pf-order', '7');
+    await waitForRender(page, n);
+    assert((await page.$eval('#metrics', (t) => t.textContent)) !== before, 'the fresh instance does not compute');
+    assert((await page.evaluate(() => window.ddpp.restarts)) === 1, 'more than one restart');
+    await page.close();
+  });
+
+  await check('accessibility: skip link first, error regions rendered while empty, status not re-announced on slider steps', async () => {
+    const page = await openPage(browser, url, problems);
+    await page.keyboard.press('Tab');
+    assert((await page.evaluate(() => document.activeElement.className)) === 'skip-link', 'the first Tab stop is not the skip link');
+    await page.keyboard.press('Enter');
+    assert((await page.evaluate(() => document.activeElement.id)) === 'results', 'the skip link does not move focus to the results');
+    const hidden = await page.$$eval('.error', (els) => els.filter((e) => getComputedStyle(e).display === 'none').map((e) => e.id));
+    assert(hidden.length === 0, `display:none error regions: ${hidden.join(', ')}`);
+    await page.evaluate(() => {
+      window.__statusChanges = [];
+      const s = document.getElementById('status');
+      new MutationObserver(() => { window.__statusChanges.push(s.textContent); }).observe(s, { childList: true, characterData: true, subtree: true });
+    });
+    await page.focus('#pf-order-slider');
+    for (let i = 0; i < 5; i++) {
+      const n = await renderCount(page);
+      await page.keyboard.press(i % 2 ? 'ArrowLeft' : 'ArrowRight');
+      await waitForRender(page, n);
+    }
+    const changes = await page.evaluate(() => window.__statusChanges);
+    assert(changes.length === 0, `the status line changed ${changes.length} times on 5 slider steps: ${changes.join(' | ')}`);
+    assert((await page.textContent('#timing')).includes('ms'), 'timing line empty');
+    await page.close();
+  });
+
+  await check('accessibility: text follows the reader\'s default font size (no px root)', async () => {
+    const page = await browser.newPage();
+    const cdp = await page.context().newCDPSession(page);
+    await cdp.send('Page.enable');
+    await cdp.send('Page.setFontSizes', { fontSizes: { standard: 24 } });
+    await page.goto(url);
+    await waitForRender(page, 0, 20000);
+    const size = await page.evaluate(() => getComputedStyle(document.documentElement).fontSize);
+    assert(size === '21px', `root font size ${size}, expected 87.5 % of 24 px`);
+    await page.close();
+  });
+
+  await check('accessibility: every colour that draws data has ≥ 3:1 contrast on white (WCAG 1.4.11)', async () => {
+    const { COLORS, DATA_COLORS } = await import(pathToFileURL(path.join(ROOT, 'www', 'plots.js')).href);
+    const low = DATA_COLORS.map((k) => [k, 1.05 / (luminance(COLORS[k]) + 0.05)]).filter(([, r]) => r < 3);
+    assert(low.length === 0, `below 3:1: ${low.map(([k, r]) => `${k} ${r.toFixed(2)}`).join(', ')}`);
+  });
+
+  await check('no console errors, page errors or CSP violations during the hostile checks', async () => {
+    assert(problems.length === 0, problems.join('; '));
+  });
+}
