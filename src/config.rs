@@ -377,7 +377,9 @@ impl Config {
                         format!("has eigenvalue {} outside the unit circle; the target closed loop must be stable", crate::design::format_complex(*p)),
                     ));
                 }
-                if !is_controllable(&ad, &bd)? {
+                let controllable = is_controllable(&ad, &bd)
+                    .map_err(|e| Error::invalid(base.clone(), format!("(ad, bd) cannot be checked for controllability ({e}); are the entries of a sensible size?")))?;
+                if !controllable {
                     return Err(Error::invalid(base, "(ad, bd) must be controllable"));
                 }
                 poles.push(eig);

@@ -83,8 +83,8 @@ pub struct Reachability {
 }
 
 /// [`Reachability::statistic`] above which a target counts as unreachable and the solve is
-/// refused. For reachable targets it stayed below 0.9 in 240 noisy trials (n = 3 … 8,
-/// m = 2, 3, σ/signal = 1e-4 … 1e-1, `tests/multi_input.rs`).
+/// refused. For reachable targets it stayed below 0.9 in 120 noisy trials (n = 3, 5, 8;
+/// m = 2, 3; σ/signal = 1e-4 … 1e-1); `tests/multi_input.rs` keeps 36 of them below 1.25.
 pub const UNREACHABLE_STATISTIC: f64 = 5.0;
 /// [`Reachability::residual`] below which a target is reachable to rounding (exact data).
 pub const EXACT_RESIDUAL: f64 = 1e-9;
