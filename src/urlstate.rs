@@ -249,6 +249,7 @@ pub fn decode_hash(hash: &str) -> Result<Link> {
     let mut seen: Vec<String> = Vec::new();
     let mut preset_id: Option<String> = None;
     let mut patch = Map::new();
+    let mut entries: Vec<(String, Value)> = Vec::new();
     for part in parts {
         let Some((raw_key, raw_value)) = part.split_once('=').filter(|(k, _)| !k.is_empty()) else {
             return Err(Error::invalid("link", format!("has {}, which is not a setting=value pair", quote(part))));
@@ -283,6 +284,7 @@ pub fn decode_hash(hash: &str) -> Result<Link> {
             check_no_forbidden_keys(&v, &key)?;
             v
         };
+        entries.push((key.clone(), parsed.clone()));
         set_path(&mut patch, &key, parsed);
     }
     let mut base = match &preset_id {
@@ -291,8 +293,31 @@ pub fn decode_hash(hash: &str) -> Result<Link> {
     };
     let changed = !patch.is_empty();
     merge(&mut base, Value::Object(patch));
-    let config = Config::from_value(base)?;
+    let config = match Config::from_value(base) {
+        Ok(c) => c,
+        Err(e) => return Err(name_the_entry(&entries).unwrap_or(e)),
+    };
     Ok(Link { config, preset_id: if changed { None } else { preset_id } })
+}
+
+/// The first entry that serde refuses on its own, as an error naming its setting (the
+/// WebAssembly module does not track paths in serde's errors, so the merged error names only
+/// `config`); `None` when each is fine alone.
+fn name_the_entry(entries: &[(String, Value)]) -> Option<Error> {
+    for (key, value) in entries {
+        let mut alone = Map::new();
+        set_path(&mut alone, key, value.clone());
+        let mut trial = defaults_json().ok()?;
+        merge(&mut trial, Value::Object(alone));
+        if let Err(e) = Config::from_value(trial) {
+            let why = match e {
+                Error::Invalid { message, .. } => message,
+                other => other.to_string(),
+            };
+            return Some(Error::invalid(key.clone(), format!("in the link {why}")));
+        }
+    }
+    None
 }
 
 fn diff_leaves(base: &Value, config: &Value, prefix: &str, out: &mut Vec<(String, Value)>) {

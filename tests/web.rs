@@ -146,3 +146,18 @@ fn identify_accepts_own_data() {
     let f = out["f"][0][0].as_f64().unwrap();
     assert!((a - 0.5).abs() < 1e-10 && (f + 0.3).abs() < 1e-10, "{out}");
 }
+
+#[wasm_bindgen_test]
+fn the_link_codec_round_trips_and_refuses_prototype_paths_through_javascript() {
+    let mut patch = ddpp::Config::default();
+    patch.solver.prefilter.order = 9;
+    let hash = ddpp::wasm::encode_hash(to_js(&serde_json::to_value(&patch).unwrap()), None).unwrap();
+    assert_eq!(hash, "solver.prefilter.order=9");
+    let back = from_js(ddpp::wasm::decode_hash(&format!("#{hash}")).unwrap());
+    assert_eq!(back["config"]["solver"]["prefilter"]["order"], 9);
+    assert_eq!(back["presetId"], serde_json::Value::Null);
+    let e = ddpp::wasm::decode_hash("target.explicit.__proto__.attrs=1").map_err(JsValue::from).unwrap_err();
+    assert!(js_error_message(e).contains("not a setting"));
+    let e = ddpp::wasm::decode_hash(&"x".repeat(1 << 20)).map_err(JsValue::from).unwrap_err();
+    assert!(js_error_message(e).contains("too long"));
+}
