@@ -25,6 +25,8 @@
 //!   Regelungstechnik 20 (1972) 297–300.
 //! - \[Hey68\] M. Heymann, "Comments on pole assignment in multi-input controllable linear
 //!   systems", IEEE Trans. Automatic Control 13 (1968) 748–749.
+//! - \[BM58\] G. E. P. Box, M. E. Muller, "A note on the generation of random normal deviates",
+//!   Annals of Mathematical Statistics 29 (1958) 610–611.
 //! - \[BV21\] D. Blackman, S. Vigna, "Scrambled linear pseudorandom number generators", ACM TOMS
 //!   47 (2021).
 #![warn(missing_docs)]

@@ -1,53 +1,52 @@
-//! The crate's random numbers: small, specified exactly, identical on every platform.
+//! The crate's random numbers: a named, pinned generator behind `rand`'s traits, so that a seed
+//! printed on the page gives the same data natively, in node and in the browser.
 //!
-//! The generator is xoshiro256++ seeded through SplitMix64, uniform doubles take the top 53 bits,
-//! and normal deviates use the Box–Muller transform. Written out here (rather than taken from a
-//! crate whose algorithm may change between versions) so that a seed printed on the page gives
-//! the same data natively, in node and in the browser, now and after dependency updates.
+//! - The generator is xoshiro256++ ([`rand_xoshiro::Xoshiro256PlusPlus`], version pinned by
+//!   Cargo.lock), seeded through SplitMix64 (`SeedableRng::seed_from_u64`).
+//! - Uniform doubles are `rand`'s `StandardUniform` for `f64`: the top 53 bits times 2⁻⁵³, on
+//!   `[0, 1)`.
+//! - Normal deviates use the Box–Muller transform written here (not `rand_distr`'s ziggurat,
+//!   whose tables and rejection steps could change between versions); the second deviate of each
+//!   pair is kept for the next call.
+//!
+//! `tests` below pins the first values of the streams the experiment uses: if a dependency update
+//! ever changed them, every seed a teacher has shared would silently show other data.
+//!
+//! Fresh seeds (the page's "new" buttons, `ddpp … --seed random`) come from the operating system
+//! through [`getrandom`] (in the browser, `crypto.getRandomValues`) and are shown to the user, so
+//! the run can be reproduced.
 //!
 //! ## Reference
-//! Blackman & Vigna, "Scrambled linear pseudorandom number generators" \[BV21\].
+//! Blackman & Vigna, "Scrambled linear pseudorandom number generators" \[BV21\]; G. E. P. Box,
+//! M. E. Muller, "A note on the generation of random normal deviates", Ann. Math. Stat. 29
+//! (1958) \[BM58\].
 
-/// xoshiro256++ pseudorandom generator.
+use rand::{Rng as _, RngExt, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+use crate::error::{Error, Result};
+
+/// A seeded generator: xoshiro256++ with a Box–Muller normal on top.
 #[derive(Debug, Clone)]
 pub struct Rng {
-    s: [u64; 4],
+    inner: Xoshiro256PlusPlus,
     spare_normal: Option<f64>,
-}
-
-fn splitmix64(state: &mut u64) -> u64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
 }
 
 impl Rng {
     /// A generator whose whole stream is determined by `seed`.
     pub fn new(seed: u64) -> Self {
-        let mut sm = seed;
-        let s = [splitmix64(&mut sm), splitmix64(&mut sm), splitmix64(&mut sm), splitmix64(&mut sm)];
-        Rng { s, spare_normal: None }
+        Rng { inner: Xoshiro256PlusPlus::seed_from_u64(seed), spare_normal: None }
     }
 
     /// Next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
-        let s = &mut self.s;
-        let result = s[0].wrapping_add(s[3]).rotate_left(23).wrapping_add(s[0]);
-        let t = s[1] << 17;
-        s[2] ^= s[0];
-        s[3] ^= s[1];
-        s[1] ^= s[2];
-        s[0] ^= s[3];
-        s[2] ^= t;
-        s[3] = s[3].rotate_left(45);
-        result
+        self.inner.next_u64()
     }
 
-    /// Uniform on `[0, 1)` with 53 random bits.
+    /// Uniform on `[0, 1)` with 53 random bits (`rand`'s `StandardUniform`).
     pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+        self.inner.random::<f64>()
     }
 
     /// Standard normal deviate (Box–Muller; the second deviate of each pair is kept).
@@ -65,6 +64,15 @@ impl Rng {
     }
 }
 
+/// A fresh seed from the operating system's random source (the browser's
+/// `crypto.getRandomValues` in the page), for the "new" buttons and `--seed random`.
+///
+/// # Errors
+/// [`Error::NotSupported`] when the platform offers no random source.
+pub fn fresh_seed() -> Result<u32> {
+    getrandom::u32().map_err(|e| Error::NotSupported(format!("no random source for a fresh seed: {e}")))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -72,12 +80,40 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
-    fn xoshiro_matches_the_reference_stream() {
+    fn xoshiro_matches_the_authors_reference_stream() {
         // Reference: xoshiro256++ with state {1, 2, 3, 4} (from the authors' C code) gives
         // 41943041, 58720359, 3588806011781223, 3591011842654386, ...
-        let mut r = Rng { s: [1, 2, 3, 4], spare_normal: None };
+        let mut seed = [0u8; 32];
+        for (i, s) in [1u64, 2, 3, 4].iter().enumerate() {
+            seed[8 * i..8 * i + 8].copy_from_slice(&s.to_le_bytes());
+        }
+        let mut r = Xoshiro256PlusPlus::from_seed(seed);
         let got: Vec<u64> = (0..4).map(|_| r.next_u64()).collect();
         assert_eq!(got, vec![41943041, 58720359, 3588806011781223, 3591011842654386]);
+    }
+
+    /// The contract with every shared link: these are the first draws of the streams the
+    /// experiment uses for seed 1 (excitation stream `(1 << 32) | 1`, noise stream
+    /// `(2 << 32) | 1`), as the crate's own xoshiro256++ + SplitMix64 gave them before it moved
+    /// to `rand`/`rand_xoshiro`.
+    #[test]
+    fn the_first_values_of_a_seed_never_change() {
+        let mut r = Rng::new((1u64 << 32) | 1);
+        let bits: Vec<u64> = (0..3).map(|_| r.next_u64()).collect();
+        assert_eq!(bits, vec![12171701501959486355, 11595567084186370859, 9007757698832682653]);
+        let mut r = Rng::new((1u64 << 32) | 1);
+        let want = [0.6598292605634776, 0.6285969511938134, 0.48831152331487104];
+        for w in want {
+            assert!((r.uniform() - w).abs() < 1e-16, "uniform stream changed");
+        }
+        let mut r = Rng::new((2u64 << 32) | 1);
+        let want = [-0.5685019366025531, 0.03203832807248629, -1.4877914205110045, -0.46003770157787377];
+        for w in want {
+            let z = r.normal();
+            assert!((z - w).abs() < 1e-14, "normal stream changed: {z} vs {w}");
+        }
+        let mut r = Rng::new(0);
+        assert_eq!(r.next_u64(), 5987356902031041503);
     }
 
     #[test]
@@ -96,10 +132,25 @@ mod tests {
 
     #[test]
     fn same_seed_same_stream_different_seed_different_stream() {
-        let a: Vec<u64> = { let mut r = Rng::new(42); (0..8).map(|_| r.next_u64()).collect() };
-        let b: Vec<u64> = { let mut r = Rng::new(42); (0..8).map(|_| r.next_u64()).collect() };
-        let c: Vec<u64> = { let mut r = Rng::new(43); (0..8).map(|_| r.next_u64()).collect() };
+        let a: Vec<u64> = {
+            let mut r = Rng::new(42);
+            (0..8).map(|_| r.next_u64()).collect()
+        };
+        let b: Vec<u64> = {
+            let mut r = Rng::new(42);
+            (0..8).map(|_| r.next_u64()).collect()
+        };
+        let c: Vec<u64> = {
+            let mut r = Rng::new(43);
+            (0..8).map(|_| r.next_u64()).collect()
+        };
         assert_eq!(a, b);
         assert_ne!(a, c);
+    }
+
+    #[test]
+    fn fresh_seeds_come_from_the_platform_and_differ() {
+        let seeds: Vec<u32> = (0..4).map(|_| fresh_seed().unwrap()).collect();
+        assert!(seeds.windows(2).any(|w| w[0] != w[1]), "{seeds:?}");
     }
 }
