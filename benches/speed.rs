@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use ddpp::config::Config;
 use ddpp::experiment::{excitation_signal, simulate, Lab};
-use ddpp::table::table2;
+use ddpp::studies::table2;
 
 /// Median and minimum time per call over batches filling about `budget`.
 fn bench<F: FnMut()>(name: &str, budget: Duration, mut f: F) -> f64 {

@@ -7,9 +7,7 @@ use serde::Serialize;
 use crate::config::{preset, presets, rows_of, Config, TargetKind, COLUMNS};
 use crate::design::Pole;
 use crate::error::{Error, Result};
-use crate::experiment::{excitation_signal, simulate, standard_noise};
-use crate::solver::Method;
-use crate::table::{percentile, seeds_for, table2, METRICS};
+use crate::studies::{sweep, table2, METRICS};
 
 /// Usage text.
 pub const USAGE: &str = "\
@@ -226,16 +224,10 @@ fn cmd_table2(args: &[String]) -> Result<String> {
 }
 
 /// `ddpp simulate`: the experiment's data `{x, u, v, config}`; `x` holds the measured states.
+/// The recording stage of the pipeline ([`crate::experiment::Lab::record`]), so the data are
+/// exactly those `run` solves.
 fn cmd_simulate(cfg: &Config) -> Result<String> {
-    let v = cfg.validate()?;
-    let e = &cfg.experiment;
-    let h = cfg.sampling_period;
-    let exc = excitation_signal(&e.excitation, e.samples, h, e.seeds.excitation);
-    let z = standard_noise(e.samples, e.seeds.noise);
-    let noise = DMatrix::from_fn(6, e.samples + 1, |i, k| v.noise_std[i] * z[(i, k)]);
-    let fb = (e.feedback == crate::config::Feedback::Measured).then_some(&noise);
-    let traj = simulate(&cfg.robot.constants(1.0), &v.initial_gain, &exc, h, e.substeps, fb)?;
-    let measured = &traj.states + &noise;
+    let rec = crate::experiment::Lab::new().record(cfg)?;
     #[derive(Serialize)]
     struct Out<'a> {
         x: Vec<Vec<f64>>,
@@ -244,62 +236,7 @@ fn cmd_simulate(cfg: &Config) -> Result<String> {
         config: &'a Config,
     }
     let cols = |m: &DMatrix<f64>| rows_of(&m.transpose());
-    to_json(&Out { x: cols(&measured), u: cols(&traj.inputs), v: cols(&exc), config: cfg })
-}
-
-/// One line of `ddpp sweep`.
-#[derive(Debug, Clone, Serialize)]
-#[serde(rename_all = "camelCase")]
-pub struct SweepRow {
-    /// Prefilter order M.
-    pub prefilter_order: usize,
-    /// Median, 10 % and 90 % of δλ(Ad1).
-    pub dl_ad1: [f64; 3],
-    /// Median, 10 % and 90 % of δλ(Ad2).
-    pub dl_ad2: [f64; 3],
-    /// Seeds whose solve failed.
-    pub failures: usize,
-}
-
-/// δλ(Ad1), δλ(Ad2) statistics of TLS with prefilter order `from ..= to` on the default
-/// (column (d)) configuration.
-///
-/// # Errors
-/// Invalid range or configuration.
-pub fn sweep(from: usize, to: usize, seeds: usize) -> Result<Vec<SweepRow>> {
-    let base = Config::default();
-    if from < 1 || to < from || to > base.experiment.window.length {
-        return Err(Error::invalid(
-            "--prefilter-order",
-            format!("must be FROM..TO with 1 ≤ FROM ≤ TO ≤ {} (got {from}..{to})", base.experiment.window.length),
-        ));
-    }
-    let mut lab = crate::experiment::Lab::new();
-    let mut out = Vec::new();
-    let mut per_m: Vec<(Vec<f64>, Vec<f64>, usize)> = vec![(Vec::new(), Vec::new(), 0); to - from + 1];
-    for j in 0..seeds {
-        for (idx, order) in (from..=to).enumerate() {
-            let mut c = base.clone();
-            c.experiment.seeds = seeds_for(j);
-            c.solver.method = Method::Tls;
-            c.solver.prefilter = crate::config::PrefilterConfig { enabled: true, order };
-            let r = lab.run(&c)?;
-            match (r.selected_metrics(0), r.selected_metrics(1)) {
-                (Some(a), Some(b)) => {
-                    per_m[idx].0.push(a.pole_error);
-                    per_m[idx].1.push(b.pole_error);
-                }
-                _ => per_m[idx].2 += 1,
-            }
-        }
-    }
-    for (idx, (mut a, mut b, failures)) in per_m.into_iter().enumerate() {
-        a.sort_by(f64::total_cmp);
-        b.sort_by(f64::total_cmp);
-        let stat = |v: &[f64]| [percentile(v, 0.5), percentile(v, 0.1), percentile(v, 0.9)];
-        out.push(SweepRow { prefilter_order: from + idx, dl_ad1: stat(&a), dl_ad2: stat(&b), failures });
-    }
-    Ok(out)
+    to_json(&Out { x: cols(&rec.measured), u: cols(&rec.inputs), v: cols(&rec.excitation), config: cfg })
 }
 
 fn parse_weights(args: &[String], flag: &str, default: &[f64]) -> Result<Vec<f64>> {

@@ -1,7 +1,8 @@
 //! The one configuration type, its validation into a [`ValidConfig`], and the presets of
 //! Table 2 of \[SY17\].
 //!
-//! Every field has a default (the paper's value, or SPEC's where the paper is silent), so a
+//! Every field has a default (the paper's value, or the reading documented in the README's "Known
+//! errors in the paper, and the readings used here" where the paper is silent), so a
 //! JSON configuration need only name what it changes. Unknown fields are rejected.
 
 use nalgebra::DMatrix;
@@ -30,7 +31,8 @@ impl<T> PerSubsystem<T> {
     }
 }
 
-/// Which target pair `(Ad, Bd)` of eq. (7) the solver uses (SPEC §3).
+/// Which target pair `(Ad, Bd)` of eq. (7) the solver uses (the paper does not say; see the
+/// README's readings).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum TargetKind {
@@ -185,7 +187,7 @@ pub struct ExperimentConfig {
 
 /// Default RK4 substeps per sample; chosen by the convergence test in `tests/` (stays within
 /// 1e-7 of a 2000-substep reference over the whole default experiment, and reproduces the
-/// noiseless column (a) of SPEC §5, whose δλ(Ad2) is set by the integration error).
+/// noiseless column (a) of Table 2, whose δλ(Ad2) is set by the integration error).
 pub const DEFAULT_SUBSTEPS: usize = 40;
 
 impl Default for ExperimentConfig {

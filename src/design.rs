@@ -200,7 +200,7 @@ pub fn is_controllable(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<bool> {
 
 /// The controllable canonical pair with eigenvalues `poles`:
 /// `Ad = [0 I; −a_n … −a_1]`, `Bd = e_n`, where `z^n + a_1 z^{n−1} + … + a_n = Π (z − p_j)`
-/// (SPEC §3, the default target of eq. (7)).
+/// (the default target of eq. (7); the README's "readings" explain why it reproduces Table 2 best).
 pub fn canonical_pair(poles: &[C64]) -> (DMatrix<f64>, DMatrix<f64>) {
     let n = poles.len();
     let c = poly_from_roots(poles);

@@ -8,7 +8,7 @@
 //!
 //! Layers, dependencies pointing one way:
 //! - numerics: [`linalg`], [`rng`], [`robot`], [`design`], [`solver`], [`metrics`];
-//! - experiment: [`config`], [`experiment`], [`identify`] (own data), [`table`], [`urlstate`]
+//! - experiment: [`config`], [`experiment`], [`identify`] (own data), [`studies`], [`urlstate`]
 //!   (the page's URL hash, decoded against an allow-list);
 //! - the WebAssembly boundary (`wasm`, compiled for `wasm32` only).
 //!
@@ -43,7 +43,7 @@ pub mod metrics;
 pub mod rng;
 pub mod robot;
 pub mod solver;
-pub mod table;
+pub mod studies;
 pub mod urlstate;
 
 #[cfg(target_arch = "wasm32")]

@@ -1,4 +1,5 @@
-//! Error metrics of Table 2 of \[SY17\], eqs. (65)–(68), as SPEC §4 defines them.
+//! Error metrics of Table 2 of \[SY17\], eqs. (65)–(68); ΔG in the convention that reproduces the
+//! printed table (see the README's known errors).
 
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};

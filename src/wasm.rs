@@ -63,7 +63,7 @@ pub fn presets() -> Result<JsValue, JsError> {
 }
 
 /// The paper's Table 2 values as `{columns, metrics, values}`: `values[c][k]` is metric
-/// `metrics[k]` (the order of [`crate::table::METRICS`]) of column `columns[c]`.
+/// `metrics[k]` (the order of [`crate::studies::METRICS`]) of column `columns[c]`.
 #[wasm_bindgen(js_name = paperTable)]
 pub fn paper_table() -> Result<JsValue, JsError> {
     #[derive(Serialize)]
@@ -74,8 +74,8 @@ pub fn paper_table() -> Result<JsValue, JsError> {
     }
     to_js(&Out {
         columns: crate::config::COLUMNS.to_vec(),
-        metrics: crate::table::METRICS.to_vec(),
-        values: crate::table::PAPER.iter().map(|r| r.to_vec()).collect(),
+        metrics: crate::studies::METRICS.to_vec(),
+        values: crate::studies::PAPER.iter().map(|r| r.to_vec()).collect(),
     })
 }
 

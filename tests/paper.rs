@@ -1,4 +1,5 @@
-//! Known answers from the paper (eqs. (60)–(64), Table 2 (initial)) and SPEC §5.
+//! Known answers from the paper (eqs. (60)–(64), Table 2 (initial)) and the checked readings
+//! listed in tests/fixtures/paper.json (see the README's known errors).
 //! Runs natively (`cargo test`) and under wasm32 (`wasm-pack test --node`) unchanged.
 
 #[cfg(target_arch = "wasm32")]
@@ -71,7 +72,7 @@ fn eq64_gains_follow_from_lqr_on_the_nominal_model_with_spec_weights() {
 /// The three larger poles of Λ1 and 0.7835 of Λ2 are `eig(Â + B̂F)` on the nominal model with the
 /// printed F, to the printed 4 digits. The poles near 6e-5 are too sensitive to F's rounding
 /// (the printed F gives 9.98e-5 and 5.62e-5): they come from the unrounded LQR gain instead
-/// (SPEC §1 words this loosely).
+/// (a common restatement of the paper words this loosely).
 #[test]
 fn eq62_63_desired_poles_are_the_nominal_closed_loop_poles_of_the_design() {
     let p = paper();
@@ -104,8 +105,8 @@ fn eq62_63_desired_poles_are_the_nominal_closed_loop_poles_of_the_design() {
 fn table2_initial_column_equals_the_checked_row_to_the_printed_digits() {
     let p = paper();
     let r = ddpp::run(&Config::default()).unwrap();
-    let got = ddpp::table::metric_values(&r.subsystems[0].initial, &r.subsystems[1].initial);
-    for (k, name) in ddpp::table::METRICS.iter().enumerate() {
+    let got = ddpp::studies::metric_values(&r.subsystems[0].initial, &r.subsystems[1].initial);
+    for (k, name) in ddpp::studies::METRICS.iter().enumerate() {
         let want = p.initial_checked.values[k];
         let half = p.initial_checked.half_unit[k];
         assert!((got[k] - want).abs() <= half * (1.0 + 1e-9), "{name}: {} vs checked {want} (±{half})", got[k]);

@@ -9,7 +9,7 @@ mod common;
 use common::{median, paper};
 use ddpp::config::{preset, Config, ExcitationKind, Feedback};
 use ddpp::experiment::{excitation_signal, rk4_step, simulate, standard_noise, Lab};
-use ddpp::table::seeds_for;
+use ddpp::studies::seeds_for;
 
 #[test]
 fn column_a_noiseless_ls_on_the_nonlinear_robot_is_accurate() {
@@ -47,8 +47,8 @@ fn table2_orderings_hold_over_50_seeds_and_medians_are_within_2x_of_spec() {
     for (id, (m1, m2)) in &got {
         let want1 = p.spec_medians.dl_ad1[id];
         let want2 = p.spec_medians.dl_ad2[id];
-        assert!(m1 / want1 < 2.0 && want1 / m1 < 2.0, "column ({id}) median δλ(Ad1) {m1} vs SPEC {want1}");
-        assert!(m2 / want2 < 2.0 && want2 / m2 < 2.0, "column ({id}) median δλ(Ad2) {m2} vs SPEC {want2}");
+        assert!(m1 / want1 < 2.0 && want1 / m1 < 2.0, "column ({id}) median δλ(Ad1) {m1} vs the independent reference {want1}");
+        assert!(m2 / want2 < 2.0 && want2 / m2 < 2.0, "column ({id}) median δλ(Ad2) {m2} vs the independent reference {want2}");
     }
 }
 

@@ -62,5 +62,5 @@ pub fn rel_diff(got: &DMatrix<f64>, want: &DMatrix<f64>) -> f64 {
 
 pub fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
-    ddpp::table::percentile(&v, 0.5)
+    ddpp::studies::percentile(&v, 0.5)
 }

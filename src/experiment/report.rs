@@ -1,0 +1,245 @@
+//! What a run reports, as it crosses to JSON and JavaScript: the per-solve outcomes, the
+//! per-subsystem results and the time series of the whole run.
+
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+
+use crate::linalg::C64;
+use crate::metrics::Metrics;
+use crate::solver::Method;
+
+/// Complex numbers as `[re, im]` pairs for JSON.
+pub fn pairs(z: &[C64]) -> Vec<[f64; 2]> {
+    z.iter().map(|z| [z.re, z.im]).collect()
+}
+
+/// A matrix pair as arrays of rows.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct MatrixPair {
+    /// n × n.
+    pub a: Vec<Vec<f64>>,
+    /// n × m.
+    pub b: Vec<Vec<f64>>,
+}
+
+/// The successful outcome of one solve.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SolveOutcome {
+    /// Gain F (m × n).
+    pub f: Vec<Vec<f64>>,
+    /// Transformation T (n × n).
+    pub t: Vec<Vec<f64>>,
+    /// Identified Â.
+    pub a: Vec<Vec<f64>>,
+    /// Identified B̂.
+    pub b: Vec<Vec<f64>>,
+    /// Achieved closed-loop poles `eig(A + B F)` with the true (A, B).
+    pub closed_loop_poles: Vec<[f64; 2]>,
+    /// Identified open-loop poles `eig(Â)`.
+    pub model_poles: Vec<[f64; 2]>,
+    /// Singular values and conditioning.
+    pub diagnostics: crate::solver::Diagnostics,
+    /// Table 2 metrics.
+    pub metrics: Metrics,
+}
+
+/// One solve (LS, TLS, TLS+PF, …) of one subsystem: an outcome or the reason there is none.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SolveReport {
+    /// `LS`, `TLS`, `TLS+PF`, `LS+PF`.
+    pub label: String,
+    /// Method.
+    pub method: Method,
+    /// Prefilter order (1 = none).
+    pub prefilter_order: usize,
+    /// Why the solve failed, if it did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// The result, if it succeeded.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub outcome: Option<SolveOutcome>,
+}
+
+/// Everything a run reports about one subsystem.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SubsystemResult {
+    /// `sub1` or `sub2`.
+    pub name: String,
+    /// Indices of its states in the robot state.
+    pub states: Vec<usize>,
+    /// Desired poles Λ.
+    pub desired_poles: Vec<[f64; 2]>,
+    /// Closed-loop poles of the initial gain on the true model, `eig(A + B F_init)`.
+    pub initial_poles: Vec<[f64; 2]>,
+    /// Open-loop poles of the true model.
+    pub true_poles: Vec<[f64; 2]>,
+    /// True discrete model (A, B).
+    pub true_model: MatrixPair,
+    /// Nominal model.
+    pub nominal_model: MatrixPair,
+    /// Target pair (Ad, Bd).
+    pub target: MatrixPair,
+    /// Table 2 column (initial): nominal model and initial gain against the truth.
+    pub initial: Metrics,
+    /// Eq. (46) check: RMS of the prefiltered over the raw exciting signal in the window.
+    pub excitation_ratio: f64,
+    /// The solves, `LS`, `TLS`, `TLS+PF` (and `LS+PF` when selected).
+    pub solves: Vec<SolveReport>,
+}
+
+/// Signals for Fig. 2 (b) and Fig. 3 (c, d): the prefiltered noise and excitation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Prefiltered {
+    /// Order M.
+    pub order: usize,
+    /// Time of each prefiltered noise sample (the last input sample of its window), s.
+    pub noise_time: Vec<f64>,
+    /// Prefiltered noise, per sample, 6 values.
+    pub noise: Series,
+    /// Time of each prefiltered excitation sample, s.
+    pub excitation_time: Vec<f64>,
+    /// Prefiltered excitation, per sample, 2 values.
+    pub excitation: Series,
+}
+
+/// The result of one run, as it crosses to JSON and JavaScript.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct RunResult {
+    /// Sample times 0 … K h (s).
+    pub time: Vec<f64>,
+    /// True states per sample (6).
+    pub states: Series,
+    /// Measured states per sample (6).
+    pub measured: Series,
+    /// Measurement noise per sample (6).
+    pub noise: Series,
+    /// Applied inputs per sample (2), K samples.
+    pub inputs: Series,
+    /// Exciting signal per sample (2), K samples.
+    pub excitation: Series,
+    /// Prefiltered noise and excitation at the selected prefilter order.
+    pub prefiltered: Prefiltered,
+    /// Both subsystems.
+    pub subsystems: Vec<SubsystemResult>,
+    /// Label of the solve the configuration selects (for display).
+    pub selected: String,
+    /// The solve the configuration selects, by method and prefilter order.
+    pub selected_solve: SolveId,
+    /// Warnings (eq. (46) and the like).
+    pub warnings: Vec<String>,
+}
+
+pub(crate) fn columns_rows(m: &DMatrix<f64>) -> Series {
+    // A column-major channels × samples matrix is already samples-major: one copy.
+    Series { width: m.nrows(), data: m.as_slice().to_vec() }
+}
+
+/// A multichannel time series stored flat, sample after sample (`width` values each).
+///
+/// Serialises as an array of rows (one array of `width` numbers per sample), the shape the CLI
+/// prints; the WebAssembly boundary hands the flat buffer to JavaScript as a `Float64Array`.
+/// `series[k]` is sample k.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Series {
+    /// Values per sample.
+    pub width: usize,
+    /// `samples × width` values, sample-major.
+    pub data: Vec<f64>,
+}
+
+impl Series {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.data.len().checked_div(self.width).unwrap_or(0)
+    }
+
+    /// True when there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The samples, each a slice of `width` values.
+    pub fn iter(&self) -> impl Iterator<Item = &[f64]> {
+        self.data.chunks(self.width.max(1))
+    }
+}
+
+impl std::ops::Index<usize> for Series {
+    type Output = [f64];
+    fn index(&self, k: usize) -> &[f64] {
+        &self.data[k * self.width..(k + 1) * self.width]
+    }
+}
+
+impl Serialize for Series {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeSeq;
+        let mut seq = s.serialize_seq(Some(self.len()))?;
+        for row in self.iter() {
+            seq.serialize_element(row)?;
+        }
+        seq.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Series {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let rows: Vec<Vec<f64>> = Vec::deserialize(d)?;
+        let width = rows.first().map(|r| r.len()).unwrap_or(0);
+        if rows.iter().any(|r| r.len() != width) {
+            return Err(serde::de::Error::custom("every sample must have the same number of values"));
+        }
+        Ok(Series { width, data: rows.concat() })
+    }
+}
+
+pub(crate) fn solve_label(method: Method, order: usize) -> String {
+    if order > 1 {
+        format!("{}+PF", method.label())
+    } else {
+        method.label().to_string()
+    }
+}
+
+/// Which solve: its method and prefilter order (1 = none).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SolveId {
+    /// `ls` or `tls`.
+    pub method: Method,
+    /// Prefilter order M (1 = none).
+    pub prefilter_order: usize,
+}
+
+impl SolveReport {
+    /// This solve's method and order.
+    pub fn id(&self) -> SolveId {
+        SolveId { method: self.method, prefilter_order: self.prefilter_order }
+    }
+}
+
+impl SubsystemResult {
+    /// The solve `id`, if this run has it.
+    pub fn solve(&self, id: SolveId) -> Option<&SolveReport> {
+        self.solves.iter().find(|s| s.id() == id)
+    }
+}
+
+impl RunResult {
+    /// The selected solve of subsystem `sub` (0 or 1).
+    pub fn selected_report(&self, sub: usize) -> Option<&SolveReport> {
+        self.subsystems.get(sub)?.solve(self.selected_solve)
+    }
+
+    /// Metrics of the selected solve of subsystem `sub` (0 or 1), if it succeeded.
+    pub fn selected_metrics(&self, sub: usize) -> Option<Metrics> {
+        self.selected_report(sub)?.outcome.as_ref().map(|o| o.metrics)
+    }
+}
+

@@ -1,0 +1,136 @@
+//! The closed-loop experiment of Sec. 4.3 of \[SY17\]: the exciting signal, the measurement
+//! noise and the RK4 simulation of the nonlinear robot (eq. (50)) under `u = F x + v`.
+
+use nalgebra::DMatrix;
+
+use crate::config::{ExcitationConfig, ExcitationKind};
+use crate::error::{Error, Result, Sig};
+use crate::rng::Rng;
+use crate::robot::{Constants, SUBSYSTEM_STATES};
+
+/// Stream tag of the excitation generator (see [`crate::config::Seeds`]).
+pub const EXCITATION_STREAM: u64 = 1;
+/// Stream tag of the noise generator.
+pub const NOISE_STREAM: u64 = 2;
+
+fn stream_rng(stream: u64, seed: u32) -> Rng {
+    Rng::new((stream << 32) | u64::from(seed))
+}
+
+/// The exciting signal v (2 × K): random `a_i (2U − 1)`, drawn v1 then v2 at each sample, or
+/// the linear chirp `a_i cos(2π (f0 t + (f1 − f0) t² / (2 t1)))`, `t = k h`, `t1 = K h`.
+pub fn excitation_signal(cfg: &ExcitationConfig, samples: usize, h: f64, seed: u32) -> DMatrix<f64> {
+    let a = [cfg.amplitude.first().copied().unwrap_or(0.0), cfg.amplitude.get(1).copied().unwrap_or(0.0)];
+    let mut v = DMatrix::zeros(2, samples);
+    match cfg.kind {
+        ExcitationKind::Random => {
+            let mut rng = stream_rng(EXCITATION_STREAM, seed);
+            for k in 0..samples {
+                for (i, ai) in a.iter().enumerate() {
+                    v[(i, k)] = ai * (2.0 * rng.uniform() - 1.0);
+                }
+            }
+        }
+        ExcitationKind::Chirp => {
+            let t1 = samples as f64 * h;
+            for k in 0..samples {
+                let t = k as f64 * h;
+                let phase = 2.0 * std::f64::consts::PI * (cfg.chirp_start * t + (cfg.chirp_end - cfg.chirp_start) * t * t / (2.0 * t1));
+                for (i, ai) in a.iter().enumerate() {
+                    v[(i, k)] = ai * phase.cos();
+                }
+            }
+        }
+    }
+    v
+}
+
+/// Standard normal deviates, 6 × (K+1), from the noise seed; the noise is `diag(σ)` times this,
+/// so changing a σ never changes which numbers are drawn.
+pub fn standard_noise(samples: usize, seed: u32) -> DMatrix<f64> {
+    let mut rng = stream_rng(NOISE_STREAM, seed);
+    let mut z = DMatrix::zeros(6, samples + 1);
+    for k in 0..=samples {
+        for i in 0..6 {
+            z[(i, k)] = rng.normal();
+        }
+    }
+    z
+}
+
+/// One classical Runge–Kutta step of eq. (50) with the input held.
+#[inline]
+pub fn rk4_step(c: &Constants, x: &[f64; 6], u: &[f64; 2], dt: f64) -> [f64; 6] {
+    let add = |x: &[f64; 6], k: &[f64; 6], s: f64| -> [f64; 6] {
+        let mut y = *x;
+        for i in 0..6 {
+            y[i] += s * k[i];
+        }
+        y
+    };
+    let k1 = c.derivative(x, u);
+    let k2 = c.derivative(&add(x, &k1, dt / 2.0), u);
+    let k3 = c.derivative(&add(x, &k2, dt / 2.0), u);
+    let k4 = c.derivative(&add(x, &k3, dt), u);
+    let mut y = *x;
+    for i in 0..6 {
+        y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+    y
+}
+
+/// States (6 × (K+1)) and applied inputs (2 × K) of one closed-loop run.
+#[derive(Debug, Clone)]
+pub struct Trajectory {
+    /// True states x(0) … x(K).
+    pub states: DMatrix<f64>,
+    /// Applied inputs u(0) … u(K−1) = F x(k) + v(k).
+    pub inputs: DMatrix<f64>,
+}
+
+/// Largest |θb| (rad) before the simulation is declared to have fallen over.
+pub const FALL_ANGLE: f64 = std::f64::consts::FRAC_PI_2;
+
+/// Simulates the nonlinear robot from x = 0 for K samples under `u(k) = F x_fb(k) + v(k)`, the
+/// input held over each sample and integrated by `substeps` RK4 steps. `x_fb` is the true state,
+/// or the measured one when `measurement_noise` (6 × (K+1)) is given.
+///
+/// # Errors
+/// [`Error::Invalid`] on `initialGain` when the closed loop is unstable (the body falls past 90°
+/// or the state overflows).
+pub fn simulate(c: &Constants, gains: &[DMatrix<f64>; 2], v: &DMatrix<f64>, h: f64, substeps: usize, measurement_noise: Option<&DMatrix<f64>>) -> Result<Trajectory> {
+    let samples = v.ncols();
+    let mut states = DMatrix::zeros(6, samples + 1);
+    let mut inputs = DMatrix::zeros(2, samples);
+    let mut x = [0.0_f64; 6];
+    let dt = h / substeps.max(1) as f64;
+    let f1: Vec<f64> = gains[0].iter().copied().collect();
+    let f2: Vec<f64> = gains[1].iter().copied().collect();
+    for k in 0..samples {
+        let mut fb = x;
+        if let Some(noise) = measurement_noise {
+            for (i, xi) in fb.iter_mut().enumerate() {
+                *xi += noise[(i, k)];
+            }
+        }
+        let u1: f64 = f1.iter().zip(SUBSYSTEM_STATES[0]).map(|(f, &i)| f * fb[i]).sum::<f64>() + v[(0, k)];
+        let u2: f64 = f2.iter().zip(SUBSYSTEM_STATES[1]).map(|(f, &i)| f * fb[i]).sum::<f64>() + v[(1, k)];
+        let u = [u1, u2];
+        inputs[(0, k)] = u1;
+        inputs[(1, k)] = u2;
+        for _ in 0..substeps.max(1) {
+            x = rk4_step(c, &x, &u, dt);
+        }
+        if x.iter().any(|s| !s.is_finite()) || x[1].abs() > FALL_ANGLE {
+            return Err(Error::invalid(
+                "initialGain",
+                format!("does not stabilise the robot: the body falls past 90° at t = {} s; use a stabilising gain", Sig((k + 1) as f64 * h, 3)),
+            ));
+        }
+        for i in 0..6 {
+            states[(i, k + 1)] = x[i];
+        }
+    }
+    Ok(Trajectory { states, inputs })
+}
+

@@ -1,0 +1,8 @@
+//! Studies over many seeds: Table 2 of \[SY17\] ([`table2`]) and the prefilter-order sweep
+//! ([`sweep`]), re-exported here.
+
+pub mod sweep;
+pub mod table2;
+
+pub use sweep::*;
+pub use table2::*;
