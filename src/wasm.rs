@@ -1,37 +1,37 @@
-//! The WebAssembly boundary: the only module that mentions `wasm_bindgen`, `js_sys` or `JsValue`.
+//! The WebAssembly boundary: the only module that mentions `wasm_bindgen`, `js_sys`, `web_sys`,
+//! `serde_wasm_bindgen` or `JsValue`.
 //!
-//! Every export is a few lines: deserialize → call the core → serialize. Data cross as the same
-//! camelCase JSON shapes as the CLI (see [`crate::config::Config`] and
-//! [`crate::experiment::RunResult`]). Errors become JavaScript `Error`s whose message names the
-//! field.
+//! Every export is a few lines: deserialize → call the core → serialize. Values cross with
+//! serde-wasm-bindgen in the CLI's camelCase shapes (see [`crate::config::Config`] and
+//! [`crate::experiment::RunResult`]); time series cross as `Float64Array`s. Errors become
+//! JavaScript `Error`s whose message names the field.
+//!
+//! serde-wasm-bindgen's struct deserializer reads only the fields a struct declares, so unknown
+//! fields would be skipped silently. Objects from JavaScript are therefore read into a
+//! `serde_json::Value` first (its `deserialize_any` sees every own key) and then into the Rust
+//! type, where `deny_unknown_fields` applies.
 
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
 use crate::error::Error;
 
-/// Rust → JavaScript through JSON text: `serde_json` writes it and the engine's `JSON.parse`
-/// reads it. This keeps one serialisation path (the CLI's), is exact for doubles (shortest
-/// round-trip digits), and is smaller and faster than building objects field by field.
+fn internal(what: impl std::fmt::Display) -> JsError {
+    JsError::new(&format!("internal error (please report): {what}"))
+}
+
+/// Rust → JavaScript: plain objects and arrays (maps as objects, 64-bit integers as numbers).
 fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsError> {
-    let text = serde_json::to_string(v).map_err(|e| JsError::new(&format!("internal error (please report): {e}")))?;
-    js_sys::JSON::parse(&text).map_err(|_| JsError::new("internal error (please report): result is not JSON"))
+    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(internal)
 }
 
-/// JavaScript → Rust through `JSON.stringify`, so that `deny_unknown_fields` applies.
-fn json_text(v: &JsValue, what: &str) -> Result<String, JsError> {
-    js_sys::JSON::stringify(v)
-        .ok()
-        .and_then(|s| s.as_string())
-        .ok_or_else(|| JsError::new(&format!("{what} must be a JSON-compatible object")))
-}
-
-fn from_js<T: serde::de::DeserializeOwned>(v: JsValue, what: &str) -> Result<T, JsError> {
-    serde_json::from_str(&json_text(&v, what)?).map_err(|e| JsError::new(&format!("{what} is not valid: {e}")))
+/// JavaScript → `serde_json::Value` (every own enumerable key, so unknown fields stay visible).
+fn value_from_js(v: JsValue, what: &str) -> Result<serde_json::Value, JsError> {
+    serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("{what} is not valid: {e}")))
 }
 
 fn config_from_js(v: JsValue) -> Result<crate::config::Config, JsError> {
-    crate::config::Config::from_json(&json_text(&v, "config")?).map_err(js_err)
+    crate::config::Config::from_value(value_from_js(v, "config")?).map_err(js_err)
 }
 
 fn js_err(e: Error) -> JsError {
@@ -99,8 +99,15 @@ pub fn validate_config(config: JsValue) -> Result<(), JsError> {
 /// `identify` input and output shapes).
 #[wasm_bindgen]
 pub fn identify(input: JsValue) -> Result<JsValue, JsError> {
-    let i: crate::identify::IdentifyInput = from_js(input, "input")?;
+    let i: crate::identify::IdentifyInput = crate::config::from_value_with_path(value_from_js(input, "input")?, "input").map_err(js_err)?;
     to_js(&crate::identify::identify(&i).map_err(js_err)?)
+}
+
+/// A fresh random seed from the browser's `crypto.getRandomValues` (through getrandom), for the
+/// "new" buttons; the page shows it so that the run can be reproduced.
+#[wasm_bindgen(js_name = freshSeed)]
+pub fn fresh_seed() -> Result<u32, JsError> {
+    crate::rng::fresh_seed().map_err(js_err)
 }
 
 /// Decodes a location hash into `{config, presetId}` against the configuration's allow-list
@@ -160,29 +167,27 @@ impl Lab {
         struct Analysis<'a> {
             subsystems: &'a [crate::experiment::SubsystemResult],
             selected: &'a str,
+            selected_solve: crate::experiment::SolveId,
             warnings: &'a [String],
         }
-        let obj = to_js(&Analysis { subsystems: &r.subsystems, selected: &r.selected, warnings: &r.warnings })?;
-        let set = |target: &JsValue, key: &str, data: &[f64]| -> Result<(), JsError> {
-            js_sys::Reflect::set(target, &JsValue::from_str(key), &js_sys::Float64Array::from(data))
-                .map(|_| ())
-                .map_err(|_| JsError::new("internal error (please report): cannot build the result"))
+        let obj = to_js(&Analysis { subsystems: &r.subsystems, selected: &r.selected, selected_solve: r.selected_solve, warnings: &r.warnings })?;
+        let set = |target: &JsValue, key: &str, value: &JsValue| -> Result<(), JsError> {
+            js_sys::Reflect::set(target, &JsValue::from_str(key), value).map(|_| ()).map_err(|_| internal("cannot build the result"))
         };
-        set(&obj, "time", &r.time)?;
-        set(&obj, "states", &r.states.data)?;
-        set(&obj, "measured", &r.measured.data)?;
-        set(&obj, "noise", &r.noise.data)?;
-        set(&obj, "inputs", &r.inputs.data)?;
-        set(&obj, "excitation", &r.excitation.data)?;
+        let series = |data: &[f64]| -> JsValue { js_sys::Float64Array::from(data).into() };
+        set(&obj, "time", &series(&r.time))?;
+        set(&obj, "states", &series(&r.states.data))?;
+        set(&obj, "measured", &series(&r.measured.data))?;
+        set(&obj, "noise", &series(&r.noise.data))?;
+        set(&obj, "inputs", &series(&r.inputs.data))?;
+        set(&obj, "excitation", &series(&r.excitation.data))?;
         let pf = js_sys::Object::new();
-        js_sys::Reflect::set(&pf, &JsValue::from_str("order"), &JsValue::from_f64(r.prefiltered.order as f64))
-            .map_err(|_| JsError::new("internal error (please report): cannot build the result"))?;
-        set(&pf, "noiseTime", &r.prefiltered.noise_time)?;
-        set(&pf, "noise", &r.prefiltered.noise.data)?;
-        set(&pf, "excitationTime", &r.prefiltered.excitation_time)?;
-        set(&pf, "excitation", &r.prefiltered.excitation.data)?;
-        js_sys::Reflect::set(&obj, &JsValue::from_str("prefiltered"), &pf)
-            .map_err(|_| JsError::new("internal error (please report): cannot build the result"))?;
+        set(&pf, "order", &JsValue::from_f64(r.prefiltered.order as f64))?;
+        set(&pf, "noiseTime", &series(&r.prefiltered.noise_time))?;
+        set(&pf, "noise", &series(&r.prefiltered.noise.data))?;
+        set(&pf, "excitationTime", &series(&r.prefiltered.excitation_time))?;
+        set(&pf, "excitation", &series(&r.prefiltered.excitation.data))?;
+        set(&obj, "prefiltered", &pf)?;
         Ok(obj)
     }
 

@@ -161,3 +161,16 @@ fn the_link_codec_round_trips_and_refuses_prototype_paths_through_javascript() {
     let e = ddpp::wasm::decode_hash(&"x".repeat(1 << 20)).map_err(JsValue::from).unwrap_err();
     assert!(js_error_message(e).contains("too long"));
 }
+
+#[wasm_bindgen_test]
+fn serde_wasm_bindgen_keeps_unknown_fields_visible_and_reads_own_properties_only() {
+    // Unknown fields deep inside are rejected by name (the object goes through serde_json::Value).
+    let mut lab = ddpp::wasm::Lab::new();
+    let e = lab.run(to_js(&serde_json::json!({"solver": {"prefilter": {"ordr": 3}}}))).map(|_| ()).map_err(JsValue::from).unwrap_err();
+    assert!(js_error_message(e).contains("ordr"));
+    // An inherited property (a polluted prototype) is not read: only own keys cross.
+    let proto = js_sys::Object::new();
+    js_sys::Reflect::set(&proto, &JsValue::from_str("sampels"), &JsValue::from_f64(1.0)).unwrap();
+    let config = js_sys::Object::create(&proto);
+    assert!(lab.run(config.into()).is_ok());
+}
