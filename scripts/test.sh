@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# The one command that sets up and runs every test: lints, native tests (cargo test), the same
-# core tests and the boundary tests under wasm32 in node (wasm-pack test --node), and the browser
-# end-to-end test in Debian's Chromium (Playwright). Installs whatever is missing first.
+# The one command that sets up and runs every test: lints, native tests (cargo test, with the
+# property tests), the same core tests and the boundary tests under wasm32 in node (wasm-pack test
+# --node), the check that the committed pkg/ was built from these sources, and the browser
+# end-to-end test of that pkg/ in Debian's Chromium (Playwright). Installs whatever is missing
+# first. After changing Rust code, run `bash scripts/build.sh` and commit pkg/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
@@ -21,8 +23,9 @@ cargo test
 step "wasm32 tests in node (wasm-pack test --node)"
 wasm-pack test --node --release --mode no-install
 
-step "build pkg/"
-bash scripts/build.sh
+step "the committed pkg/ matches its sources (pkg/stamp.json)"
+node scripts/pkg-stamp.mjs --check
+node tests/pkg/stamp.mjs
 
 step "browser end-to-end test (Chromium)"
 node tests/e2e/e2e.mjs

@@ -3,7 +3,9 @@
 // prints one line per check and ends with "N passed, M failed" (exit code 1 if any failed).
 
 import fs from 'node:fs';
+import os from 'node:os';
 import path from 'node:path';
+import { spawn } from 'node:child_process';
 import { startServer, launchBrowser, waitForRender, renderCount, ROOT, results, check, assert, openPage, columnTexts, setValue, setAndRender, canvasPixels, settle } from './lib.mjs';
 import { runHostile } from './hostile.mjs';
 
@@ -255,6 +257,31 @@ async function run(browser, url) {
     fs.mkdirSync(OUT, { recursive: true });
     await shot.screenshot({ fullPage: true, path: path.join(OUT, 'screenshot.png') });
     await shot.close();
+  });
+
+  await check('www/ and pkg/ copied alone to a plain static server (python3 -m http.server) work', async () => {
+    const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'ddpp-static-'));
+    fs.cpSync(path.join(ROOT, 'www'), path.join(dir, 'www'), { recursive: true });
+    fs.cpSync(path.join(ROOT, 'pkg'), path.join(dir, 'pkg'), { recursive: true });
+    const py = spawn('python3', ['-u', '-m', 'http.server', '0', '--bind', '127.0.0.1', '--directory', dir], { stdio: ['ignore', 'pipe', 'pipe'] });
+    try {
+      const port = await new Promise((resolve, reject) => {
+        const timer = setTimeout(() => reject(new Error('python3 -m http.server did not start')), 10000);
+        py.stdout.on('data', (d) => {
+          const m = /port (\d+)/.exec(String(d));
+          if (m) { clearTimeout(timer); resolve(m[1]); }
+        });
+      });
+      const own = [];
+      const copy = await openPage(browser, `http://127.0.0.1:${port}/www/`, own);
+      const cells = await columnTexts(copy, 'TLS+PF');
+      assert(Number.isFinite(Number(cells.dlAd1)), `δλ(Ad1) shows "${cells.dlAd1}"`);
+      assert(own.length === 0, own.join('; '));
+      await copy.close();
+    } finally {
+      py.kill();
+      fs.rmSync(dir, { recursive: true, force: true });
+    }
   });
 
   await check('no console errors or page errors during the whole test', async () => {

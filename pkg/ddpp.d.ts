@@ -1,0 +1,151 @@
+/* tslint:disable */
+/* eslint-disable */
+
+/**
+ * A stateful lab that caches the pipeline's stages between runs.
+ */
+export class Lab {
+    free(): void;
+    [Symbol.dispose](): void;
+    /**
+     * A lab with empty caches.
+     */
+    constructor();
+    /**
+     * Runs the pipeline like [`Lab::run`], but returns the time series as flat `Float64Array`s
+     * (sample-major: `states[k * 6 + i]` is state i at sample k; `inputs`, `excitation`: 2 per
+     * sample) instead of arrays of rows. Copying a typed array is a memcpy, where parsing
+     * ~15 000 numbers as JSON costs milliseconds: this is the call the page makes on every
+     * redraw. Everything else has the same shape as [`Lab::run`].
+     */
+    runFast(config: any): any;
+    /**
+     * Runs the pipeline for a configuration object (missing fields take their defaults, unknown
+     * fields are rejected) and returns the result object.
+     */
+    run(config: any): any;
+    /**
+     * How many times the robot has been integrated (the cache's effect, for tests).
+     */
+    simulations(): number;
+}
+
+/**
+ * Decodes a location hash into `{config, presetId}` against the configuration's allow-list
+ * (see [`crate::urlstate`]); throws an `Error` naming the link or the setting.
+ */
+export function decodeHash(hash: string): any;
+
+/**
+ * The default configuration (Table 2 column (d)).
+ */
+export function defaults(): any;
+
+/**
+ * The hash (without `#`) for a configuration: `preset=ID`, or its differences from the
+ * defaults.
+ */
+export function encodeHash(config: any, preset_id?: string | null): string;
+
+/**
+ * A fresh random seed from the browser's `crypto.getRandomValues` (through getrandom), for the
+ * "new" buttons; the page shows it so that the run can be reproduced.
+ */
+export function freshSeed(): number;
+
+/**
+ * Runs the data-driven pole-placement method on a user's own recorded data (the CLI's
+ * `identify` input and output shapes).
+ */
+export function identify(input: any): any;
+
+/**
+ * The paper's Table 2 values as `{columns, metrics, values}`: `values[c][k]` is metric
+ * `metrics[k]` (the order of [`crate::studies::METRICS`]) of column `columns[c]`.
+ */
+export function paperTable(): any;
+
+/**
+ * Parses a typed pole list (`0.5, 0.3+0.2i, 0.3-0.2i`) into `[[re, im], …]`, checking that it
+ * has `count` self-conjugate poles inside the unit circle. Errors name `field`.
+ */
+export function parsePoles(text: string, count: number, field: string): any;
+
+/**
+ * The six Table 2 presets `{id, label, description, config}`.
+ */
+export function presets(): any;
+
+/**
+ * Installs the panic hook (a panic would otherwise show as "unreachable" with no message).
+ */
+export function start(): void;
+
+/**
+ * Panics on purpose, so that the browser tests can check that the page survives a trap of the
+ * module (it re-instantiates it and restores the last good setting). Nothing else calls it.
+ */
+export function trapForTesting(): void;
+
+/**
+ * Validates a configuration; throws an `Error` naming the first bad field.
+ */
+export function validateConfig(config: any): void;
+
+/**
+ * The crate version.
+ */
+export function version(): string;
+
+export type InitInput = RequestInfo | URL | Response | BufferSource | WebAssembly.Module;
+
+export interface InitOutput {
+    readonly memory: WebAssembly.Memory;
+    readonly __wbg_lab_free: (a: number, b: number) => void;
+    readonly decodeHash: (a: number, b: number) => [number, number, number];
+    readonly defaults: () => [number, number, number];
+    readonly encodeHash: (a: any, b: number, c: number) => [number, number, number, number];
+    readonly freshSeed: () => [number, number, number];
+    readonly identify: (a: any) => [number, number, number];
+    readonly lab_new: () => number;
+    readonly lab_run: (a: number, b: any) => [number, number, number];
+    readonly lab_runFast: (a: number, b: any) => [number, number, number];
+    readonly lab_simulations: (a: number) => number;
+    readonly paperTable: () => [number, number, number];
+    readonly parsePoles: (a: number, b: number, c: number, d: number, e: number) => [number, number, number];
+    readonly presets: () => [number, number, number];
+    readonly start: () => void;
+    readonly trapForTesting: () => void;
+    readonly validateConfig: (a: any) => [number, number];
+    readonly version: () => [number, number];
+    readonly __wbindgen_malloc: (a: number, b: number) => number;
+    readonly __wbindgen_realloc: (a: number, b: number, c: number, d: number) => number;
+    readonly __wbindgen_free: (a: number, b: number, c: number) => void;
+    readonly __wbindgen_exn_store: (a: number) => void;
+    readonly __externref_table_alloc: () => number;
+    readonly __wbindgen_externrefs: WebAssembly.Table;
+    readonly __externref_table_dealloc: (a: number) => void;
+    readonly __wbindgen_start: () => void;
+}
+
+export type SyncInitInput = BufferSource | WebAssembly.Module;
+
+/**
+ * Instantiates the given `module`, which can either be bytes or
+ * a precompiled `WebAssembly.Module`.
+ *
+ * @param {{ module: SyncInitInput }} module - Passing `SyncInitInput` directly is deprecated.
+ *
+ * @returns {InitOutput}
+ */
+export function initSync(module: { module: SyncInitInput } | SyncInitInput): InitOutput;
+
+/**
+ * If `module_or_path` is {RequestInfo} or {URL}, makes a request and
+ * for everything else, calls `WebAssembly.instantiate` directly.
+ *
+ * @param {{ module_or_path: InitInput | Promise<InitInput> }} module_or_path - Passing `InitInput` directly is deprecated.
+ *
+ * @returns {Promise<InitOutput>}
+ */
+export default function __wbg_init (module_or_path?: { module_or_path: InitInput | Promise<InitInput> } | InitInput | Promise<InitInput>): Promise<InitOutput>;
