@@ -15,13 +15,16 @@ ddpp — data-driven pole placement (Shwe & Yamamoto 2017)
 
 usage:
   ddpp table2 [--seeds K] [--target canonical|nominal] [--json]
-  ddpp simulate CONFIG.json|-        experiment data as JSON {x, u, v, config}
+  ddpp simulate [CONFIG.json|-] [--preset ID] [--link URL#HASH] [--seed N|random]
+                                     experiment data as JSON {x, u, v, config}
   ddpp identify FILE.json|-          F, T, A, B from recorded data
                                      {x0, u0, ad, bd | poles [, target: canonical|data], method, prefilterOrder}
   ddpp sweep --prefilter-order FROM..TO [--seeds K] [--json]
-  ddpp run [CONFIG.json|-] [--preset ID] [--link URL#HASH]
+  ddpp run [CONFIG.json|-] [--preset ID] [--link URL#HASH] [--seed N|random]
                                      the full pipeline, result as JSON (--link: a setting
-                                     copied from the page's address bar)
+                                     copied from the page's address bar; --seed random: fresh
+                                     seeds, printed on standard error; also --seed-excitation N,
+                                     --seed-noise N)
   ddpp lqr [--q1 W,W,W,W] [--q2 W,W] [--r R] [CONFIG.json|-]
                                      LQR gains on the nominal model and their closed-loop poles,
                                      as a config patch {initialGain, desiredPoles}
@@ -31,11 +34,12 @@ CONFIG.json holds any subset of the configuration (missing fields take the paper
 '-' reads standard input.";
 
 /// Runs the tool on `args` (without the program name), with `read` mapping a path (or `-`)
-/// to its contents. Returns what to print on standard output.
+/// to its contents and `note` receiving messages for standard error (the seeds of a
+/// `--seed random` run). Returns what to print on standard output.
 ///
 /// # Errors
 /// An [`Error`] whose message names the offending field or argument.
-pub fn main_with(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>) -> Result<String> {
+pub fn main_with(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, note: &mut dyn FnMut(&str)) -> Result<String> {
     let Some(cmd) = args.first() else {
         return Err(Error::invalid("command", format!("is missing\n{USAGE}")));
     };
@@ -45,7 +49,8 @@ pub fn main_with(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>
         "--version" | "-V" => Ok(format!("ddpp {}", crate::VERSION)),
         "table2" => cmd_table2(rest),
         "simulate" => {
-            let cfg = load_config(rest.first().map(String::as_str), read)?;
+            let (cfg, extra) = experiment_config(rest, read, note)?;
+            no_extra(&extra)?;
             cmd_simulate(&cfg)
         }
         "identify" => {
@@ -55,30 +60,85 @@ pub fn main_with(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>
         }
         "sweep" => cmd_sweep(rest),
         "run" => {
-            let mut cfg = None;
-            let mut i = 0;
-            while i < rest.len() {
-                if rest[i] == "--preset" {
-                    let id = rest.get(i + 1).ok_or_else(|| Error::invalid("--preset", "needs an identifier"))?;
-                    cfg = Some(preset(id)?.config);
-                    i += 2;
-                } else if rest[i] == "--link" {
-                    let link = rest.get(i + 1).ok_or_else(|| Error::invalid("--link", "needs the page's address or its #hash"))?;
-                    let hash = link.split_once('#').map(|(_, h)| h).unwrap_or(link);
-                    cfg = Some(crate::urlstate::decode_hash(hash)?.config);
-                    i += 2;
-                } else {
-                    cfg = Some(load_config(Some(&rest[i]), read)?);
-                    i += 1;
-                }
-            }
-            let r = crate::experiment::run(&cfg.unwrap_or_default())?;
-            to_json(&r)
+            let (cfg, extra) = experiment_config(rest, read, note)?;
+            no_extra(&extra)?;
+            to_json(&crate::experiment::run(&cfg)?)
         }
         "lqr" => cmd_lqr(rest, read),
         "defaults" => to_json(&Config::default()),
         "presets" => to_json(&presets()),
         other => Err(Error::invalid("command", format!("\"{other}\" is unknown\n{USAGE}"))),
+    }
+}
+
+/// Reads the configuration of an experiment command: `[CONFIG.json|-] [--preset ID]
+/// [--link URL#HASH] [--seed N|random] [--seed-excitation N] [--seed-noise N]` (later ones
+/// override earlier ones; seeds last). Returns it with the arguments it did not consume.
+fn experiment_config(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, note: &mut dyn FnMut(&str)) -> Result<(Config, Vec<String>)> {
+    let mut cfg = Config::default();
+    let mut extra = Vec::new();
+    let mut seeds: Vec<(&str, &str)> = Vec::new();
+    let mut i = 0;
+    while i < args.len() {
+        let a = args[i].as_str();
+        let value = || args.get(i + 1).map(String::as_str).ok_or_else(|| Error::invalid(a, "needs a value"));
+        match a {
+            "--preset" => {
+                cfg = preset(value()?)?.config;
+                i += 2;
+            }
+            "--link" => {
+                let link = value()?;
+                let hash = link.split_once('#').map(|(_, h)| h).unwrap_or(link);
+                cfg = crate::urlstate::decode_hash(hash)?.config;
+                i += 2;
+            }
+            "--seed" | "--seed-excitation" | "--seed-noise" => {
+                seeds.push((a, value()?));
+                i += 2;
+            }
+            _ if a.starts_with("--") => {
+                extra.push(args[i].clone());
+                if let Some(v) = args.get(i + 1).filter(|v| !v.starts_with("--")) {
+                    extra.push(v.clone());
+                    i += 1;
+                }
+                i += 1;
+            }
+            _ => {
+                cfg = load_config(Some(a), read)?;
+                i += 1;
+            }
+        }
+    }
+    for (flag, text) in seeds {
+        let pick = |t: &str| -> Result<u32> {
+            if t == "random" {
+                crate::rng::fresh_seed()
+            } else {
+                t.parse::<u32>().map_err(|_| Error::invalid(flag, format!("must be a whole number from 0 to 4294967295, or random (got \"{t}\")")))
+            }
+        };
+        match flag {
+            "--seed" => {
+                cfg.experiment.seeds.excitation = pick(text)?;
+                cfg.experiment.seeds.noise = if text == "random" { pick(text)? } else { cfg.experiment.seeds.excitation };
+            }
+            "--seed-excitation" => cfg.experiment.seeds.excitation = pick(text)?,
+            _ => cfg.experiment.seeds.noise = pick(text)?,
+        }
+        if text == "random" {
+            let s = cfg.experiment.seeds;
+            note(&format!("seeds: excitation {}, noise {} (reproduce with --seed-excitation {} --seed-noise {})", s.excitation, s.noise, s.excitation, s.noise));
+        }
+    }
+    Ok((cfg, extra))
+}
+
+fn no_extra(extra: &[String]) -> Result<()> {
+    match extra.first() {
+        Some(a) => Err(Error::invalid("argument", format!("\"{a}\" is not understood\n{USAGE}"))),
+        None => Ok(()),
     }
 }
 

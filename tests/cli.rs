@@ -182,3 +182,34 @@ fn malformed_identify_json_names_line_and_column() {
     assert_eq!(code, 2);
     assert!(err.starts_with("error: input is not valid JSON") && err.contains("line 3 column 3"), "{err}");
 }
+
+#[test]
+fn seed_random_draws_fresh_seeds_and_says_which_so_the_run_can_be_reproduced() {
+    let (code, out, err) = ddpp(&["simulate", "--preset", "b", "--seed", "random"], None);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let (e, n) = (v["config"]["experiment"]["seeds"]["excitation"].as_u64().unwrap(), v["config"]["experiment"]["seeds"]["noise"].as_u64().unwrap());
+    assert!(err.contains(&format!("--seed-excitation {e} --seed-noise {n}")), "{err}");
+    // The printed seeds reproduce the data exactly.
+    let (_, again, _) = ddpp(&["simulate", "--preset", "b", "--seed-excitation", &e.to_string(), "--seed-noise", &n.to_string()], None);
+    assert_eq!(again, out);
+    let (_, other, _) = ddpp(&["simulate", "--preset", "b", "--seed", "random"], None);
+    assert_ne!(other, out, "two random seeds gave the same data");
+    let (code, _, err) = ddpp(&["run", "--seed", "-3"], None);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: --seed must be a whole number"), "{err}");
+}
+
+#[test]
+fn a_reader_that_closes_the_pipe_early_is_not_a_panic() {
+    // `ddpp run | head -c 100`: writing the rest fails with a broken pipe.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ddpp")).args(["run"]).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    let mut first = [0u8; 100];
+    use std::io::Read;
+    child.stdout.as_mut().unwrap().read_exact(&mut first).unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(0), "{err}");
+}

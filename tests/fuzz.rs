@@ -362,7 +362,7 @@ proptest! {
         cmd in prop::sample::select(vec!["table2", "simulate", "identify", "sweep", "run", "lqr", "defaults", "presets", "--help", "--version", "frobnicate", ""]),
         args in prop::collection::vec(prop::sample::select(vec![
             "--seeds", "1", "2", "0", "-1", "1.5", "4294967296", "--target", "nominal", "modal", "--json", "--prefilter-order", "1..3", "5..2", "0..1", "a..b", "1..100000",
-            "--preset", "b", "z", "--link", "#preset=c", "#solver.method=ls", "#__proto__.x=1", "--q1", "0,0,0,0", "1,2,3", "10,50,0,0", "--q2", "50,0", "--r", "0", "1e308",
+            "--preset", "b", "z", "--seed", "random", "7", "--seed-noise", "--link", "#preset=c", "#solver.method=ls", "#__proto__.x=1", "--q1", "0,0,0,0", "1,2,3", "10,50,0,0", "--q2", "50,0", "--r", "0", "1e308",
             "cfg.json", "bad.json", "huge.json", "own.json", "proto.json", "-", "missing.json", "--bogus",
         ]), 0..5),
     ) {
@@ -370,7 +370,7 @@ proptest! {
         argv.extend(args.iter().map(|s| s.to_string()));
         // Keep every case small: at most two seeds for the studies.
         if matches!(cmd, "table2" | "sweep") && !argv.iter().any(|a| a == "--seeds") { argv.extend(["--seeds".into(), "1".into()]); }
-        match ddpp::cli::main_with(&argv, &fake_read) {
+        match ddpp::cli::main_with(&argv, &fake_read, &mut |_| {}) {
             Ok(out) => prop_assert!(!out.contains("NaN") && !out.contains("null"), "{argv:?}"),
             Err(e) => prop_assert!(!e.to_string().is_empty(), "{argv:?}"),
         }

@@ -368,10 +368,10 @@ function prefillExplicit() {
   });
 }
 
-/** Draws a new random seed into the seed input named by the button and reports it as an edit. */
+/** Draws a fresh seed (the module's getrandom, i.e. crypto.getRandomValues) into the seed input named by the button; the value stays visible so the run can be reproduced. */
 function newSeed(button) {
   const input = byId(button.dataset.seed);
-  input.value = String(crypto.getRandomValues(new Uint32Array(1))[0]);
+  input.value = String(state.api.freshSeed());
   input.dispatchEvent(new Event('input', { bubbles: true }));
 }
 

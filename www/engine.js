@@ -7,7 +7,7 @@
 // WebAssembly.Instance and memory; the .wasm bytes come from the browser cache.
 
 const GLUE = '../pkg/ddpp.js';
-const EXPORTS = ['Lab', 'defaults', 'presets', 'paperTable', 'parsePoles', 'version', 'decodeHash', 'encodeHash', 'trapForTesting'];
+const EXPORTS = ['Lab', 'defaults', 'presets', 'paperTable', 'parsePoles', 'version', 'decodeHash', 'encodeHash', 'freshSeed', 'trapForTesting'];
 
 let generation = 0;
 

@@ -1,6 +1,6 @@
 //! `ddpp`: the command-line face of the crate (see `ddpp --help`).
 
-use std::io::Read;
+use std::io::{Read, Write};
 
 fn read(path: &str) -> std::io::Result<String> {
     if path == "-" {
@@ -14,8 +14,19 @@ fn read(path: &str) -> std::io::Result<String> {
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    match ddpp::cli::main_with(&args, &read) {
-        Ok(out) => println!("{out}"),
+    let mut note = |m: &str| eprintln!("ddpp: {m}");
+    match ddpp::cli::main_with(&args, &read, &mut note) {
+        Ok(out) => {
+            // A reader that stops early (`ddpp run | head`) closes the pipe: that is not an
+            // error of ours, and must not become a panic.
+            let mut stdout = std::io::stdout().lock();
+            if let Err(e) = writeln!(stdout, "{out}").and_then(|_| stdout.flush()) {
+                if e.kind() != std::io::ErrorKind::BrokenPipe {
+                    eprintln!("error: cannot write the output: {e}");
+                    std::process::exit(2);
+                }
+            }
+        }
         Err(e) => {
             let msg = e.to_string();
             // One line naming the field; usage text (if any) follows on later lines.
