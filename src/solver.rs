@@ -27,14 +27,20 @@ pub enum Method {
     /// Total least squares, eqs. (29)–(30): minimise ‖[ΔΧ Δ𝒰]‖_F.
     #[default]
     Tls,
+    /// The conventional two-step method the paper contrasts with: identify (A, B) by least
+    /// squares, then place the poles on the identified model ([`two_step`]). Not a solve of
+    /// Χη = 𝒰.
+    #[serde(rename = "twostep")]
+    TwoStep,
 }
 
 impl Method {
-    /// Short label, `LS` or `TLS`.
+    /// Short label, `LS`, `TLS` or `2-step`.
     pub fn label(self) -> &'static str {
         match self {
             Method::Ls => "LS",
             Method::Tls => "TLS",
+            Method::TwoStep => "2-step",
         }
     }
 }
@@ -427,6 +433,9 @@ impl Factorization {
         let smin = self.chi_singular_values.get(k - 1 - d).copied().unwrap_or(0.0);
         let condition_x = if smin > 0.0 { smax / smin } else { f64::INFINITY };
         let eta: Vec<f64> = match method {
+            Method::TwoStep => {
+                return Err(Error::Internal("the two-step method is not a solve of Χη = 𝒰; use solver::two_step".into()));
+            }
             Method::Ls => {
                 if !(smin > 1e-13 * smax) {
                     return Err(Error::Data(format!(
@@ -622,7 +631,7 @@ pub fn least_squares_model(x0: &DMatrix<f64>, u0: &DMatrix<f64>, order: usize) -
     let dof = rows.saturating_sub(p).max(1) as f64;
     let trace_inverse: f64 = dz.s.iter().map(|x| 1.0 / (x * x)).sum();
     let relative_uncertainty = (residual_squares / dof * trace_inverse).sqrt() / theta.norm().max(f64::MIN_POSITIVE);
-    Ok(LeastSquaresModel { a, b, relative_uncertainty })
+    Ok(LeastSquaresModel { a, b, relative_uncertainty, regressor_singular_values: dz.s.clone() })
 }
 
 /// A least-squares model `(Â, B̂)` and the estimated relative error of `[Â B̂]`.
@@ -634,6 +643,46 @@ pub struct LeastSquaresModel {
     pub b: DMatrix<f64>,
     /// Standard error of `[Â B̂]` relative to its Frobenius norm (see [`least_squares_model`]).
     pub relative_uncertainty: f64,
+    /// Singular values of the regressors `[X0P2Φ; U0Φ]`, descending (their rank and spread say
+    /// whether the data determine (A, B)).
+    pub regressor_singular_values: Vec<f64>,
+}
+
+/// The conventional two-step method \[SY17, Sec. 1\]: `(Â, B̂)` by least squares from the window
+/// ([`least_squares_model`], with the order-`order` prefilter), then the gain that places
+/// `poles` on that model ([`crate::design::place_multi`]). The closed loop the *plant* gets,
+/// `eig(A + B F)`, is then as good as the model.
+///
+/// `T` is not part of this method and is returned as the identity. The diagnostics hold the
+/// singular values of the regressors in place of those of `[Χ 𝒰]`.
+///
+/// # Errors
+/// As [`least_squares_model`]; [`Error::NoSolution`] when the identified model is not
+/// controllable or the placement fails its check.
+pub fn two_step(x0: &DMatrix<f64>, u0: &DMatrix<f64>, poles: &[crate::linalg::C64], order: usize) -> Result<Solution> {
+    let model = least_squares_model(x0, u0, order)?;
+    let n = x0.nrows();
+    let m = u0.nrows();
+    if poles.len() != n {
+        return Err(Error::invalid("poles", format!("must list exactly {n} poles (got {})", poles.len())));
+    }
+    let f = crate::design::place_multi(&model.a, &model.b, poles)
+        .map_err(|e| Error::NoSolution(format!("the least-squares model cannot be given these poles: {e}")))?;
+    let s = &model.regressor_singular_values;
+    let (smax, smin) = (s.first().copied().unwrap_or(0.0), s.last().copied().unwrap_or(0.0));
+    let rows = x0.ncols().saturating_sub(order);
+    let diagnostics = Diagnostics {
+        singular_values: s.clone(),
+        condition_x: if smin > 0.0 { (smax / smin).min(f64::MAX) } else { f64::MAX },
+        condition_t: 1.0,
+        equations: n * rows,
+        unknowns: n * (n + m),
+        prefilter_order: order,
+        structural_freedom: 0,
+        reachability: None,
+        warnings: Vec::new(),
+    };
+    Ok(Solution { f, t: DMatrix::identity(n, n), a: model.a, b: model.b, diagnostics })
 }
 
 /// Solves one data-driven pole-placement problem (see [`Factorization::new`] and
@@ -742,6 +791,7 @@ pub mod reference {
         let m = u0.nrows();
         let k = chi.ncols();
         let eta: Vec<f64> = match method {
+            Method::TwoStep => return Err(Error::Internal("the dense reference solves Χη = 𝒰 only".into())),
             Method::Ls => {
                 let d = chi.clone().svd(true, true);
                 let x = d.solve(&u, 1e-14).map_err(|e| Error::Numerical(e.to_string()))?;

@@ -157,12 +157,12 @@ fn lab_reuses_the_simulation_unless_what_it_depends_on_changes() {
 }
 
 #[test]
-fn every_run_reports_ls_tls_and_tls_pf_with_finite_metrics() {
+fn every_run_reports_ls_tls_tls_pf_and_the_two_step_baseline_with_finite_metrics() {
     let r = ddpp::run(&Config::default()).unwrap();
     assert_eq!(r.selected, "TLS+PF");
     for s in &r.subsystems {
         let labels: Vec<&str> = s.solves.iter().map(|x| x.label.as_str()).collect();
-        assert_eq!(labels, vec!["LS", "TLS", "TLS+PF"]);
+        assert_eq!(labels, vec!["LS", "TLS", "TLS+PF", "2-step", "2-step+PF"]);
         for solve in &s.solves {
             let m = solve.outcome.as_ref().unwrap().metrics;
             for x in [m.pole_error, m.a_error, m.b_error, m.model_pole_error, m.impulse_error] {

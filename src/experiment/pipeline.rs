@@ -94,9 +94,11 @@ fn analyse(
     let m_sel = v.selected_order;
     let pf_order = c.solver.prefilter.order;
     let selected = solve_label(c.solver.method, m_sel);
-    let mut variants = vec![(Method::Ls, 1), (Method::Tls, 1), (Method::Tls, pf_order)];
+    // LS, TLS and TLS+PF (the paper's columns), the two-step baseline without and with the
+    // prefilter, and the selected solve if it is none of those.
+    let mut variants = vec![(Method::Ls, 1), (Method::Tls, 1), (Method::Tls, pf_order), (Method::TwoStep, 1), (Method::TwoStep, pf_order)];
     if c.solver.method == Method::Ls && m_sel > 1 {
-        variants.push((Method::Ls, m_sel));
+        variants.insert(3, (Method::Ls, m_sel));
     }
     variants.dedup();
     let mut warnings = Vec::new();
@@ -108,6 +110,14 @@ fn analyse(
         let nominal = &models.nominal[s];
         let mut solves = Vec::new();
         for &(method, order) in &variants {
+            if method == Method::TwoStep {
+                let result = crate::solver::two_step(&x0, &u0, &v.poles[s], order).and_then(|sol| {
+                    let met = metrics_and_poles(&truth.a, &truth.b, &sol.f, &sol.a, &sol.b, &v.poles[s], h)?;
+                    Ok((sol, met))
+                });
+                solves.push(solve_report(method, order, result));
+                continue;
+            }
             let hit = |e: &CachedFactorization| e.sub == s && e.order == order && e.start == w.start && e.length == w.length && e.ad == *ad && e.bd == *bd;
             if !cache.iter().any(hit) {
                 cache.push(CachedFactorization {
@@ -134,27 +144,7 @@ fn analyse(
                 Some(Err(e)) => Err(e.clone()),
                 None => Err(Error::Internal("missing factorisation".into())),
             };
-            let label = solve_label(method, order);
-            let report = match result {
-                Ok((sol, (met, poles))) => SolveReport {
-                    label,
-                    method,
-                    prefilter_order: order,
-                    error: None,
-                    outcome: Some(SolveOutcome {
-                        closed_loop_poles: pairs(&poles.closed_loop),
-                        model_poles: pairs(&poles.model),
-                        f: rows_of(&sol.f),
-                        t: rows_of(&sol.t),
-                        a: rows_of(&sol.a),
-                        b: rows_of(&sol.b),
-                        diagnostics: sol.diagnostics,
-                        metrics: met,
-                    }),
-                },
-                Err(e) => SolveReport { label, method, prefilter_order: order, error: Some(e.to_string()), outcome: None },
-            };
-            solves.push(report);
+            solves.push(solve_report(method, order, result));
         }
         let v_win = DMatrix::from_fn(1, w.length, |_, k| exc[(s, w.start + k)]);
         let ratio = excitation_ratio(&v_win, pf_order);
@@ -187,6 +177,30 @@ fn analyse(
         });
     }
     Ok((subs, selected, SolveId { method: c.solver.method, prefilter_order: m_sel }, warnings))
+}
+
+/// The report of one solve from its outcome.
+fn solve_report(method: Method, order: usize, result: Result<(Solution, (Metrics, crate::metrics::Poles))>) -> SolveReport {
+    let label = solve_label(method, order);
+    match result {
+        Ok((sol, (met, poles))) => SolveReport {
+            label,
+            method,
+            prefilter_order: order,
+            error: None,
+            outcome: Some(SolveOutcome {
+                closed_loop_poles: pairs(&poles.closed_loop),
+                model_poles: pairs(&poles.model),
+                f: rows_of(&sol.f),
+                t: rows_of(&sol.t),
+                a: rows_of(&sol.a),
+                b: rows_of(&sol.b),
+                diagnostics: sol.diagnostics,
+                metrics: met,
+            }),
+        },
+        Err(e) => SolveReport { label, method, prefilter_order: order, error: Some(e.to_string()), outcome: None },
+    }
 }
 
 /// Everything the clean simulation depends on (its cache key).
