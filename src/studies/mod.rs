@@ -3,6 +3,8 @@
 
 pub mod sweep;
 pub mod table2;
+pub mod validation;
 
 pub use sweep::*;
 pub use table2::*;
+pub use validation::*;
