@@ -151,12 +151,15 @@ fn main() {
         }
     }
     if want("table2") {
-        let t = Instant::now();
-        let runs = 3;
-        for _ in 0..runs {
-            black_box(table2(100, ddpp::config::TargetKind::Canonical).ok());
+        for threads in [Some(1), None] {
+            let t = Instant::now();
+            let runs = 3;
+            for _ in 0..runs {
+                black_box(table2(100, ddpp::config::TargetKind::Canonical, threads).ok());
+            }
+            let label = format!("table2 --seeds 100 (in process, {} threads)", threads.map(|t| t.to_string()).unwrap_or_else(|| "all".into()));
+            println!("{label:<48} mean   {:>10.1} ms", t.elapsed().as_secs_f64() * 1e3 / f64::from(runs));
         }
-        println!("{:<48} mean   {:>10.1} ms", "table2 --seeds 100 (in process)", t.elapsed().as_secs_f64() * 1e3 / f64::from(runs));
     }
 }
 

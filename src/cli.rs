@@ -7,19 +7,26 @@ use serde::Serialize;
 use crate::config::{preset, presets, rows_of, Config, TargetKind, COLUMNS};
 use crate::design::Pole;
 use crate::error::{Error, Result};
-use crate::studies::{sweep, table2, METRICS};
+use crate::studies::{table2, METRICS};
 
 /// Usage text.
 pub const USAGE: &str = "\
 ddpp — data-driven pole placement (Shwe & Yamamoto 2017)
 
 usage:
-  ddpp table2 [--seeds K] [--target canonical|nominal] [--json]
+  ddpp table2 [--seeds K] [--target canonical|nominal] [--threads N] [--json]
   ddpp simulate [CONFIG.json|-] [--preset ID] [--link URL#HASH] [--seed N|random]
                                      experiment data as JSON {x, u, v, config}
   ddpp identify FILE.json|-          F, T, A, B from recorded data
                                      {x0, u0, ad, bd | poles [, target: canonical|data], method, prefilterOrder}
-  ddpp sweep --prefilter-order FROM..TO [--seeds K] [--json]
+  ddpp sweep --prefilter-order FROM..TO | --noise-scale LOW..HIGH[:STEPS]
+             [CONFIG.json|-] [--preset ID] [--link URL#HASH] [--seeds K] [--threads N] [--json]
+                                     median and 10–90 % band over seeds as the setting moves
+  ddpp montecarlo [CONFIG.json|-] [--preset ID] [--link URL#HASH] [--seeds K]
+             [--vary noise|excitation|both] [--threads N] [--json]
+                                     every solve's metrics over K seeds (default 200)
+  ddpp validate [CONFIG.json|-] [--preset ID] [--tilt DEG] [--horizon S] [--bound DEG] [--json]
+                                     each identified gain on the nonlinear robot from a tilt
   ddpp run [CONFIG.json|-] [--preset ID] [--link URL#HASH] [--seed N|random]
                                      the full pipeline, result as JSON (--link: a setting
                                      copied from the page's address bar; --seed random: fresh
@@ -58,7 +65,9 @@ pub fn main_with(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>
             let text = read_input(path, read)?;
             to_json(&crate::identify::identify_json(&text)?)
         }
-        "sweep" => cmd_sweep(rest),
+        "sweep" => cmd_sweep(rest, read, note),
+        "montecarlo" => cmd_montecarlo(rest, read, note),
+        "validate" => cmd_validate(rest, read, note),
         "run" => {
             let (cfg, extra) = experiment_config(rest, read, note)?;
             no_extra(&extra)?;
@@ -177,14 +186,30 @@ fn check_flags(args: &[String], allowed_values: &[&str], allowed_switches: &[&st
     Ok(())
 }
 
-fn parse_seeds(args: &[String]) -> Result<usize> {
+fn parse_seeds(args: &[String], default: usize) -> Result<usize> {
+    let max = crate::studies::MAX_SEEDS;
     match flag_value(args, "--seeds")? {
-        None => Ok(100),
+        None => Ok(default),
         Some(s) => match s.parse::<usize>() {
-            Ok(k) if (1..=100_000).contains(&k) => Ok(k),
-            _ => Err(Error::invalid("--seeds", format!("must be a whole number from 1 to 100000 (got \"{s}\")"))),
+            Ok(k) if (1..=max).contains(&k) => Ok(k),
+            _ => Err(Error::invalid("--seeds", format!("must be a whole number from 1 to {max} (got \"{s}\")"))),
         },
     }
+}
+
+fn parse_threads(args: &[String]) -> Result<Option<usize>> {
+    match flag_value(args, "--threads")? {
+        None => Ok(None),
+        Some(s) => match s.parse::<usize>() {
+            Ok(t) if (1..=crate::studies::parallel::MAX_THREADS).contains(&t) => Ok(Some(t)),
+            _ => Err(Error::invalid("--threads", format!("must be a whole number from 1 to {} (got \"{s}\")", crate::studies::parallel::MAX_THREADS))),
+        },
+    }
+}
+
+/// `--x` flags with a value, `--y` switches, allowed after an experiment configuration.
+fn check_extra(extra: &[String], values: &[&str], switches: &[&str]) -> Result<()> {
+    check_flags(extra, values, switches)
 }
 
 fn fmt(x: f64) -> String {
@@ -213,14 +238,15 @@ fn fmt4(x: f64) -> String {
 }
 
 fn cmd_table2(args: &[String]) -> Result<String> {
-    check_flags(args, &["--seeds", "--target"], &["--json"])?;
-    let seeds = parse_seeds(args)?;
+    check_flags(args, &["--seeds", "--target", "--threads"], &["--json"])?;
+    let seeds = parse_seeds(args, 100)?;
+    let threads = parse_threads(args)?;
     let target = match flag_value(args, "--target")? {
         None | Some("canonical") => TargetKind::Canonical,
         Some("nominal") => TargetKind::Nominal,
         Some(other) => return Err(Error::invalid("--target", format!("must be canonical or nominal (got \"{other}\")"))),
     };
-    let t = table2(seeds, target)?;
+    let t = table2(seeds, target, threads)?;
     if args.iter().any(|a| a == "--json") {
         #[derive(Serialize)]
         struct Out<'a> {
@@ -363,25 +389,168 @@ fn cmd_lqr(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>) -> R
     }))
 }
 
-fn cmd_sweep(args: &[String]) -> Result<String> {
-    check_flags(args, &["--prefilter-order", "--seeds"], &["--json"])?;
-    let range = flag_value(args, "--prefilter-order")?.ok_or_else(|| Error::invalid("--prefilter-order", "is required (e.g. 1..20)"))?;
-    let bad = || Error::invalid("--prefilter-order", format!("must look like FROM..TO, e.g. 1..20 (got \"{range}\")"));
+fn parse_range(text: &str, flag: &str) -> Result<(String, String, Option<String>)> {
+    let bad = || Error::invalid(flag, format!("must look like FROM..TO (with :STEPS for --noise-scale), e.g. 1..20 or 0.1..10:13 (got \"{text}\")"));
+    let (range, steps) = match text.split_once(':') {
+        Some((r, s)) => (r, Some(s.trim().to_string())),
+        None => (text, None),
+    };
     let (a, b) = range.split_once("..").ok_or_else(bad)?;
-    let from: usize = a.trim().parse().map_err(|_| bad())?;
-    let to: usize = b.trim().trim_start_matches('=').parse().map_err(|_| bad())?;
-    let seeds = parse_seeds(args)?;
-    let rows = sweep(from, to, seeds)?;
-    if args.iter().any(|a| a == "--json") {
-        return to_json(&serde_json::json!({ "seeds": seeds, "rows": rows }));
+    let b = b.trim().trim_start_matches('=');
+    if a.trim().is_empty() || b.is_empty() {
+        return Err(bad());
     }
-    let mut out = format!("TLS with prefilter order M, column (d) setting, {seeds} seeds: median [10 %, 90 %]\n");
-    out.push_str(&format!("{:>4}  {:<32}{:<32}\n", "M", "δλ(Ad1)", "δλ(Ad2)"));
-    let best = rows.iter().min_by(|x, y| x.dl_ad1[0].total_cmp(&y.dl_ad1[0])).map(|r| r.prefilter_order);
-    for r in &rows {
-        let cell = |s: &[f64; 3]| format!("{} [{}, {}]", fmt(s[0]), fmt(s[1]), fmt(s[2]));
-        let mark = if Some(r.prefilter_order) == best { "  ← smallest median δλ(Ad1)" } else { "" };
-        out.push_str(&format!("{:>4}  {:<32}{:<32}{mark}\n", r.prefilter_order, cell(&r.dl_ad1), cell(&r.dl_ad2)));
+    Ok((a.trim().to_string(), b.to_string(), steps))
+}
+
+fn cmd_sweep(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, note: &mut dyn FnMut(&str)) -> Result<String> {
+    let (cfg, extra) = experiment_config(args, read, note)?;
+    check_extra(&extra, &["--prefilter-order", "--noise-scale", "--seeds", "--threads"], &["--json"])?;
+    let seeds = parse_seeds(&extra, 100)?;
+    let threads = parse_threads(&extra)?;
+    let result = match (flag_value(&extra, "--prefilter-order")?, flag_value(&extra, "--noise-scale")?) {
+        (Some(r), None) => {
+            let (a, b, steps) = parse_range(r, "--prefilter-order")?;
+            let bad = || Error::invalid("--prefilter-order", format!("must be whole numbers FROM..TO, e.g. 1..20 (got \"{r}\")"));
+            if steps.is_some() {
+                return Err(bad());
+            }
+            let (from, to) = (a.parse::<usize>().map_err(|_| bad())?, b.parse::<usize>().map_err(|_| bad())?);
+            crate::studies::sweep_prefilter(&cfg, from, to, seeds, threads)?
+        }
+        (None, Some(r)) => {
+            let (a, b, steps) = parse_range(r, "--noise-scale")?;
+            let bad = || Error::invalid("--noise-scale", format!("must be numbers LOW..HIGH[:STEPS], e.g. 0.1..10:13 (got \"{r}\")"));
+            let (low, high) = (a.parse::<f64>().map_err(|_| bad())?, b.parse::<f64>().map_err(|_| bad())?);
+            let steps = match steps {
+                Some(t) => t.parse::<usize>().map_err(|_| bad())?,
+                None => 9,
+            };
+            crate::studies::sweep_noise(&cfg, low, high, steps, seeds, threads)?
+        }
+        (Some(_), Some(_)) => return Err(Error::invalid("--noise-scale", "and --prefilter-order cannot be swept together")),
+        (None, None) => return Err(Error::invalid("--prefilter-order", "or --noise-scale is required (e.g. --prefilter-order 1..20, --noise-scale 0.1..10:13)")),
+    };
+    if extra.iter().any(|a| a == "--json") {
+        return to_json(&result);
+    }
+    let (name, unit) = match result.axis {
+        crate::studies::SweepAxis::PrefilterOrder => ("M", ""),
+        crate::studies::SweepAxis::NoiseScale => ("noise ×", ""),
+    };
+    let mut out = format!(
+        "{} sweep, {} seeds: median [10 %, 90 %] of δλ(Ad) (TLS+PF, and the two-step baseline with the same prefilter)\n",
+        if name == "M" { "Prefilter-order" } else { "Noise-level" },
+        result.seeds
+    );
+    out.push_str(&format!("{:>8}  {:<32}{:<32}{:<32}{:<32}\n", format!("{name}{unit}"), "TLS+PF δλ(Ad1)", "TLS+PF δλ(Ad2)", "2-step+PF δλ(Ad1)", "2-step+PF δλ(Ad2)"));
+    let cell = |q: Option<crate::studies::Quantiles>| q.map(|q| format!("{} [{}, {}]", fmt(q.median), fmt(q.p10), fmt(q.p90))).unwrap_or_else(|| "–".into());
+    let columns = [result.curve("TLS+PF", 0, 0), result.curve("TLS+PF", 1, 0), result.curve("2-step+PF", 0, 0), result.curve("2-step+PF", 1, 0)];
+    for (i, p) in result.points.iter().enumerate() {
+        let mut marks = Vec::new();
+        if result.best.is_some_and(|b| (b - p.value).abs() < 1e-12) {
+            marks.push("← smallest median δλ(Ad1)");
+        }
+        if (result.current - p.value).abs() <= 1e-9 * result.current.abs().max(1.0) {
+            marks.push("(current)");
+        }
+        let value = if name == "M" { format!("{}", p.value as usize) } else { format!("{:.3}", p.value) };
+        out.push_str(&format!(
+            "{value:>8}  {:<32}{:<32}{:<32}{:<32}  {}\n",
+            cell(columns[0][i]),
+            cell(columns[1][i]),
+            cell(columns[2][i]),
+            cell(columns[3][i]),
+            marks.join(" ")
+        ));
+    }
+    Ok(out)
+}
+
+fn cmd_montecarlo(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, note: &mut dyn FnMut(&str)) -> Result<String> {
+    let (cfg, extra) = experiment_config(args, read, note)?;
+    check_extra(&extra, &["--seeds", "--vary", "--threads"], &["--json"])?;
+    let seeds = parse_seeds(&extra, 200)?;
+    let threads = parse_threads(&extra)?;
+    let vary = match flag_value(&extra, "--vary")? {
+        Some(v) => crate::studies::Vary::parse(v, "--vary")?,
+        None => crate::studies::Vary::Noise,
+    };
+    let r = crate::studies::montecarlo(&cfg, seeds, vary, threads)?;
+    if extra.iter().any(|a| a == "--json") {
+        return to_json(&r);
+    }
+    let names = ["δλ(Ad)", "ΔA", "ΔB", "δλ(A)", "ΔG"];
+    let mut out = format!("Monte Carlo, {seeds} seeds varying the {} seed: median [10 %, 90 %] per solve\n", match vary {
+        crate::studies::Vary::Noise => "noise",
+        crate::studies::Vary::Excitation => "excitation",
+        crate::studies::Vary::Both => "noise and excitation",
+    });
+    out.push_str(&format!("{:<10}", "metric"));
+    for s in &r.solves {
+        out.push_str(&format!("{:<30}", s.label));
+    }
+    out.push('\n');
+    for sub in 0..2 {
+        for (k, name) in names.iter().enumerate() {
+            out.push_str(&format!("{:<10}", format!("{name}{}", sub + 1)));
+            for s in &r.solves {
+                let cell = s.subsystems.get(sub).and_then(|x| x.metrics.get(k).copied().flatten()).map(|q| format!("{} [{}, {}]", fmt(q.median), fmt(q.p10), fmt(q.p90))).unwrap_or_else(|| "–".into());
+                out.push_str(&format!("{cell:<30}"));
+            }
+            out.push('\n');
+        }
+    }
+    let failures: Vec<String> = r.solves.iter().flat_map(|s| s.subsystems.iter().enumerate().filter(|(_, x)| x.failures > 0).map(move |(i, x)| format!("{} sub{}: {}", s.label, i + 1, x.failures))).collect();
+    if !failures.is_empty() {
+        out.push_str(&format!("failed solves (excluded): {}\n", failures.join(", ")));
+    }
+    if !r.failed_runs.is_empty() {
+        out.push_str(&format!("{} runs failed entirely, e.g. seed {}: {}\n", r.failed_runs.len(), r.failed_runs[0].0, r.failed_runs[0].1));
+    }
+    Ok(out)
+}
+
+fn cmd_validate(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, note: &mut dyn FnMut(&str)) -> Result<String> {
+    let (cfg, extra) = experiment_config(args, read, note)?;
+    check_extra(&extra, &["--tilt", "--horizon", "--bound"], &["--json"])?;
+    let mut settings = crate::studies::ValidationSettings::default();
+    for (flag, slot) in [("--tilt", &mut settings.tilt_deg), ("--horizon", &mut settings.horizon), ("--bound", &mut settings.bound_deg)] {
+        if let Some(t) = flag_value(&extra, flag)? {
+            *slot = t.parse::<f64>().map_err(|_| Error::invalid(flag, format!("must be a number (got \"{t}\")")))?;
+        }
+    }
+    settings.validate().map_err(|e| match e {
+        Error::Invalid { field, message } => Error::invalid(format!("--{}", field.trim_start_matches("validation.").replace("tiltDeg", "tilt").replace("boundDeg", "bound")), message),
+        other => other,
+    })?;
+    let run = crate::experiment::run(&cfg)?;
+    let v = crate::studies::validate_gains(&cfg, &run, &settings)?;
+    if extra.iter().any(|a| a == "--json") {
+        return to_json(&v);
+    }
+    let mut out = format!(
+        "Each gain on the nonlinear robot from a {}° tilt, {} s, no excitation (falls = |θb| > {}°)\n{:<12}{:<22}{:<16}{:<14}{}\n",
+        crate::error::Num(settings.tilt_deg),
+        crate::error::Num(settings.horizon),
+        crate::error::Num(settings.bound_deg),
+        "gain",
+        "verdict",
+        "settling (2 %)",
+        "overshoot",
+        "peak |θb|"
+    );
+    for r in &v.runs {
+        let verdict = match (r.verdict.stays_up, r.verdict.fall_time) {
+            (true, _) => "stays up".to_string(),
+            (false, Some(t)) => format!("falls at t = {} s", crate::error::Sig(t, 3)),
+            (false, None) => "left the simulation".to_string(),
+        };
+        let settle = r.verdict.settling_time.map(|t| format!("{} s", crate::error::Sig(t, 3))).unwrap_or_else(|| "–".into());
+        out.push_str(&format!("{:<12}{:<22}{:<16}{:<14}{}°\n", r.label, verdict, settle, format!("{:.1} %", r.verdict.overshoot_percent), crate::error::Sig(r.verdict.peak_deg, 3)));
+    }
+    for (label, why) in &v.skipped {
+        out.push_str(&format!("{label:<12}no gain: {why}\n"));
     }
     Ok(out)
 }

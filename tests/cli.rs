@@ -120,13 +120,52 @@ fn sweep_reports_each_order_and_marks_the_best() {
     let (code, out, err) = ddpp(&["sweep", "--prefilter-order", "1..4", "--seeds", "3", "--json"], None);
     assert_eq!(code, 0, "{err}");
     let v: Value = serde_json::from_str(&out).unwrap();
-    let rows = v["rows"].as_array().unwrap();
-    assert_eq!(rows.len(), 4);
-    assert_eq!(rows[3]["prefilterOrder"], 4);
-    assert!(rows.iter().all(|r| r["dlAd1"][0].as_f64().unwrap() > 0.0));
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 4);
+    assert_eq!(points[3]["value"], 4.0);
+    assert_eq!(v["axis"], "prefilterOrder");
+    let labels: Vec<&str> = points[1]["curves"].as_array().unwrap().iter().map(|c| c["label"].as_str().unwrap()).collect();
+    assert_eq!(labels, ["LS", "TLS", "TLS+PF", "2-step", "2-step+PF"]);
+    assert!(points.iter().all(|p| p["curves"][2]["subsystems"][0]["metrics"][0]["median"].as_f64().unwrap() > 0.0));
     let (code, out, _) = ddpp(&["sweep", "--prefilter-order", "1..3", "--seeds", "2"], None);
     assert_eq!(code, 0);
     assert!(out.contains("smallest median"));
+    let (code, out, err) = ddpp(&["sweep", "--noise-scale", "0.5..2:3", "--seeds", "2", "--preset", "b"], None);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("2.000") && out.contains("(current)"), "{out}");
+    for (args, name) in [
+        (vec!["sweep"], "--prefilter-order"),
+        (vec!["sweep", "--noise-scale", "0..1"], "--noise-scale"),
+        (vec!["sweep", "--noise-scale", "1..2:x"], "--noise-scale"),
+        (vec!["sweep", "--prefilter-order", "1..500"], "--prefilter-order"),
+        (vec!["sweep", "--prefilter-order", "1..3", "--threads", "0"], "--threads"),
+    ] {
+        let (code, _, err) = ddpp(&args, None);
+        assert_eq!(code, 2, "{args:?}");
+        assert!(err.starts_with(&format!("error: {name}")), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn montecarlo_and_validate_print_tables_and_json() {
+    let (code, out, err) = ddpp(&["montecarlo", "--seeds", "4", "--vary", "both", "--json"], None);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["seeds"], 4);
+    assert_eq!(v["solves"].as_array().unwrap().len(), 5);
+    assert_eq!(v["solves"][0]["subsystems"][0]["metrics"][0]["n"], 4);
+    let (code, out, _) = ddpp(&["montecarlo", "--seeds", "3"], None);
+    assert_eq!(code, 0);
+    assert!(out.contains("δλ(Ad)1") && out.contains("2-step+PF"), "{out}");
+    let (code, _, err) = ddpp(&["montecarlo", "--vary", "weather"], None);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: --vary"), "{err}");
+    let (code, out, err) = ddpp(&["validate", "--tilt", "8"], None);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("F0") && out.contains("stays up") && out.contains("8°"), "{out}");
+    let (code, _, err) = ddpp(&["validate", "--tilt", "0"], None);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: --tilt"), "{err}");
 }
 
 #[test]

@@ -6,7 +6,7 @@
 
 use nalgebra::DMatrix;
 
-use super::report::{columns_rows, pairs, solve_label, MatrixPair, Prefiltered, RunResult, SolveId, SolveOutcome, SolveReport, SubsystemResult};
+use super::report::{columns_rows, pairs, solve_label, Analysis, MatrixPair, Prefiltered, RunResult, SolveId, SolveOutcome, SolveReport, SubsystemResult};
 use super::simulation::{excitation_signal, simulate, standard_noise, Trajectory};
 use crate::config::{rows_of, Config, ExcitationConfig, Feedback, TargetKind, ValidConfig};
 use crate::design::place;
@@ -94,13 +94,7 @@ fn analyse(
     let m_sel = v.selected_order;
     let pf_order = c.solver.prefilter.order;
     let selected = solve_label(c.solver.method, m_sel);
-    // LS, TLS and TLS+PF (the paper's columns), the two-step baseline without and with the
-    // prefilter, and the selected solve if it is none of those.
-    let mut variants = vec![(Method::Ls, 1), (Method::Tls, 1), (Method::Tls, pf_order), (Method::TwoStep, 1), (Method::TwoStep, pf_order)];
-    if c.solver.method == Method::Ls && m_sel > 1 {
-        variants.insert(3, (Method::Ls, m_sel));
-    }
-    variants.dedup();
+    let variants: Vec<(Method, usize)> = solve_ids(v).into_iter().map(|(id, _)| (id.method, id.prefilter_order)).collect();
     let mut warnings = Vec::new();
     let mut subs = Vec::new();
     for s in 0..2 {
@@ -177,6 +171,21 @@ fn analyse(
         });
     }
     Ok((subs, selected, SolveId { method: c.solver.method, prefilter_order: m_sel }, warnings))
+}
+
+/// The solves every run of `v` reports, in order, with their labels: LS, TLS and TLS+PF (the
+/// paper's columns), the two-step baseline without and with the prefilter, and the selected
+/// solve if it is none of those.
+pub fn solve_ids(v: &ValidConfig) -> Vec<(SolveId, String)> {
+    let c = &v.config;
+    let pf_order = c.solver.prefilter.order;
+    let m_sel = v.selected_order;
+    let mut variants = vec![(Method::Ls, 1), (Method::Tls, 1), (Method::Tls, pf_order), (Method::TwoStep, 1), (Method::TwoStep, pf_order)];
+    if c.solver.method == Method::Ls && m_sel > 1 {
+        variants.insert(3, (Method::Ls, m_sel));
+    }
+    variants.dedup();
+    variants.into_iter().map(|(method, order)| (SolveId { method, prefilter_order: order }, solve_label(method, order))).collect()
 }
 
 /// The report of one solve from its outcome.
@@ -298,19 +307,12 @@ impl Lab {
         Ok(Record { excitation: exc.clone(), states: traj.states.clone(), inputs: traj.inputs.clone(), measured: &traj.states + &noise, noise })
     }
 
-    /// Runs the pipeline for `config`, reusing what has not changed.
-    ///
-    /// # Errors
-    /// The first validation error, or an unstable initial gain. Failures of individual solves
-    /// are reported inside the result, not as an error.
-    pub fn run(&mut self, config: &Config) -> Result<RunResult> {
-        let v = config.validate()?;
-        let models = models(&v)?;
-        let noise = self.record_stage(&v)?;
-        let c = &v.config;
-        let e = &c.experiment;
-        let h = c.sampling_period;
-        let data_key = (simulation_inputs(&v), v.noise_std, e.seeds.noise);
+    /// The analysis stage on the recorded data: the solves and metrics of both subsystems.
+    fn analysis_stage(&mut self, v: &ValidConfig) -> Result<(Analysis, DMatrix<f64>, DMatrix<f64>)> {
+        let models = models(v)?;
+        let noise = self.record_stage(v)?;
+        let e = &v.config.experiment;
+        let data_key = (simulation_inputs(v), v.noise_std, e.seeds.noise);
         let Some((_, exc, traj)) = &self.simulation else {
             return Err(Error::Internal("simulation cache is empty".into()));
         };
@@ -319,12 +321,39 @@ impl Lab {
             self.factorizations.clear();
             self.data_key = Some(data_key);
         }
-        let (subsystems, selected, selected_solve, warnings) = analyse(&v, &models, &measured, traj, exc, &mut self.factorizations)?;
+        let (subsystems, selected, selected_solve, warnings) = analyse(v, &models, &measured, traj, exc, &mut self.factorizations)?;
         // Keep only what this run used, so the cache stays small.
         self.factorizations.retain(|f| f.used);
         for f in &mut self.factorizations {
             f.used = false;
         }
+        Ok((Analysis { subsystems, selected, selected_solve, warnings }, noise, measured))
+    }
+
+    /// The solves and metrics of `config` without the time series (what studies over many
+    /// seeds need; cached like [`Lab::run`]).
+    ///
+    /// # Errors
+    /// As [`Lab::run`].
+    pub fn analyse(&mut self, config: &Config) -> Result<Analysis> {
+        let v = config.validate()?;
+        Ok(self.analysis_stage(&v)?.0)
+    }
+
+    /// Runs the pipeline for `config`, reusing what has not changed.
+    ///
+    /// # Errors
+    /// The first validation error, or an unstable initial gain. Failures of individual solves
+    /// are reported inside the result, not as an error.
+    pub fn run(&mut self, config: &Config) -> Result<RunResult> {
+        let v = config.validate()?;
+        let (Analysis { subsystems, selected, selected_solve, warnings }, noise, measured) = self.analysis_stage(&v)?;
+        let c = &v.config;
+        let e = &c.experiment;
+        let h = c.sampling_period;
+        let Some((_, exc, traj)) = &self.simulation else {
+            return Err(Error::Internal("simulation cache is empty".into()));
+        };
         let m_pf = c.solver.prefilter.order;
         let pf_noise = moving_average(&noise, m_pf);
         let pf_exc = moving_average(exc, m_pf);

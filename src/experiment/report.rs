@@ -231,6 +231,28 @@ impl SubsystemResult {
     }
 }
 
+/// The solves and metrics of a run without its time series (see
+/// [`crate::experiment::Lab::analyse`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Analysis {
+    /// Both subsystems.
+    pub subsystems: Vec<SubsystemResult>,
+    /// Label of the selected solve.
+    pub selected: String,
+    /// The selected solve.
+    pub selected_solve: SolveId,
+    /// Warnings.
+    pub warnings: Vec<String>,
+}
+
+impl Analysis {
+    /// Metrics of the selected solve of subsystem `sub`, if it succeeded.
+    pub fn selected_metrics(&self, sub: usize) -> Option<Metrics> {
+        self.subsystems.get(sub)?.solve(self.selected_solve)?.outcome.as_ref().map(|o| o.metrics)
+    }
+}
+
 impl RunResult {
     /// The selected solve of subsystem `sub` (0 or 1).
     pub fn selected_report(&self, sub: usize) -> Option<&SolveReport> {

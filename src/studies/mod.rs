@@ -1,10 +1,14 @@
-//! Studies over many seeds: Table 2 of \[SY17\] ([`table2`]) and the prefilter-order sweep
-//! ([`sweep`]), re-exported here.
+//! Studies over many seeds: Monte Carlo ([`montecarlo`], chunked over threads by [`parallel`]),
+//! Table 2 of \[SY17\] ([`table2`]), the sweeps ([`sweep`]) and the identified controllers on the
+//! plant ([`validation`]), re-exported here.
 
+pub mod montecarlo;
+pub mod parallel;
 pub mod sweep;
 pub mod table2;
 pub mod validation;
 
+pub use montecarlo::*;
 pub use sweep::*;
 pub use table2::*;
 pub use validation::*;

@@ -1,65 +1,188 @@
-//! The prefilter-order sweep: δλ(Ad) statistics of TLS with prefilter order M over many seeds
-//! (Sec. 3 of \[SY17\] chooses M = 6; the sweep shows where the median is smallest).
+//! Sweeps: the metrics of LS, TLS, TLS+PF and the two-step baseline over many seeds as one
+//! setting moves — the prefilter order M (Sec. 3 of \[SY17\] chooses M = 6; the sweep shows where
+//! the median error is smallest) or a factor on every noise level ("what if the noise doubles").
+//! Each point runs the same seeds (excitation and noise seed `j` for run `j`, as Table 2 does).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-use super::table2::{percentile, seeds_for};
+use super::montecarlo::{check_seeds, seeds_of, summarize, Outcomes, SubsystemSummary, Vary};
+use super::parallel::{map_chunks, thread_count};
 use crate::config::Config;
-use crate::error::{Error, Result};
+use crate::error::{Error, Num, Result};
+use crate::experiment::SolveId;
 use crate::solver::Method;
 
-/// One line of `ddpp sweep`.
-#[derive(Debug, Clone, Serialize)]
+/// What a sweep moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase")]
-pub struct SweepRow {
-    /// Prefilter order M.
-    pub prefilter_order: usize,
-    /// Median, 10 % and 90 % of δλ(Ad1).
-    pub dl_ad1: [f64; 3],
-    /// Median, 10 % and 90 % of δλ(Ad2).
-    pub dl_ad2: [f64; 3],
-    /// Seeds whose solve failed.
-    pub failures: usize,
+pub enum SweepAxis {
+    /// The prefilter order M (`solver.prefilter.order`).
+    PrefilterOrder,
+    /// The factor on every noise level (`experiment.noiseScale`).
+    NoiseScale,
 }
 
-/// δλ(Ad1), δλ(Ad2) statistics of TLS with prefilter order `from ..= to` on the default
-/// (column (d)) configuration.
-///
-/// # Errors
-/// Invalid range or configuration.
-pub fn sweep(from: usize, to: usize, seeds: usize) -> Result<Vec<SweepRow>> {
-    let base = Config::default();
-    if from < 1 || to < from || to > base.experiment.window.length {
-        return Err(Error::invalid(
-            "--prefilter-order",
-            format!("must be FROM..TO with 1 ≤ FROM ≤ TO ≤ {} (got {from}..{to})", base.experiment.window.length),
-        ));
+/// The curves every sweep point reports, in order. For the prefilter sweep, TLS+PF and
+/// 2-step+PF at M = 1 are TLS and 2-step (no prefilter).
+pub const CURVES: [&str; 5] = ["LS", "TLS", "TLS+PF", "2-step", "2-step+PF"];
+
+/// One curve at one sweep point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct CurvePoint {
+    /// One of [`CURVES`].
+    pub label: String,
+    /// The solve it is at this point.
+    pub id: SolveId,
+    /// Quantiles per subsystem (no pole clouds).
+    pub subsystems: Vec<SubsystemSummary>,
+}
+
+/// One value of the swept setting.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SweepPoint {
+    /// The setting's value (M, or the noise factor).
+    pub value: f64,
+    /// The curves at this value.
+    pub curves: Vec<CurvePoint>,
+    /// Seeds whose whole run failed here.
+    pub failed_runs: usize,
+}
+
+/// A sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SweepResult {
+    /// What moved.
+    pub axis: SweepAxis,
+    /// Seeds per point.
+    pub seeds: usize,
+    /// The configuration's own value of the setting (marked in the figure).
+    pub current: f64,
+    /// The points, in order of value.
+    pub points: Vec<SweepPoint>,
+    /// The value with the smallest median δλ(Ad1) of TLS+PF.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub best: Option<f64>,
+}
+
+impl SweepResult {
+    /// Quantiles of metric `k` of subsystem `sub` of curve `label` at every point (`None` where
+    /// it failed for every seed).
+    pub fn curve(&self, label: &str, sub: usize, k: usize) -> Vec<Option<super::montecarlo::Quantiles>> {
+        self.points
+            .iter()
+            .map(|p| p.curves.iter().find(|c| c.label == label).and_then(|c| c.subsystems.get(sub)).and_then(|s| s.metrics.get(k).copied().flatten()))
+            .collect()
     }
-    let mut lab = crate::experiment::Lab::new();
-    let mut out = Vec::new();
-    let mut per_m: Vec<(Vec<f64>, Vec<f64>, usize)> = vec![(Vec::new(), Vec::new(), 0); to - from + 1];
-    for j in 0..seeds {
-        for (idx, order) in (from..=to).enumerate() {
-            let mut c = base.clone();
-            c.experiment.seeds = seeds_for(j);
-            c.solver.method = Method::Tls;
-            c.solver.prefilter = crate::config::PrefilterConfig { enabled: true, order };
-            let r = lab.run(&c)?;
-            match (r.selected_metrics(0), r.selected_metrics(1)) {
-                (Some(a), Some(b)) => {
-                    per_m[idx].0.push(a.pole_error);
-                    per_m[idx].1.push(b.pole_error);
+}
+
+/// The solve each curve is at a point of the sweep.
+fn curve_ids(axis: SweepAxis, value: f64, config: &Config) -> [SolveId; 5] {
+    let m = match axis {
+        SweepAxis::PrefilterOrder => value as usize,
+        SweepAxis::NoiseScale => config.solver.prefilter.order,
+    };
+    let id = |method, prefilter_order| SolveId { method, prefilter_order };
+    [id(Method::Ls, 1), id(Method::Tls, 1), id(Method::Tls, m), id(Method::TwoStep, 1), id(Method::TwoStep, m)]
+}
+
+fn with_value(config: &Config, axis: SweepAxis, value: f64) -> Config {
+    let mut c = config.clone();
+    match axis {
+        SweepAxis::PrefilterOrder => {
+            c.solver.prefilter.order = value as usize;
+            c.solver.prefilter.enabled = true;
+        }
+        SweepAxis::NoiseScale => c.experiment.noise_scale = value,
+    }
+    c
+}
+
+fn sweep(config: &Config, axis: SweepAxis, values: Vec<f64>, seeds: usize, threads: Option<usize>) -> Result<SweepResult> {
+    check_seeds(seeds)?;
+    let threads = thread_count(threads)?;
+    let configs: Vec<Config> = values.iter().map(|&x| with_value(config, axis, x)).collect();
+    let empty: Vec<Outcomes> = configs.iter().map(|c| c.validate().map(|v| Outcomes::new(&v))).collect::<Result<_>>()?;
+    // Per chunk of seeds, one Lab: the values vary inside each seed, so the seed's simulation
+    // stays cached across them (and, for the prefilter sweep, its order-1 factorisation).
+    let parts = map_chunks(seeds, threads, |range| {
+        let mut lab = crate::experiment::Lab::new();
+        let mut per_value = empty.clone();
+        for j in range {
+            let s = seeds_of(config.experiment.seeds, Vary::Both, j);
+            for (o, c) in per_value.iter_mut().zip(&configs) {
+                o.record(&mut lab, c, s, j);
+            }
+        }
+        Ok(per_value.into_iter().map(Some).collect::<Vec<_>>())
+    })?;
+    let mut merged: Vec<Option<Outcomes>> = vec![None; values.len()];
+    for part in parts {
+        for (i, o) in part.into_iter().enumerate() {
+            if let Some(o) = o {
+                match &mut merged[i] {
+                    Some(acc) => acc.merge(o)?,
+                    slot => *slot = Some(o),
                 }
-                _ => per_m[idx].2 += 1,
             }
         }
     }
-    for (idx, (mut a, mut b, failures)) in per_m.into_iter().enumerate() {
-        a.sort_by(f64::total_cmp);
-        b.sort_by(f64::total_cmp);
-        let stat = |v: &[f64]| [percentile(v, 0.5), percentile(v, 0.1), percentile(v, 0.9)];
-        out.push(SweepRow { prefilter_order: from + idx, dl_ad1: stat(&a), dl_ad2: stat(&b), failures });
+    let mut points = Vec::new();
+    for (i, &x) in values.iter().enumerate() {
+        let o = merged[i].take().ok_or_else(|| Error::Internal("a sweep point has no seeds".into()))?;
+        let summaries = summarize(&o);
+        let curves = CURVES
+            .iter()
+            .zip(curve_ids(axis, x, config))
+            .filter_map(|(label, id)| {
+                let s = summaries.iter().find(|s| s.id == id)?;
+                let subsystems = s.subsystems.iter().map(|sub| SubsystemSummary { cloud: Vec::new(), ..sub.clone() }).collect();
+                Some(CurvePoint { label: (*label).to_string(), id, subsystems })
+            })
+            .collect();
+        points.push(SweepPoint { value: x, curves, failed_runs: o.failed_runs.len() });
     }
-    Ok(out)
+    let current = match axis {
+        SweepAxis::PrefilterOrder => config.solver.prefilter.order as f64,
+        SweepAxis::NoiseScale => config.experiment.noise_scale,
+    };
+    let mut result = SweepResult { axis, seeds, current, points, best: None };
+    let medians: Vec<(f64, f64)> = result.curve("TLS+PF", 0, 0).iter().zip(&values).filter_map(|(q, x)| q.map(|q| (*x, q.median))).collect();
+    result.best = medians.iter().min_by(|a, b| a.1.total_cmp(&b.1)).map(|p| p.0);
+    Ok(result)
 }
 
+/// The prefilter-order sweep `from ..= to` over `seeds` seeds of `config`.
+///
+/// # Errors
+/// [`Error::Invalid`] naming `--prefilter-order` for an empty or out-of-range range; as
+/// [`super::montecarlo`] for the seeds and threads.
+pub fn sweep_prefilter(config: &Config, from: usize, to: usize, seeds: usize, threads: Option<usize>) -> Result<SweepResult> {
+    let length = config.experiment.window.length;
+    if from < 1 || to < from || to > length {
+        return Err(Error::invalid("--prefilter-order", format!("must be FROM..TO with 1 ≤ FROM ≤ TO ≤ {length} (got {from}..{to})")));
+    }
+    sweep(config, SweepAxis::PrefilterOrder, (from..=to).map(|m| m as f64).collect(), seeds, threads)
+}
+
+/// The noise-factor sweep: `steps` factors spaced logarithmically from `low` to `high`, over
+/// `seeds` seeds of `config`.
+///
+/// # Errors
+/// [`Error::Invalid`] naming `--noise-scale` for a bad range or step count.
+pub fn sweep_noise(config: &Config, low: f64, high: f64, steps: usize, seeds: usize, threads: Option<usize>) -> Result<SweepResult> {
+    if !(low.is_finite() && high.is_finite() && low > 0.0 && high >= low && high <= 1e6) {
+        return Err(Error::invalid("--noise-scale", format!("must be LOW..HIGH with 0 < LOW ≤ HIGH ≤ 1e6 (got {}..{})", Num(low), Num(high))));
+    }
+    if !(1..=100).contains(&steps) || (steps == 1 && high > low) {
+        return Err(Error::invalid("--noise-scale", format!("needs between 2 and 100 steps for a range (got {steps})")));
+    }
+    let values: Vec<f64> = if steps == 1 {
+        vec![low]
+    } else {
+        (0..steps).map(|i| low * (high / low).powf(i as f64 / (steps - 1) as f64)).collect()
+    };
+    sweep(config, SweepAxis::NoiseScale, values, seeds, threads)
+}

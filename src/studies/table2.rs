@@ -74,46 +74,45 @@ pub fn seeds_for(j: usize) -> crate::config::Seeds {
 }
 
 /// Computes Table 2 over `seeds` seeds (`0 … seeds−1`) with the given target kind, from the
-/// six presets. The (initial) column does not depend on the seed (its band has zero width).
+/// six presets, on `threads` threads (every core when `None`; the numbers do not depend on it).
+/// The (initial) column does not depend on the seed (its band has zero width).
 ///
 /// # Errors
 /// A validation error of the base configuration, or an unstable initial gain.
-pub fn table2(seeds: usize, target: TargetKind) -> Result<Table> {
+pub fn table2(seeds: usize, target: TargetKind, threads: Option<usize>) -> Result<Table> {
     if seeds == 0 {
         return Err(Error::invalid("--seeds", "must be at least 1 (got 0)"));
     }
+    super::montecarlo::check_seeds(seeds)?;
+    let threads = super::parallel::thread_count(threads)?;
     let presets = presets();
-    let mut values: Vec<Vec<Vec<f64>>> = (0..6).map(|_| (0..10).map(|_| Vec::with_capacity(seeds)).collect()).collect();
-    let mut failures = vec![[0usize; 10]; 6];
-    let mut lab = Lab::new();
-    for j in 0..seeds {
-        for (col, p) in presets.iter().enumerate() {
-            let mut c: Config = p.config.clone();
-            c.target.kind = target;
-            c.experiment.seeds = seeds_for(j);
-            let r = lab.run(&c)?;
-            let (Some(s1), Some(s2)) = (r.subsystems.first(), r.subsystems.get(1)) else {
-                return Err(Error::Internal("run without two subsystems".into()));
-            };
-            let got = if col == 0 {
-                Some(metric_values(&s1.initial, &s2.initial))
-            } else {
-                match (r.selected_metrics(0), r.selected_metrics(1)) {
-                    (Some(a), Some(b)) => Some(metric_values(&a, &b)),
-                    (a, b) => {
-                        // Count failures per subsystem; keep the half that succeeded.
-                        let mut row = [f64::NAN; 10];
-                        if let Some(a) = a {
-                            row[..5].copy_from_slice(&metric_values(&a, &a)[..5]);
-                        }
-                        if let Some(b) = b {
-                            row[5..].copy_from_slice(&metric_values(&b, &b)[5..]);
-                        }
-                        Some(row)
+    type Cells = (Vec<Vec<Vec<f64>>>, Vec<[usize; 10]>);
+    let parts = super::parallel::map_chunks(seeds, threads, |range| -> Result<Cells> {
+        let mut values: Vec<Vec<Vec<f64>>> = (0..6).map(|_| (0..10).map(|_| Vec::with_capacity(range.len())).collect()).collect();
+        let mut failures = vec![[0usize; 10]; 6];
+        let mut lab = Lab::new();
+        for j in range {
+            for (col, p) in presets.iter().enumerate() {
+                let mut c: Config = p.config.clone();
+                c.target.kind = target;
+                c.experiment.seeds = seeds_for(j);
+                let r = lab.analyse(&c)?;
+                let (Some(s1), Some(s2)) = (r.subsystems.first(), r.subsystems.get(1)) else {
+                    return Err(Error::Internal("run without two subsystems".into()));
+                };
+                let row = if col == 0 {
+                    metric_values(&s1.initial, &s2.initial)
+                } else {
+                    // Count failures per subsystem; keep the half that succeeded.
+                    let mut row = [f64::NAN; 10];
+                    if let Some(a) = r.selected_metrics(0) {
+                        row[..5].copy_from_slice(&metric_values(&a, &a)[..5]);
                     }
-                }
-            };
-            if let Some(row) = got {
+                    if let Some(b) = r.selected_metrics(1) {
+                        row[5..].copy_from_slice(&metric_values(&b, &b)[5..]);
+                    }
+                    row
+                };
                 for (k, x) in row.iter().enumerate() {
                     if x.is_finite() {
                         values[col][k].push(*x);
@@ -121,6 +120,17 @@ pub fn table2(seeds: usize, target: TargetKind) -> Result<Table> {
                         failures[col][k] += 1;
                     }
                 }
+            }
+        }
+        Ok((values, failures))
+    })?;
+    let mut values: Vec<Vec<Vec<f64>>> = (0..6).map(|_| (0..10).map(|_| Vec::with_capacity(seeds)).collect()).collect();
+    let mut failures = vec![[0usize; 10]; 6];
+    for (v, f) in parts {
+        for col in 0..6 {
+            for k in 0..10 {
+                values[col][k].extend_from_slice(&v[col][k]);
+                failures[col][k] += f[col][k];
             }
         }
     }

@@ -1,0 +1,100 @@
+//! Studies over many seeds: the Monte Carlo statistics equal a serial loop of plain runs, do not
+//! depend on the number of threads, and vary the seed they are asked to; the sweeps mark the
+//! best prefilter order and the current setting. Native (threads) and wasm32 (serial).
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+use ddpp::studies::{montecarlo, seeds_of, sweep_noise, sweep_prefilter, Quantiles, Vary};
+use ddpp::Config;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    Quantiles::of(&mut v).unwrap().median
+}
+
+#[test]
+fn monte_carlo_medians_equal_a_serial_loop_of_plain_runs() {
+    let c = Config::default();
+    let k = 12;
+    for vary in [Vary::Noise, Vary::Excitation, Vary::Both] {
+        let mc = montecarlo(&c, k, vary, Some(2)).unwrap();
+        assert_eq!(mc.seeds, k);
+        // The same seeds, one plain run each.
+        let runs: Vec<_> = (0..k)
+            .map(|j| {
+                let mut cj = c.clone();
+                cj.experiment.seeds = seeds_of(c.experiment.seeds, vary, j);
+                ddpp::run(&cj).unwrap()
+            })
+            .collect();
+        for s in &mc.solves {
+            for sub in 0..2 {
+                let values: Vec<f64> = runs.iter().filter_map(|r| r.subsystems[sub].solve(s.id)?.outcome.as_ref().map(|o| o.metrics.pole_error)).collect();
+                let q = s.subsystems[sub].metrics[0].unwrap();
+                assert_eq!(q.n, values.len());
+                assert!((q.median - median(values)).abs() <= 1e-15 * q.median.abs(), "{vary:?} {} sub{sub}", s.label);
+            }
+        }
+        // The achieved poles of the first run are the first points of each cloud.
+        let first = &runs[0].subsystems[0].solves[2].outcome.as_ref().unwrap().closed_loop_poles;
+        let cloud = &mc.solves[2].subsystems[0].cloud;
+        assert_eq!(&cloud[..first.len()], &first[..]);
+    }
+}
+
+#[test]
+fn the_numbers_do_not_depend_on_the_number_of_threads() {
+    let c = ddpp::preset("e").unwrap().config;
+    let a = montecarlo(&c, 9, Vary::Both, Some(1)).unwrap();
+    let b = montecarlo(&c, 9, Vary::Both, Some(3)).unwrap();
+    assert_eq!(a, b);
+}
+
+#[test]
+fn seeds_vary_as_asked_and_noise_only_runs_reuse_the_simulation() {
+    let base = ddpp::config::Seeds { excitation: 7, noise: 9 };
+    assert_eq!(seeds_of(base, Vary::Noise, 3), ddpp::config::Seeds { excitation: 7, noise: 3 });
+    assert_eq!(seeds_of(base, Vary::Excitation, 3), ddpp::config::Seeds { excitation: 3, noise: 9 });
+    assert_eq!(seeds_of(base, Vary::Both, 3), ddpp::config::Seeds { excitation: 3, noise: 3 });
+    let c = Config::default();
+    let mut lab = ddpp::Lab::new();
+    let mut o = ddpp::studies::Outcomes::new(&c.validate().unwrap());
+    for j in 0..5 {
+        o.record(&mut lab, &c, seeds_of(c.experiment.seeds, Vary::Noise, j), j);
+    }
+    assert_eq!(lab.simulations, 1, "a noise-only Monte Carlo re-simulated");
+}
+
+#[test]
+fn the_prefilter_sweep_marks_the_order_with_the_smallest_median_and_the_current_one() {
+    let c = Config::default();
+    let r = sweep_prefilter(&c, 1, 8, 6, None).unwrap();
+    assert_eq!(r.points.len(), 8);
+    assert!((r.current - 6.0).abs() < 1e-12);
+    let medians: Vec<f64> = r.curve("TLS+PF", 0, 0).iter().map(|q| q.unwrap().median).collect();
+    let best = r.best.unwrap();
+    let min = medians.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!((medians[best as usize - 1] - min).abs() < 1e-15);
+    // At M = 1 the TLS+PF curve is TLS (no prefilter) and LS is the same at every order.
+    let tls = r.curve("TLS", 0, 0);
+    assert!((tls[0].unwrap().median - medians[0]).abs() < 1e-15);
+    let ls: Vec<f64> = r.curve("LS", 0, 0).iter().map(|q| q.unwrap().median).collect();
+    assert!(ls.iter().all(|x| (x - ls[0]).abs() < 1e-15));
+    // The same seeds as Table 2's: the M = 6 point equals the (d) column's median.
+    let t = ddpp::studies::table2(6, ddpp::config::TargetKind::Canonical, None).unwrap();
+    let d = t.rows.iter().find(|row| row.column == "d" && row.metric == "dlAd1").unwrap();
+    assert!((d.median - medians[5]).abs() < 1e-15, "{} vs {}", d.median, medians[5]);
+}
+
+#[test]
+fn the_noise_sweep_is_logarithmic_and_errors_grow_with_the_noise() {
+    let c = Config::default();
+    let r = sweep_noise(&c, 0.1, 10.0, 5, 8, None).unwrap();
+    let values: Vec<f64> = r.points.iter().map(|p| p.value).collect();
+    for (v, want) in values.iter().zip([0.1, 0.316227766, 1.0, 3.16227766, 10.0]) {
+        assert!((v - want).abs() < 1e-8, "{values:?}");
+    }
+    let ls: Vec<f64> = r.curve("LS", 0, 0).iter().map(|q| q.unwrap().median).collect();
+    assert!(ls.windows(2).all(|w| w[1] > w[0]), "LS δλ(Ad1) does not grow with the noise: {ls:?}");
+    assert!(sweep_noise(&c, 0.0, 1.0, 3, 2, None).unwrap_err().to_string().starts_with("--noise-scale"));
+}
