@@ -132,10 +132,172 @@ pub fn trap_for_testing() {
     panic!("trapForTesting was called");
 }
 
-/// A stateful lab that caches the pipeline's stages between runs.
+/// Sets `key` of a JavaScript object.
+fn set(target: &JsValue, key: &str, value: &JsValue) -> Result<(), JsError> {
+    js_sys::Reflect::set(target, &JsValue::from_str(key), value).map(|_| ()).map_err(|_| internal("cannot build the result"))
+}
+
+fn float_array(data: &[f64]) -> JsValue {
+    js_sys::Float64Array::from(data).into()
+}
+
+/// The metadata of [`crate::studies::Outcomes`] as it crosses to JavaScript (the numbers cross
+/// separately, as a `Float64Array`).
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+struct OutcomesMeta {
+    solves: Vec<crate::experiment::SolveId>,
+    labels: Vec<String>,
+    pole_counts: [usize; 2],
+    indices: Vec<usize>,
+    failed_runs: Vec<(usize, String)>,
+}
+
+fn outcomes_to_js(o: crate::studies::Outcomes) -> Result<JsValue, JsError> {
+    let meta = OutcomesMeta { solves: o.solves, labels: o.labels, pole_counts: o.pole_counts, indices: o.indices, failed_runs: o.failed_runs };
+    let obj = to_js(&meta)?;
+    set(&obj, "data", &float_array(&o.data))?;
+    Ok(obj)
+}
+
+fn outcomes_from_js(meta: JsValue, data: &[f64]) -> Result<crate::studies::Outcomes, JsError> {
+    // The record as a worker sent it carries its numbers under `data`; they arrive separately.
+    if meta.is_object() {
+        let _ = js_sys::Reflect::delete_property(&js_sys::Object::from(meta.clone()), &JsValue::from_str("data"));
+    }
+    let m: OutcomesMeta = crate::config::from_value_with_path(value_from_js(meta, "outcomes")?, "outcomes").map_err(js_err)?;
+    let o = crate::studies::Outcomes { solves: m.solves, labels: m.labels, pole_counts: m.pole_counts, indices: m.indices, failed_runs: m.failed_runs, data: data.to_vec() };
+    if o.data.len() != o.indices.len() * o.record_width() {
+        return Err(JsError::new("outcomes do not match their description"));
+    }
+    Ok(o)
+}
+
+fn vary_of(text: &str) -> Result<crate::studies::Vary, JsError> {
+    crate::studies::Vary::parse(text, "vary").map_err(js_err)
+}
+
+fn axis_of(text: &str) -> Result<crate::studies::SweepAxis, JsError> {
+    match text {
+        "prefilterOrder" => Ok(crate::studies::SweepAxis::PrefilterOrder),
+        "noiseScale" => Ok(crate::studies::SweepAxis::NoiseScale),
+        other => Err(JsError::new(&format!("axis must be prefilterOrder or noiseScale (got \"{other}\")"))),
+    }
+}
+
+/// One worker's share of a Monte Carlo study: seeds `from .. to` of `config` varying `vary`
+/// (`noise`, `excitation` or `both`), as `{solves, labels, poleCounts, indices, failedRuns,
+/// data: Float64Array}` (see [`crate::studies::Outcomes`]).
+#[wasm_bindgen(js_name = runSeeds)]
+pub fn run_seeds(config: JsValue, vary: &str, from: u32, to: u32) -> Result<JsValue, JsError> {
+    let c = config_from_js(config)?;
+    if to < from || to - from > crate::studies::MAX_SEEDS as u32 {
+        return Err(JsError::new("seeds: the range must hold at most 10000 seeds"));
+    }
+    outcomes_to_js(crate::studies::run_seeds(&c, vary_of(vary)?, from as usize..to as usize).map_err(js_err)?)
+}
+
+/// One worker's share of a sweep: seeds `from .. to` at every value of `values` along `axis`
+/// (`prefilterOrder` or `noiseScale`); an array of records, one per value.
+#[wasm_bindgen(js_name = sweepChunk)]
+pub fn sweep_chunk(config: JsValue, axis: &str, values: Vec<f64>, from: u32, to: u32) -> Result<js_sys::Array, JsError> {
+    let c = config_from_js(config)?;
+    if to < from || to - from > crate::studies::MAX_SEEDS as u32 || values.len() > 200 {
+        return Err(JsError::new("sweep: at most 10000 seeds and 200 values"));
+    }
+    let parts = crate::studies::sweep_chunk(&c, axis_of(axis)?, &values, from as usize..to as usize).map_err(js_err)?;
+    let out = js_sys::Array::new();
+    for o in parts {
+        out.push(&outcomes_to_js(o)?);
+    }
+    Ok(out)
+}
+
+/// The values of a noise sweep, logarithmically spaced (the CLI's `--noise-scale LOW..HIGH:STEPS`).
+#[wasm_bindgen(js_name = noiseValues)]
+pub fn noise_values(low: f64, high: f64, steps: u32) -> Result<Vec<f64>, JsError> {
+    crate::studies::noise_values(low, high, steps as usize).map_err(js_err)
+}
+
+/// Collects a Monte Carlo study as its workers report, and summarises what has arrived.
+#[wasm_bindgen]
+pub struct MonteCarlo {
+    config: crate::config::Config,
+    vary: crate::studies::Vary,
+    all: Option<crate::studies::Outcomes>,
+}
+
+#[wasm_bindgen]
+impl MonteCarlo {
+    /// A study of `config` varying `vary`.
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue, vary: &str) -> Result<MonteCarlo, JsError> {
+        let c = config_from_js(config)?;
+        c.validate().map_err(js_err)?;
+        Ok(MonteCarlo { config: c, vary: vary_of(vary)?, all: None })
+    }
+
+    /// Adds a worker's record (`meta` as [`run_seeds`] returns it, its `data`); returns the
+    /// number of seeds so far.
+    pub fn add(&mut self, meta: JsValue, data: &[f64]) -> Result<u32, JsError> {
+        let o = outcomes_from_js(meta, data)?;
+        match &mut self.all {
+            Some(all) => all.merge(o).map_err(js_err)?,
+            None => self.all = Some(o),
+        }
+        Ok(self.all.as_ref().map(|a| a.indices.len() as u32).unwrap_or(0))
+    }
+
+    /// The summary of the seeds so far (the CLI's `montecarlo --json` shape).
+    pub fn summary(&self) -> Result<JsValue, JsError> {
+        let all = self.all.as_ref().ok_or_else(|| JsError::new("no seeds yet"))?;
+        to_js(&crate::studies::montecarlo_summary(&self.config, self.vary, all).map_err(js_err)?)
+    }
+}
+
+/// Collects a sweep as its workers report, and summarises what has arrived.
+#[wasm_bindgen]
+pub struct Sweep {
+    config: crate::config::Config,
+    axis: crate::studies::SweepAxis,
+    values: Vec<f64>,
+    parts: Vec<Option<crate::studies::Outcomes>>,
+}
+
+#[wasm_bindgen]
+impl Sweep {
+    /// A sweep of `config` along `axis` over `values`.
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue, axis: &str, values: Vec<f64>) -> Result<Sweep, JsError> {
+        let c = config_from_js(config)?;
+        let parts = vec![None; values.len()];
+        Ok(Sweep { config: c, axis: axis_of(axis)?, values, parts })
+    }
+
+    /// Adds a worker's record for value number `index`.
+    pub fn add(&mut self, index: u32, meta: JsValue, data: &[f64]) -> Result<(), JsError> {
+        let o = outcomes_from_js(meta, data)?;
+        let slot = self.parts.get_mut(index as usize).ok_or_else(|| JsError::new("sweep: no such value"))?;
+        match slot {
+            Some(acc) => acc.merge(o).map_err(js_err)?,
+            None => *slot = Some(o),
+        }
+        Ok(())
+    }
+
+    /// The summary of the seeds so far (the CLI's `sweep --json` shape).
+    pub fn summary(&self) -> Result<JsValue, JsError> {
+        let parts: Vec<crate::studies::Outcomes> = self.parts.iter().map(|p| p.clone().ok_or_else(|| JsError::new("sweep: a value has no seeds yet"))).collect::<Result<_, _>>()?;
+        to_js(&crate::studies::sweep_summary(&self.config, self.axis, &self.values, &parts).map_err(js_err)?)
+    }
+}
+
+/// A stateful lab that caches the pipeline's stages between runs, and keeps the last result for
+/// the figures, the exports and the validation on the plant.
 #[wasm_bindgen]
 pub struct Lab {
     inner: crate::experiment::Lab,
+    last: Option<(crate::config::Config, crate::experiment::RunResult)>,
 }
 
 #[wasm_bindgen]
@@ -143,7 +305,7 @@ impl Lab {
     /// A lab with empty caches.
     #[wasm_bindgen(constructor)]
     pub fn new() -> Lab {
-        Lab { inner: crate::experiment::Lab::new() }
+        Lab { inner: crate::experiment::Lab::new(), last: None }
     }
 
     /// Runs the pipeline for a configuration object (missing fields take their defaults, unknown
@@ -162,6 +324,41 @@ impl Lab {
     pub fn run_fast(&mut self, config: JsValue) -> Result<JsValue, JsError> {
         let c = config_from_js(config)?;
         let r = self.inner.run(&c).map_err(js_err)?;
+        let obj = run_to_js(&r)?;
+        self.last = Some((c, r));
+        Ok(obj)
+    }
+
+    fn last(&self) -> Result<&(crate::config::Config, crate::experiment::RunResult), JsError> {
+        self.last.as_ref().ok_or_else(|| JsError::new("no result yet: run a configuration first"))
+    }
+
+    /// The last result in the CLI's `run` shape, as JSON text (the page's "result (JSON)" export).
+    #[wasm_bindgen(js_name = resultJson)]
+    pub fn result_json(&self) -> Result<String, JsError> {
+        let (_, r) = self.last()?;
+        serde_json::to_string(r).map_err(internal)
+    }
+
+    /// The last record as CSV (see [`crate::experiment::RunResult::to_csv`]; the page's "data
+    /// (CSV)" export).
+    pub fn csv(&self) -> Result<String, JsError> {
+        let (c, r) = self.last()?;
+        Ok(r.to_csv(c.sampling_period))
+    }
+
+    /// Every gain of the last result on the nonlinear robot (see
+    /// [`crate::studies::validate_gains`]); `settings` as `{tiltDeg, horizon, boundDeg}`.
+    pub fn validate(&self, settings: JsValue) -> Result<JsValue, JsError> {
+        let (c, r) = self.last()?;
+        let s: crate::studies::ValidationSettings = crate::config::from_value_with_path(value_from_js(settings, "validation")?, "validation").map_err(js_err)?;
+        to_js(&crate::studies::validate_gains(c, r, &s).map_err(js_err)?)
+    }
+}
+
+/// The analysis as plain objects, the time series as flat `Float64Array`s.
+fn run_to_js(r: &crate::experiment::RunResult) -> Result<JsValue, JsError> {
+    {
         #[derive(Serialize)]
         #[serde(rename_all = "camelCase")]
         struct Analysis<'a> {
@@ -171,10 +368,7 @@ impl Lab {
             warnings: &'a [String],
         }
         let obj = to_js(&Analysis { subsystems: &r.subsystems, selected: &r.selected, selected_solve: r.selected_solve, warnings: &r.warnings })?;
-        let set = |target: &JsValue, key: &str, value: &JsValue| -> Result<(), JsError> {
-            js_sys::Reflect::set(target, &JsValue::from_str(key), value).map(|_| ()).map_err(|_| internal("cannot build the result"))
-        };
-        let series = |data: &[f64]| -> JsValue { js_sys::Float64Array::from(data).into() };
+        let series = float_array;
         set(&obj, "time", &series(&r.time))?;
         set(&obj, "states", &series(&r.states.data))?;
         set(&obj, "measured", &series(&r.measured.data))?;
@@ -190,7 +384,10 @@ impl Lab {
         set(&obj, "prefiltered", &pf)?;
         Ok(obj)
     }
+}
 
+#[wasm_bindgen]
+impl Lab {
     /// How many times the robot has been integrated (the cache's effect, for tests).
     pub fn simulations(&self) -> u32 {
         self.inner.simulations as u32

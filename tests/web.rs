@@ -174,3 +174,57 @@ fn serde_wasm_bindgen_keeps_unknown_fields_visible_and_reads_own_properties_only
     let config = js_sys::Object::create(&proto);
     assert!(lab.run(config.into()).is_ok());
 }
+
+#[wasm_bindgen_test]
+fn worker_chunks_summarised_in_the_module_equal_the_native_study() {
+    let config = serde_json::json!({});
+    // Two "workers": seeds 0..5 and 5..9, added out of order.
+    let mut mc = ddpp::wasm::MonteCarlo::new(to_js(&config), "noise").unwrap();
+    for (a, b) in [(5, 9), (0, 5)] {
+        let chunk = ddpp::wasm::run_seeds(to_js(&config), "noise", a, b).unwrap();
+        let data = js_sys::Float64Array::from(js_sys::Reflect::get(&chunk, &JsValue::from_str("data")).unwrap()).to_vec();
+        mc.add(chunk, &data).unwrap();
+    }
+    let got = from_js(mc.summary().unwrap());
+    let want = serde_json::to_value(ddpp::studies::montecarlo(&ddpp::Config::default(), 9, ddpp::studies::Vary::Noise, None).unwrap()).unwrap();
+    assert_eq!(got["seeds"], 9);
+    for s in 0..want["solves"].as_array().unwrap().len() {
+        for sub in 0..2 {
+            close(&got["solves"][s]["subsystems"][sub]["metrics"], &want["solves"][s]["subsystems"][sub]["metrics"], "metrics");
+        }
+    }
+    // A sweep split the same way.
+    let values = vec![2.0, 6.0];
+    let mut sw = ddpp::wasm::Sweep::new(to_js(&config), "prefilterOrder", values.clone()).unwrap();
+    for (a, b) in [(0, 2), (2, 4)] {
+        let parts = ddpp::wasm::sweep_chunk(to_js(&config), "prefilterOrder", values.clone(), a, b).unwrap();
+        for (i, p) in parts.iter().enumerate() {
+            let data = js_sys::Float64Array::from(js_sys::Reflect::get(&p, &JsValue::from_str("data")).unwrap()).to_vec();
+            sw.add(i as u32, p, &data).unwrap();
+        }
+    }
+    let got = from_js(sw.summary().unwrap());
+    let native = serde_json::to_value(ddpp::studies::sweep_prefilter(&ddpp::Config::default(), 2, 6, 4, None).unwrap()).unwrap();
+    close(&got["points"][1]["curves"][2]["subsystems"][0]["metrics"][0], &native["points"][4]["curves"][2]["subsystems"][0]["metrics"][0], "sweep M=6");
+    // A record that does not match its description is refused.
+    let chunk = ddpp::wasm::run_seeds(to_js(&config), "noise", 0, 1).unwrap();
+    assert!(mc.add(chunk, &[1.0, 2.0]).is_err());
+}
+
+#[wasm_bindgen_test]
+fn the_lab_keeps_its_last_result_for_validation_and_the_exports() {
+    let mut lab = ddpp::wasm::Lab::new();
+    assert!(lab.csv().is_err());
+    lab.run_fast(to_js(&serde_json::json!({}))).unwrap();
+    let csv = lab.csv().unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert!(lines[0].starts_with('#') && lines[1].starts_with("t_s,theta_w,"));
+    assert_eq!(lines.len(), 2 + 461);
+    let json: serde_json::Value = serde_json::from_str(&lab.result_json().unwrap()).unwrap();
+    assert_eq!(json["states"].as_array().unwrap().len(), 461);
+    let v = from_js(lab.validate(to_js(&serde_json::json!({"tiltDeg": 5}))).unwrap());
+    assert_eq!(v["runs"][1]["label"], "F0");
+    assert_eq!(v["runs"][1]["verdict"]["staysUp"], true);
+    let e = lab.validate(to_js(&serde_json::json!({"tilt": 5}))).map(|_| ()).map_err(JsValue::from).unwrap_err();
+    assert!(js_error_message(e).contains("tilt"));
+}

@@ -265,3 +265,43 @@ impl RunResult {
     }
 }
 
+
+/// Column names of [`RunResult::to_csv`], after `t_s`: the true states, the measured states,
+/// the applied inputs, the exciting signal and the measurement noise.
+pub const CSV_STATE_NAMES: [&str; 6] = ["theta_w", "theta_b", "theta_w_dot", "theta_b_dot", "phi", "phi_dot"];
+
+impl RunResult {
+    /// The record as CSV: a `#` comment line with the units, a header row, then one row per
+    /// sample k = 0 … K: time (s), the true states, the measured states (suffix `_meas`), the
+    /// inputs u1, u2 and the exciting signal v1, v2 (V; empty in the last row, which has no
+    /// input), and the noise (prefix `noise_`). Angles in rad, rates in rad/s. Numbers are
+    /// written with the shortest digits that read back to the same `f64`.
+    pub fn to_csv(&self, sampling_period: f64) -> String {
+        let mut header = vec!["t_s".to_string()];
+        header.extend(CSV_STATE_NAMES.iter().map(|n| (*n).to_string()));
+        header.extend(CSV_STATE_NAMES.iter().map(|n| format!("{n}_meas")));
+        header.extend(["u1", "u2", "v1", "v2"].iter().map(|n| (*n).to_string()));
+        header.extend(CSV_STATE_NAMES.iter().map(|n| format!("noise_{n}")));
+        let mut out = format!(
+            "# ddpp {} experiment record: sampling period {} s; angles in rad, rates in rad/s, u and v in V; the last row has no input\n{}\n",
+            crate::VERSION,
+            crate::error::Num(sampling_period),
+            header.join(",")
+        );
+        let num = |x: f64| crate::error::Num(x).to_string();
+        for k in 0..self.time.len() {
+            let mut row: Vec<String> = Vec::with_capacity(header.len());
+            row.push(num(self.time[k]));
+            for series in [&self.states, &self.measured] {
+                row.extend((0..6).map(|i| series.data.get(k * 6 + i).map(|x| num(*x)).unwrap_or_default()));
+            }
+            for series in [&self.inputs, &self.excitation] {
+                row.extend((0..2).map(|i| if k < series.len() { series.data.get(k * 2 + i).map(|x| num(*x)).unwrap_or_default() } else { String::new() }));
+            }
+            row.extend((0..6).map(|i| self.noise.data.get(k * 6 + i).map(|x| num(*x)).unwrap_or_default()));
+            out.push_str(&row.join(","));
+            out.push('\n');
+        }
+        out
+    }
+}

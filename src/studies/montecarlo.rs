@@ -285,7 +285,7 @@ pub struct MonteCarloResult {
 /// validation error of `config`.
 pub fn montecarlo(config: &Config, seeds: usize, vary: Vary, threads: Option<usize>) -> Result<MonteCarloResult> {
     check_seeds(seeds)?;
-    let v = config.validate()?;
+    config.validate()?;
     let threads = thread_count(threads)?;
     let parts = map_chunks(seeds, threads, |r| run_seeds(config, vary, r))?;
     let mut it = parts.into_iter();
@@ -293,12 +293,22 @@ pub fn montecarlo(config: &Config, seeds: usize, vary: Vary, threads: Option<usi
     for p in it {
         all.merge(p)?;
     }
+    montecarlo_summary(config, vary, &all)
+}
+
+/// The [`MonteCarloResult`] of the seeds recorded in `outcomes` (all of a study, or the part
+/// that has arrived: the page summarises partial results as its workers report).
+///
+/// # Errors
+/// A validation error of `config`.
+pub fn montecarlo_summary(config: &Config, vary: Vary, outcomes: &Outcomes) -> Result<MonteCarloResult> {
+    let v = config.validate()?;
     Ok(MonteCarloResult {
-        seeds,
+        seeds: outcomes.indices.len(),
         vary,
         desired_poles: v.poles.iter().map(|p| crate::experiment::pairs(p)).collect(),
-        solves: summarize(&all),
-        failed_runs: all.failed_runs,
+        solves: summarize(outcomes),
+        failed_runs: outcomes.failed_runs.clone(),
     })
 }
 

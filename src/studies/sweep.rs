@@ -100,39 +100,38 @@ fn with_value(config: &Config, axis: SweepAxis, value: f64) -> Config {
     c
 }
 
-fn sweep(config: &Config, axis: SweepAxis, values: Vec<f64>, seeds: usize, threads: Option<usize>) -> Result<SweepResult> {
-    check_seeds(seeds)?;
-    let threads = thread_count(threads)?;
+/// The records of seeds `range` of a sweep of `config` along `axis` over `values`: one
+/// [`Outcomes`] per value. One Lab serves the chunk, and the values vary inside each seed, so
+/// the seed's simulation stays cached across them (and, for the prefilter sweep, its order-1
+/// factorisation). The page's workers call this on their share of the seeds.
+///
+/// # Errors
+/// A validation error of `config` at one of the values.
+pub fn sweep_chunk(config: &Config, axis: SweepAxis, values: &[f64], range: std::ops::Range<usize>) -> Result<Vec<Outcomes>> {
     let configs: Vec<Config> = values.iter().map(|&x| with_value(config, axis, x)).collect();
-    let empty: Vec<Outcomes> = configs.iter().map(|c| c.validate().map(|v| Outcomes::new(&v))).collect::<Result<_>>()?;
-    // Per chunk of seeds, one Lab: the values vary inside each seed, so the seed's simulation
-    // stays cached across them (and, for the prefilter sweep, its order-1 factorisation).
-    let parts = map_chunks(seeds, threads, |range| {
-        let mut lab = crate::experiment::Lab::new();
-        let mut per_value = empty.clone();
-        for j in range {
-            let s = seeds_of(config.experiment.seeds, Vary::Both, j);
-            for (o, c) in per_value.iter_mut().zip(&configs) {
-                o.record(&mut lab, c, s, j);
-            }
-        }
-        Ok(per_value.into_iter().map(Some).collect::<Vec<_>>())
-    })?;
-    let mut merged: Vec<Option<Outcomes>> = vec![None; values.len()];
-    for part in parts {
-        for (i, o) in part.into_iter().enumerate() {
-            if let Some(o) = o {
-                match &mut merged[i] {
-                    Some(acc) => acc.merge(o)?,
-                    slot => *slot = Some(o),
-                }
-            }
+    let mut per_value: Vec<Outcomes> = configs.iter().map(|c| c.validate().map(|v| Outcomes::new(&v))).collect::<Result<_>>()?;
+    let mut lab = crate::experiment::Lab::new();
+    for j in range {
+        let s = seeds_of(config.experiment.seeds, Vary::Both, j);
+        for (o, c) in per_value.iter_mut().zip(&configs) {
+            o.record(&mut lab, c, s, j);
         }
     }
+    Ok(per_value)
+}
+
+/// The [`SweepResult`] of the records `outcomes` (one per value; all seeds or those that have
+/// arrived).
+///
+/// # Errors
+/// [`Error::Invalid`] when the records do not match the values.
+pub fn sweep_summary(config: &Config, axis: SweepAxis, values: &[f64], outcomes: &[Outcomes]) -> Result<SweepResult> {
+    if outcomes.len() != values.len() {
+        return Err(Error::invalid("outcomes", format!("one record per value is needed ({} values, {} records)", values.len(), outcomes.len())));
+    }
     let mut points = Vec::new();
-    for (i, &x) in values.iter().enumerate() {
-        let o = merged[i].take().ok_or_else(|| Error::Internal("a sweep point has no seeds".into()))?;
-        let summaries = summarize(&o);
+    for (o, &x) in outcomes.iter().zip(values) {
+        let summaries = summarize(o);
         let curves = CURVES
             .iter()
             .zip(curve_ids(axis, x, config))
@@ -148,10 +147,45 @@ fn sweep(config: &Config, axis: SweepAxis, values: Vec<f64>, seeds: usize, threa
         SweepAxis::PrefilterOrder => config.solver.prefilter.order as f64,
         SweepAxis::NoiseScale => config.experiment.noise_scale,
     };
+    let seeds = outcomes.first().map(|o| o.indices.len()).unwrap_or(0);
     let mut result = SweepResult { axis, seeds, current, points, best: None };
-    let medians: Vec<(f64, f64)> = result.curve("TLS+PF", 0, 0).iter().zip(&values).filter_map(|(q, x)| q.map(|q| (*x, q.median))).collect();
+    let medians: Vec<(f64, f64)> = result.curve("TLS+PF", 0, 0).iter().zip(values).filter_map(|(q, x)| q.map(|q| (*x, q.median))).collect();
     result.best = medians.iter().min_by(|a, b| a.1.total_cmp(&b.1)).map(|p| p.0);
     Ok(result)
+}
+
+fn sweep(config: &Config, axis: SweepAxis, values: Vec<f64>, seeds: usize, threads: Option<usize>) -> Result<SweepResult> {
+    check_seeds(seeds)?;
+    let threads = thread_count(threads)?;
+    for &x in &values {
+        with_value(config, axis, x).validate()?;
+    }
+    let parts = map_chunks(seeds, threads, |range| sweep_chunk(config, axis, &values, range))?;
+    let mut merged: Vec<Option<Outcomes>> = vec![None; values.len()];
+    for part in parts {
+        for (i, o) in part.into_iter().enumerate() {
+            match &mut merged[i] {
+                Some(acc) => acc.merge(o)?,
+                slot => *slot = Some(o),
+            }
+        }
+    }
+    let merged: Vec<Outcomes> = merged.into_iter().map(|o| o.ok_or_else(|| Error::Internal("a sweep point has no seeds".into()))).collect::<Result<_>>()?;
+    sweep_summary(config, axis, &values, &merged)
+}
+
+/// The values of a noise sweep: `steps` factors spaced logarithmically from `low` to `high`.
+///
+/// # Errors
+/// [`Error::Invalid`] naming `--noise-scale` for a bad range or step count.
+pub fn noise_values(low: f64, high: f64, steps: usize) -> Result<Vec<f64>> {
+    if !(low.is_finite() && high.is_finite() && low > 0.0 && high >= low && high <= 1e6) {
+        return Err(Error::invalid("--noise-scale", format!("must be LOW..HIGH with 0 < LOW ≤ HIGH ≤ 1e6 (got {}..{})", Num(low), Num(high))));
+    }
+    if !(1..=100).contains(&steps) || (steps == 1 && high > low) {
+        return Err(Error::invalid("--noise-scale", format!("needs between 2 and 100 steps for a range (got {steps})")));
+    }
+    Ok(if steps == 1 { vec![low] } else { (0..steps).map(|i| low * (high / low).powf(i as f64 / (steps - 1) as f64)).collect() })
 }
 
 /// The prefilter-order sweep `from ..= to` over `seeds` seeds of `config`.
@@ -173,16 +207,5 @@ pub fn sweep_prefilter(config: &Config, from: usize, to: usize, seeds: usize, th
 /// # Errors
 /// [`Error::Invalid`] naming `--noise-scale` for a bad range or step count.
 pub fn sweep_noise(config: &Config, low: f64, high: f64, steps: usize, seeds: usize, threads: Option<usize>) -> Result<SweepResult> {
-    if !(low.is_finite() && high.is_finite() && low > 0.0 && high >= low && high <= 1e6) {
-        return Err(Error::invalid("--noise-scale", format!("must be LOW..HIGH with 0 < LOW ≤ HIGH ≤ 1e6 (got {}..{})", Num(low), Num(high))));
-    }
-    if !(1..=100).contains(&steps) || (steps == 1 && high > low) {
-        return Err(Error::invalid("--noise-scale", format!("needs between 2 and 100 steps for a range (got {steps})")));
-    }
-    let values: Vec<f64> = if steps == 1 {
-        vec![low]
-    } else {
-        (0..steps).map(|i| low * (high / low).powf(i as f64 / (steps - 1) as f64)).collect()
-    };
-    sweep(config, SweepAxis::NoiseScale, values, seeds, threads)
+    sweep(config, SweepAxis::NoiseScale, noise_values(low, high, steps)?, seeds, threads)
 }
