@@ -17,20 +17,10 @@ use crate::error::{Error, Num, Result};
 /// Complex number type used for poles and eigenvalues.
 pub type C64 = Complex<f64>;
 
-/// Kronecker product `a ⊗ b` (notation of eq. (1) of \[SY17\]).
+/// Kronecker product `a ⊗ b` (notation of eq. (1) of \[SY17\]): a thin wrapper over nalgebra's
+/// `kronecker`, kept so the solver's formulas read as in the paper.
 pub fn kron(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
-    let (ar, ac) = a.shape();
-    let (br, bc) = b.shape();
-    let mut out = DMatrix::zeros(ar * br, ac * bc);
-    for i in 0..ar {
-        for j in 0..ac {
-            let aij = a[(i, j)];
-            if aij != 0.0 {
-                out.view_mut((i * br, j * bc), (br, bc)).copy_from(&(b * aij));
-            }
-        }
-    }
-    out
+    a.kronecker(b)
 }
 
 /// Column-stacking vectorisation `vec(a)` (eq. (2) of \[SY17\]).
