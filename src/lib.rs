@@ -20,7 +20,12 @@
 //!   matrix, twenty-five years later", SIAM Review 45 (2003).
 //! - \[DV92\] J. Demmel, K. Veselić, "Jacobi's method is more accurate than QR", SIAM J. Matrix
 //!   Anal. Appl. 13 (1992).
-//! - \[NR07\] W. H. Press et al., Numerical Recipes, 3rd ed., Cambridge (2007), §11.
+//! - \[PR69\] B. N. Parlett, C. Reinsch, "Balancing a matrix for calculation of eigenvalues and
+//!   eigenvectors", Numer. Math. 13 (1969) 293–304.
+//! - \[MPW70\] R. S. Martin, G. Peters, J. H. Wilkinson, "The QR algorithm for real Hessenberg
+//!   matrices", Numer. Math. 14 (1970) 219–231.
+//! - \[GVL13\] G. H. Golub, C. F. Van Loan, Matrix Computations, 4th ed., Johns Hopkins
+//!   University Press (2013), §7.5.
 //! - \[Ack72\] J. Ackermann, "Der Entwurf linearer Regelungssysteme im Zustandsraum",
 //!   Regelungstechnik 20 (1972) 297–300.
 //! - \[Hey68\] M. Heymann, "Comments on pole assignment in multi-input controllable linear
