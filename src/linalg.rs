@@ -289,8 +289,9 @@ pub fn svd_jacobi(a: &DMatrix<f64>) -> Result<Svd> {
 /// The result is verified, not trusted: every value finite, complex ones in exact conjugate
 /// pairs; their sum equal to the trace; and each one, `λ`, an exact eigenvalue of a matrix within
 /// `1e-12·‖B‖_F` of the balanced matrix `B`, certified by a unit vector `v` with
-/// `‖(B − λI) v‖ ≤ 1e-12·‖B‖_F` that is multiplied out here (the right singular vector of the
-/// smallest singular value of `B − λI`, or of its real `2n × 2n` embedding for complex `λ`).
+/// `‖(B − λI) v‖ ≤ 1e-12·‖B‖_F` that is multiplied out here (from inverse iteration, or else the
+/// right singular vector of the smallest singular value of `B − λI`, of its real `2n × 2n`
+/// embedding for complex `λ`).
 /// Repeated eigenvalues pass: their computed values scatter by `ε^(1/k)`, but `B − λI` is
 /// singular to rounding at each of them.
 ///
@@ -325,10 +326,12 @@ fn eigenvalues_bounded(a: &DMatrix<f64>, max_steps: usize) -> Result<Vec<C64>> {
     // Balance, then scale by a power of two to a largest entry in [1, 2), so that no norm in the
     // reduction, the iteration or the checks can overflow or underflow; both steps are exact
     // (up to entries below 2^-1022 of the largest), and the eigenvalues scale back exactly.
-    let b = balance(a);
-    let largest = b.iter().map(|x| x.abs()).fold(0.0, f64::max);
-    let exponent = if largest > 0.0 { (largest.log2().floor() as i32).clamp(-1000, 1000) } else { 0 };
-    let b = b * 2f64.powi(-exponent);
+    let mut b = balance(a);
+    let largest = b.amax();
+    let exponent = if largest > 0.0 { binary_exponent(largest).clamp(-1000, 1000) } else { 0 };
+    if exponent != 0 {
+        b.scale_mut(pow2(-exponent));
+    }
     let h = nalgebra::linalg::Hessenberg::new(b.clone()).unpack_h();
     if !all_finite(&h) {
         return Err(Error::Numerical("Hessenberg reduction overflowed".into()));
@@ -338,7 +341,7 @@ fn eigenvalues_bounded(a: &DMatrix<f64>, max_steps: usize) -> Result<Vec<C64>> {
         Error::Numerical(msg) if exponent != 0 => Error::Numerical(format!("{msg} (values of the balanced matrix scaled by 2^{})", -exponent)),
         other => other,
     })?;
-    let factor = 2f64.powi(exponent);
+    let factor = pow2(exponent);
     let eig: Vec<C64> = eig.into_iter().map(|z| z * factor).collect();
     if eig.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
         return Err(Error::Numerical("eigenvalues overflow the floating-point range".into()));
@@ -353,21 +356,23 @@ fn eigenvalues_bounded(a: &DMatrix<f64>, max_steps: usize) -> Result<Vec<C64>> {
 /// `ε^(1/3) ≈ 6e-6`, yet `B − λI` stays singular to `~ε‖B‖` at each of them. Measured on the unit
 /// tests (companion matrices up to degree 12 with 12-fold, clustered and evenly spread roots,
 /// `T·J·T⁻¹` with Jordan blocks, dense random and badly scaled matrices) the certificate
-/// `‖(B − λI)v‖ / ‖B‖_F` stays below 1.2e-15; 1e-12 leaves a margin
-/// of about 1000 and still rejects a value that is off by 1e-12·‖B‖ on a well-conditioned matrix
-/// (one moved by 1e-9 fails it, see the tests).
+/// `‖(B − λI)v‖ / ‖B‖_F` stays below 7.1e-15 by inverse iteration (the first iterate, as used)
+/// and below 5.8e-16 by the SVD route; 1e-12 leaves a margin of over 100 and still rejects a
+/// value that is off by 1e-12·‖B‖ on a well-conditioned matrix (one moved by 1e-9 fails it, see
+/// the tests).
 const EIGEN_RESIDUAL_TOL: f64 = 1e-12;
 
 /// Checks computed eigenvalues `eig` of `b`, the balanced matrix (exactly similar to the input).
 ///
 /// 1. every value finite, and complex values in adjacent exact conjugate pairs;
 /// 2. `Σ λ = tr b` to `1e-9·(1 + n·max|b_ij|)`;
-/// 3. for each `λ` (one of each pair), the right singular vector `v` of the smallest singular
-///    value of `b − λI` (for complex `λ`, of its real `2n × 2n` embedding
-///    `[[b − Re λ I, Im λ I], [−Im λ I, b − Re λ I]]`, whose singular values are those of
-///    `b − λI`, each twice) must satisfy `‖(b − λI) v‖ ≤ EIGEN_RESIDUAL_TOL·‖b‖_F`. The product is
-///    formed here, so the bound does not rest on the SVD being right: any unit `v` with a small
-///    residual proves that `λ` is an exact eigenvalue of a matrix that close to `b`.
+/// 3. for each `λ` (one of each pair), a vector `x` with
+///    `‖(b − λI) x‖ ≤ EIGEN_RESIDUAL_TOL·‖b‖_F·‖x‖` ([`eigen_residual`]: by inverse iteration, or
+///    failing that the right singular vector of the smallest singular value of `b − λI`, or of
+///    its real `2n × 2n` embedding `[[b − Re λ I, Im λ I], [−Im λ I, b − Re λ I]]` for complex
+///    `λ`, whose singular values are those of `b − λI`, each twice). The product is formed here,
+///    so the bound does not rest on how `x` was found: any `x` with a small residual proves that
+///    `λ` is an exact eigenvalue of a matrix that close to `b`.
 fn check_eigenvalues(b: &DMatrix<f64>, eig: &[C64]) -> Result<()> {
     let n = b.nrows();
     if eig.len() != n {
@@ -398,7 +403,7 @@ fn check_eigenvalues(b: &DMatrix<f64>, eig: &[C64]) -> Result<()> {
     }
     let limit = EIGEN_RESIDUAL_TOL * b.norm();
     for z in eig.iter().filter(|z| z.im >= 0.0) {
-        let residual = eigen_residual(b, *z)?;
+        let residual = eigen_residual(b, *z, limit)?;
         if residual.is_nan() || residual > limit {
             return Err(Error::Numerical(format!(
                 "eigenvalue check failed: {} + {}i is not an eigenvalue (‖(B − λI)v‖ = {} > {} for the balanced B)",
@@ -412,9 +417,131 @@ fn check_eigenvalues(b: &DMatrix<f64>, eig: &[C64]) -> Result<()> {
     Ok(())
 }
 
+/// The certificate of [`check_eigenvalues`] for one value `λ`: the smallest `‖(b − λI) x‖ / ‖x‖`
+/// found for a vector `x`, multiplied out here. `x` comes first from inverse iteration
+/// ([`inverse_iteration_residual`], in complex arithmetic for complex `λ`), which from a computed
+/// eigenvalue gives a residual at the level of rounding; only when that does not reach `limit`
+/// is the right singular vector of the smallest singular value of `b − λI` (of its real
+/// embedding for complex `λ`, from the checked [`svd`]) tried as well.
+fn eigen_residual(b: &DMatrix<f64>, z: C64, limit: f64) -> Result<f64> {
+    let quick = if z.im == 0.0 {
+        inverse_iteration_residual(b, z.re, limit)
+    } else {
+        inverse_iteration_residual(b, z, limit)
+    };
+    match quick {
+        Some(r) if r <= limit => Ok(r),
+        _ => {
+            let r = svd_residual(b, z)?;
+            Ok(quick.map_or(r, |q| q.min(r)))
+        }
+    }
+}
+
+/// Inverse iteration on `m = b − shift·I` (nearly singular): the smallest `‖m x‖ / ‖x‖` over up
+/// to three iterates, stopping once it is at most `limit`; `None` when the iterates are not
+/// finite.
+///
+/// `m` is factorised once, `P m = L U` by Gaussian elimination with partial pivoting; pivots
+/// smaller than `ε‖m‖_F` are replaced by `ε‖m‖_F` in the solves (the residual is still that of
+/// `m` itself). The first iterate solves `U x = (1, …, 1)ᵀ` (Wilkinson's choice of start, which
+/// needs no forward substitution); later ones solve `m x_new = x` with the full factorisation.
+fn inverse_iteration_residual<T>(b: &DMatrix<f64>, shift: T, limit: f64) -> Option<f64>
+where
+    T: nalgebra::ComplexField<RealField = f64> + Copy,
+{
+    let n = b.nrows();
+    // Column-major working copy of m; element (i, j) at i + j·n.
+    let mut lu: Vec<T> = b.iter().map(|&x| T::from_real(x)).collect();
+    for i in 0..n {
+        lu[i + i * n] -= shift;
+    }
+    let norm = lu.iter().map(|x| x.modulus_squared()).sum::<f64>().sqrt();
+    if norm == 0.0 {
+        return Some(0.0);
+    }
+    let tiny = f64::EPSILON * norm;
+    let residual = |x: &[T]| -> f64 {
+        let mut sum = 0.0;
+        for i in 0..n {
+            let mut r = -shift * x[i];
+            for j in 0..n {
+                r += T::from_real(b[(i, j)]) * x[j];
+            }
+            sum += r.modulus_squared();
+        }
+        sum.sqrt()
+    };
+    let mut perm: Vec<usize> = (0..n).collect();
+    for k in 0..n {
+        let mut p = k;
+        for i in k + 1..n {
+            if lu[i + k * n].modulus() > lu[p + k * n].modulus() {
+                p = i;
+            }
+        }
+        if p != k {
+            perm.swap(k, p);
+            for j in 0..n {
+                lu.swap(k + j * n, p + j * n);
+            }
+        }
+        let pivot = lu[k + k * n];
+        if pivot.modulus() == 0.0 {
+            continue;
+        }
+        for i in k + 1..n {
+            let f = lu[i + k * n] / pivot;
+            lu[i + k * n] = f;
+            for j in k + 1..n {
+                let ukj = lu[k + j * n];
+                lu[i + j * n] -= f * ukj;
+            }
+        }
+    }
+    let back_substitute = |x: &mut [T]| {
+        for i in (0..n).rev() {
+            let mut s = x[i];
+            for j in i + 1..n {
+                s -= lu[i + j * n] * x[j];
+            }
+            let d = lu[i + i * n];
+            x[i] = if d.modulus() < tiny { s / T::from_real(tiny) } else { s / d };
+        }
+    };
+    let mut x = vec![T::one(); n];
+    let mut best = f64::INFINITY;
+    for step in 0..3 {
+        if step > 0 {
+            // x ← L⁻¹ P x, then U⁻¹ below.
+            let mut y: Vec<T> = perm.iter().map(|&p| x[p]).collect();
+            for i in 0..n {
+                for j in 0..i {
+                    let yj = y[j];
+                    y[i] -= lu[i + j * n] * yj;
+                }
+            }
+            x = y;
+        }
+        back_substitute(&mut x);
+        let size = x.iter().map(|v| v.modulus_squared()).sum::<f64>().sqrt();
+        if !(size.is_finite() && size > 0.0) {
+            break;
+        }
+        for v in &mut x {
+            *v = v.unscale(size);
+        }
+        best = best.min(residual(&x));
+        if best <= limit {
+            break;
+        }
+    }
+    best.is_finite().then_some(best)
+}
+
 /// `‖(b − λI) v‖` for the right singular vector `v` of the smallest singular value of `b − λI`
-/// (or of its real embedding for complex `λ`), multiplied out (see [`check_eigenvalues`]).
-fn eigen_residual(b: &DMatrix<f64>, z: C64) -> Result<f64> {
+/// (of its real `2n × 2n` embedding for complex `λ`), from the checked [`svd`].
+fn svd_residual(b: &DMatrix<f64>, z: C64) -> Result<f64> {
     let n = b.nrows();
     let shifted = b - DMatrix::<f64>::identity(n, n) * z.re;
     let m = if z.im == 0.0 {
@@ -468,6 +595,7 @@ pub fn balance(a: &DMatrix<f64>) -> DMatrix<f64> {
     // normal number.
     let mut exponent = vec![0_i32; n];
     let mut w = a.clone();
+    let mut scaled = false;
     for _sweep in 0..100 {
         let mut changed = false;
         for i in 0..n {
@@ -480,32 +608,55 @@ pub fn balance(a: &DMatrix<f64>) -> DMatrix<f64> {
             if !(c > 0.0 && r > 0.0 && c.is_finite() && r.is_finite()) {
                 continue;
             }
-            let k = ((r.log2() - c.log2()) / 2.0).round() as i32;
+            // k = round(log2(r / c) / 2) from the binary exponent e of r / c (log2 ∈ [e, e+1)).
+            let k = (binary_exponent(r / c) + 1).div_euclid(2);
             let k = k.clamp(-511 - exponent[i], 511 - exponent[i]);
             if k == 0 {
                 continue;
             }
-            let f = 2f64.powi(k);
-            if c * f + r / f < 0.95 * (c + r) {
+            let (f, inv) = (pow2(k), pow2(-k));
+            if c * f + r * inv < 0.95 * (c + r) {
                 exponent[i] += k;
-                for j in 0..n {
-                    w[(j, i)] *= f;
-                    w[(i, j)] /= f;
-                }
+                w.column_mut(i).scale_mut(f);
+                w.row_mut(i).scale_mut(inv);
                 changed = true;
+                scaled = true;
             }
         }
         if !changed {
             break;
         }
     }
-    let b = DMatrix::from_fn(n, n, |i, j| a[(i, j)] * 2f64.powi(exponent[j] - exponent[i]));
+    if !scaled {
+        return w;
+    }
+    let b = DMatrix::from_fn(n, n, |i, j| a[(i, j)] * pow2(exponent[j] - exponent[i]));
     let exact = a.iter().zip(b.iter()).all(|(x, y)| *x == 0.0 || y.is_normal());
     if exact {
         b
     } else {
         a.clone()
     }
+}
+
+/// `⌊log₂ |x|⌋` (the binary exponent), read from the bits for normal `x`; −1075 for zero and 1024
+/// for non-finite `x`.
+fn binary_exponent(x: f64) -> i32 {
+    let x = x.abs();
+    if x.is_normal() {
+        ((x.to_bits() >> 52) & 0x7ff) as i32 - 1023
+    } else if x == 0.0 {
+        -1075
+    } else if x.is_finite() {
+        x.log2().floor() as i32
+    } else {
+        1024
+    }
+}
+
+/// `2^k` exactly, for `k` clamped to the normal range −1022…1023.
+fn pow2(k: i32) -> f64 {
+    f64::from_bits(((k.clamp(-1022, 1023) + 1023) as u64) << 52)
 }
 
 /// Eigenvalues of an upper Hessenberg matrix by the Francis implicit double-shift QR iteration,
@@ -955,7 +1106,62 @@ mod tests {
     /// The certificate of [`check_eigenvalues`] relative to `‖B‖_F`, for each computed value.
     fn certificates(a: &DMatrix<f64>, eig: &[C64]) -> Vec<f64> {
         let b = balance(a);
-        eig.iter().map(|z| eigen_residual(&b, *z).unwrap() / b.norm()).collect()
+        eig.iter().map(|z| eigen_residual(&b, *z, 0.0).unwrap() / b.norm()).collect()
+    }
+
+    /// The hard cases of the certificate: repeated, clustered and evenly spread roots, Jordan
+    /// blocks, badly scaled and dense matrices, as `(name, matrix)`.
+    fn hard_cases() -> Vec<(String, DMatrix<f64>)> {
+        let pair = [C64::new(0.3, 0.4), C64::new(0.3, -0.4)];
+        let mut out: Vec<(String, DMatrix<f64>)> = vec![
+            ("triple root".into(), companion(&[real(0.5); 3])),
+            ("12-fold root".into(), companion(&[real(0.5); 12])),
+            ("4-fold root 0.9".into(), companion(&[real(0.9); 4])),
+            ("cluster".into(), companion(&[real(0.5), real(0.5 + 1e-6), real(0.5 - 1e-6), real(0.5 + 2e-6), real(-0.3)])),
+            ("double pair".into(), companion(&[pair[0], pair[1], pair[0], pair[1]])),
+            ("circle 12".into(), companion(&circle(12, 0.5))),
+            ("cyclic 12".into(), cyclic_permutation(12)),
+            ("zero roots".into(), companion(&[real(0.0); 4])),
+        ];
+        for seed in 0..5 {
+            let n = 5;
+            let j = DMatrix::from_fn(n, n, |r, c| match c as isize - r as isize {
+                0 => [0.3, 0.3, 0.3, -0.6, 0.8][r],
+                1 => 1.0,
+                _ => 0.0,
+            });
+            let t = pseudo_random_matrix(n, n, 1100 + seed) + DMatrix::<f64>::identity(n, n) * 1.5;
+            out.push((format!("jordan {seed}"), &t * j * t.clone().try_inverse().unwrap()));
+            let d: Vec<f64> = (0..n).map(|i| 10f64.powf(-6.0 + 3.0 * i as f64)).collect();
+            let a0 = pseudo_random_matrix(n, n, 1200 + seed);
+            out.push((format!("scaled {seed}"), DMatrix::from_fn(n, n, |r, c| d[r] * a0[(r, c)] / d[c])));
+            out.push((format!("dense {seed}"), pseudo_random_matrix(12, 12, 1300 + seed)));
+        }
+        out
+    }
+
+    #[test]
+    fn both_certificate_routes_certify_every_computed_eigenvalue_of_the_hard_cases() {
+        // Measured (relative to ‖B‖_F): inverse iteration as used, stopping at the first iterate
+        // within the limit, ≤ 7.1e-15 (its first, Wilkinson, iterate is a little weaker on
+        // normal matrices such as the cyclic permutation); the SVD route ≤ 5.8e-16. Asserted with
+        // margins of about 14 and 17, both far inside the tolerance of 1e-12.
+        let (mut worst_inverse, mut worst_svd) = (0.0_f64, 0.0_f64);
+        for (name, a) in hard_cases() {
+            let eig = eigenvalues(&a).unwrap();
+            let b = balance(&a);
+            for z in eig.iter().filter(|z| z.im >= 0.0) {
+                // With the production limit: the first iterate that reaches it is what counts.
+                let limit = EIGEN_RESIDUAL_TOL * b.norm();
+                let inverse = if z.im == 0.0 { inverse_iteration_residual(&b, z.re, limit) } else { inverse_iteration_residual(&b, *z, limit) };
+                let inverse = inverse.unwrap() / b.norm();
+                let by_svd = svd_residual(&b, *z).unwrap() / b.norm();
+                assert!(inverse < 1e-13 && by_svd < 1e-14, "{name}: {z}: inverse iteration {inverse:e}, SVD {by_svd:e}");
+                worst_inverse = worst_inverse.max(inverse);
+                worst_svd = worst_svd.max(by_svd);
+            }
+        }
+        println!("largest certificates: inverse iteration {worst_inverse:e}, SVD {worst_svd:e}");
     }
 
     #[test]
@@ -1098,6 +1304,25 @@ mod tests {
             let h = nalgebra::linalg::Hessenberg::new(a.clone()).unpack_h();
             let raw = hessenberg_eigenvalues(h, 300).unwrap();
             assert!(matching_error(&raw, &want) > 1e-6, "seed {seed}: unbalanced {raw:?}");
+        }
+    }
+
+    #[test]
+    fn binary_exponent_and_pow2_are_exact() {
+        for k in -1022..=1023 {
+            let x = pow2(k);
+            assert!(x.is_normal() && (x.log2() - f64::from(k)).abs() < 1e-12, "{k}");
+            assert_eq!(binary_exponent(x), k);
+            assert_eq!(binary_exponent(x * 1.999), k);
+            assert_eq!(binary_exponent(-x * 1.5), k);
+        }
+        assert_eq!(binary_exponent(3e-320), -1062);
+        assert_eq!(binary_exponent(0.0), -1075);
+        assert_eq!(binary_exponent(f64::INFINITY), 1024);
+        assert!((pow2(5000) - pow2(1023)).abs() <= 0.0 && (pow2(-5000) - pow2(-1022)).abs() <= 0.0);
+        // round(log2(q) / 2) as balance computes it.
+        for (q, k) in [(1.0, 0), (1.9, 0), (2.0, 1), (3.9, 1), (4.0, 1), (7.9, 1), (8.0, 2), (0.5, 0), (0.3, -1), (0.25, -1), (0.1, -2), (0.0625, -2)] {
+            assert_eq!((binary_exponent(q) + 1).div_euclid(2), k, "{q}");
         }
     }
 
