@@ -275,25 +275,23 @@ pub fn svd_jacobi(a: &DMatrix<f64>) -> Result<Svd> {
 
 /// Eigenvalues of a real square matrix.
 ///
-/// The matrix is first balanced ([`balance`]: an exact diagonal similarity by powers of two that
-/// evens out row and column norms, so that a badly scaled matrix does not lose its small
-/// eigenvalues to the rounding of its large entries), reduced to upper Hessenberg form by
-/// nalgebra's Householder `Hessenberg`, and then brought to real Schur form by the Francis
-/// implicit double-shift QR iteration, from whose 1×1 and 2×2
-/// diagonal blocks the eigenvalues are read. The iteration is bounded by `30·max(n, 10)` QR
-/// steps in all; reaching the bound is an error, never a hang.
+/// The matrix is balanced ([`balance`]: an exact diagonal similarity by powers of two that evens
+/// out row and column norms, so that a badly scaled matrix does not lose its small eigenvalues to
+/// the rounding of its large entries), reduced to upper Hessenberg form by nalgebra's Householder
+/// `Hessenberg`, and brought to real Schur form by the Francis implicit double-shift QR
+/// iteration, whose 1×1 and 2×2 diagonal blocks give the eigenvalues. The iteration is bounded
+/// by `30·max(n, 10)` QR steps in all; reaching the bound is an error, never a hang.
 ///
 /// Eigenvalues come in the order of the Schur form's diagonal; a complex pair is two adjacent
 /// exact conjugates, the one with positive imaginary part first.
 ///
 /// The result is verified, not trusted: every value finite, complex ones in exact conjugate
 /// pairs; their sum equal to the trace; and each one, `λ`, an exact eigenvalue of a matrix within
-/// `1e-12·‖B‖_F` of the balanced matrix `B`, certified by a unit vector `v` with
-/// `‖(B − λI) v‖ ≤ 1e-12·‖B‖_F` that is multiplied out here (from inverse iteration, or else the
-/// right singular vector of the smallest singular value of `B − λI`, of its real `2n × 2n`
-/// embedding for complex `λ`).
-/// Repeated eigenvalues pass: their computed values scatter by `ε^(1/k)`, but `B − λI` is
-/// singular to rounding at each of them.
+/// `1e-12·‖B‖_F` of the balanced matrix `B`, certified by a vector `v` with
+/// `‖(B − λI) v‖ ≤ 1e-12·‖B‖_F·‖v‖` that is multiplied out here (`v` from inverse iteration, or
+/// else the right singular vector of the smallest singular value of `B − λI`, or of its real
+/// `2n × 2n` embedding for complex `λ`). Repeated eigenvalues pass: their computed values scatter
+/// by `ε^(1/k)`, but `B − λI` is singular to rounding at each of them.
 ///
 /// nalgebra's own `Schur` is not used: it has no exceptional shifts, and on matrices whose
 /// eigenvalues lie evenly on a circle (a cyclic permutation, or the balanced companion matrix of
@@ -362,7 +360,8 @@ fn eigenvalues_bounded(a: &DMatrix<f64>, max_steps: usize) -> Result<Vec<C64>> {
 /// the tests).
 const EIGEN_RESIDUAL_TOL: f64 = 1e-12;
 
-/// Checks computed eigenvalues `eig` of `b`, the balanced matrix (exactly similar to the input).
+/// Checks computed eigenvalues `eig` of `b`, the balanced matrix (exactly similar to the input,
+/// up to a power-of-two scale).
 ///
 /// 1. every value finite, and complex values in adjacent exact conjugate pairs;
 /// 2. `Σ λ = tr b` to `1e-9·(1 + n·max|b_ij|)`;
@@ -581,7 +580,7 @@ fn svd_residual(b: &DMatrix<f64>, z: C64) -> Result<f64> {
 /// Because `D` holds powers of two, `b_ij = a_ij · d_j / d_i` is exact unless it leaves the
 /// normal range of `f64`; `B` is formed from `A` in one multiplication per entry, and if any
 /// non-zero entry would become subnormal or overflow, `A` is returned unscaled, so the result is
-/// always exactly similar to `A` (which [`check_eigenvalues`] relies on).
+/// always exactly similar to `A` (which the checks of [`eigenvalues`] rely on).
 ///
 /// ## Reference
 /// Parlett & Reinsch, "Balancing a matrix for calculation of eigenvalues and eigenvectors"
