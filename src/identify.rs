@@ -9,7 +9,7 @@
 //!   ([`place_multi`]).
 //!
 //! With several inputs an arbitrary explicit target is generically not reachable from the
-//! plant (see [`Factorization::reachability_ratio`]); such a solve is refused rather than
+//! plant (see [`crate::solver::reachability`]); such a solve is refused rather than
 //! returning a wrong model.
 
 use nalgebra::DMatrix;
