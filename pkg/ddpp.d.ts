@@ -2,15 +2,25 @@
 /* eslint-disable */
 
 /**
- * A stateful lab that caches the pipeline's stages between runs.
+ * A stateful lab that caches the pipeline's stages between runs, and keeps the last result for
+ * the figures, the exports and the validation on the plant.
  */
 export class Lab {
     free(): void;
     [Symbol.dispose](): void;
     /**
+     * The last record as CSV (see [`crate::experiment::RunResult::to_csv`]; the page's "data
+     * (CSV)" export).
+     */
+    csv(): string;
+    /**
      * A lab with empty caches.
      */
     constructor();
+    /**
+     * The last result in the CLI's `run` shape, as JSON text (the page's "result (JSON)" export).
+     */
+    resultJson(): string;
     /**
      * Runs the pipeline like [`Lab::run`], but returns the time series as flat `Float64Array`s
      * (sample-major: `states[k * 6 + i]` is state i at sample k; `inputs`, `excitation`: 2 per
@@ -28,6 +38,52 @@ export class Lab {
      * How many times the robot has been integrated (the cache's effect, for tests).
      */
     simulations(): number;
+    /**
+     * Every gain of the last result on the nonlinear robot (see
+     * [`crate::studies::validate_gains`]); `settings` as `{tiltDeg, horizon, boundDeg}`.
+     */
+    validate(settings: any): any;
+}
+
+/**
+ * Collects a Monte Carlo study as its workers report, and summarises what has arrived.
+ */
+export class MonteCarlo {
+    free(): void;
+    [Symbol.dispose](): void;
+    /**
+     * Adds a worker's record (`meta` as [`run_seeds`] returns it, its `data`); returns the
+     * number of seeds so far.
+     */
+    add(meta: any, data: Float64Array | number[]): number;
+    /**
+     * A study of `config` varying `vary`.
+     */
+    constructor(config: any, vary: string);
+    /**
+     * The summary of the seeds so far (the CLI's `montecarlo --json` shape).
+     */
+    summary(): any;
+}
+
+/**
+ * Collects a sweep as its workers report, and summarises what has arrived.
+ */
+export class Sweep {
+    free(): void;
+    [Symbol.dispose](): void;
+    /**
+     * Adds a worker's record for value number `index`.
+     */
+    add(index: number, meta: any, data: Float64Array | number[]): void;
+    /**
+     * A sweep of `config` along `axis` over `values`.
+     */
+    constructor(config: any, axis: string, values: Float64Array | number[]);
+    /**
+     * The summary of the seeds so far (the CLI's `sweep --json` shape).
+     */
+    summary(): any;
 }
 
 /**
@@ -60,6 +116,11 @@ export function freshSeed(): number;
 export function identify(input: any): any;
 
 /**
+ * The values of a noise sweep, logarithmically spaced (the CLI's `--noise-scale LOW..HIGH:STEPS`).
+ */
+export function noiseValues(low: number, high: number, steps: number): Float64Array;
+
+/**
  * The paper's Table 2 values as `{columns, metrics, values}`: `values[c][k]` is metric
  * `metrics[k]` (the order of [`crate::studies::METRICS`]) of column `columns[c]`.
  */
@@ -77,9 +138,22 @@ export function parsePoles(text: string, count: number, field: string): any;
 export function presets(): any;
 
 /**
+ * One worker's share of a Monte Carlo study: seeds `from .. to` of `config` varying `vary`
+ * (`noise`, `excitation` or `both`), as `{solves, labels, poleCounts, indices, failedRuns,
+ * data: Float64Array}` (see [`crate::studies::Outcomes`]).
+ */
+export function runSeeds(config: any, vary: string, from: number, to: number): any;
+
+/**
  * Installs the panic hook (a panic would otherwise show as "unreachable" with no message).
  */
 export function start(): void;
+
+/**
+ * One worker's share of a sweep: seeds `from .. to` at every value of `values` along `axis`
+ * (`prefilterOrder` or `noiseScale`); an array of records, one per value.
+ */
+export function sweepChunk(config: any, axis: string, values: Float64Array | number[], from: number, to: number): Array<any>;
 
 /**
  * Panics on purpose, so that the browser tests can check that the page survives a trap of the
@@ -102,19 +176,33 @@ export type InitInput = RequestInfo | URL | Response | BufferSource | WebAssembl
 export interface InitOutput {
     readonly memory: WebAssembly.Memory;
     readonly __wbg_lab_free: (a: number, b: number) => void;
+    readonly __wbg_montecarlo_free: (a: number, b: number) => void;
+    readonly __wbg_sweep_free: (a: number, b: number) => void;
     readonly decodeHash: (a: number, b: number) => [number, number, number];
     readonly defaults: () => [number, number, number];
     readonly encodeHash: (a: any, b: number, c: number) => [number, number, number, number];
     readonly freshSeed: () => [number, number, number];
     readonly identify: (a: any) => [number, number, number];
+    readonly lab_csv: (a: number) => [number, number, number, number];
     readonly lab_new: () => number;
+    readonly lab_resultJson: (a: number) => [number, number, number, number];
     readonly lab_run: (a: number, b: any) => [number, number, number];
     readonly lab_runFast: (a: number, b: any) => [number, number, number];
     readonly lab_simulations: (a: number) => number;
+    readonly lab_validate: (a: number, b: any) => [number, number, number];
+    readonly montecarlo_add: (a: number, b: any, c: number, d: number) => [number, number, number];
+    readonly montecarlo_new: (a: any, b: number, c: number) => [number, number, number];
+    readonly montecarlo_summary: (a: number) => [number, number, number];
+    readonly noiseValues: (a: number, b: number, c: number) => [number, number, number, number];
     readonly paperTable: () => [number, number, number];
     readonly parsePoles: (a: number, b: number, c: number, d: number, e: number) => [number, number, number];
     readonly presets: () => [number, number, number];
+    readonly runSeeds: (a: any, b: number, c: number, d: number, e: number) => [number, number, number];
     readonly start: () => void;
+    readonly sweepChunk: (a: any, b: number, c: number, d: number, e: number, f: number, g: number) => [number, number, number];
+    readonly sweep_add: (a: number, b: number, c: any, d: number, e: number) => [number, number];
+    readonly sweep_new: (a: any, b: number, c: number, d: number, e: number) => [number, number, number];
+    readonly sweep_summary: (a: number) => [number, number, number];
     readonly trapForTesting: () => void;
     readonly validateConfig: (a: any) => [number, number];
     readonly version: () => [number, number];

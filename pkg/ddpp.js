@@ -1,7 +1,8 @@
 /* @ts-self-types="./ddpp.d.ts" */
 
 /**
- * A stateful lab that caches the pipeline's stages between runs.
+ * A stateful lab that caches the pipeline's stages between runs, and keeps the last result for
+ * the figures, the exports and the validation on the plant.
  */
 export class Lab {
     __destroy_into_raw() {
@@ -15,6 +16,29 @@ export class Lab {
         wasm.__wbg_lab_free(ptr, 0);
     }
     /**
+     * The last record as CSV (see [`crate::experiment::RunResult::to_csv`]; the page's "data
+     * (CSV)" export).
+     * @returns {string}
+     */
+    csv() {
+        let deferred2_0;
+        let deferred2_1;
+        try {
+            const ret = wasm.lab_csv(this.__wbg_ptr);
+            var ptr1 = ret[0];
+            var len1 = ret[1];
+            if (ret[3]) {
+                ptr1 = 0; len1 = 0;
+                throw takeFromExternrefTable0(ret[2]);
+            }
+            deferred2_0 = ptr1;
+            deferred2_1 = len1;
+            return getStringFromWasm0(ptr1, len1);
+        } finally {
+            wasm.__wbindgen_free(deferred2_0, deferred2_1, 1);
+        }
+    }
+    /**
      * A lab with empty caches.
      */
     constructor() {
@@ -22,6 +46,28 @@ export class Lab {
         this.__wbg_ptr = ret;
         LabFinalization.register(this, this.__wbg_ptr, this);
         return this;
+    }
+    /**
+     * The last result in the CLI's `run` shape, as JSON text (the page's "result (JSON)" export).
+     * @returns {string}
+     */
+    resultJson() {
+        let deferred2_0;
+        let deferred2_1;
+        try {
+            const ret = wasm.lab_resultJson(this.__wbg_ptr);
+            var ptr1 = ret[0];
+            var len1 = ret[1];
+            if (ret[3]) {
+                ptr1 = 0; len1 = 0;
+                throw takeFromExternrefTable0(ret[2]);
+            }
+            deferred2_0 = ptr1;
+            deferred2_1 = len1;
+            return getStringFromWasm0(ptr1, len1);
+        } finally {
+            wasm.__wbindgen_free(deferred2_0, deferred2_1, 1);
+        }
     }
     /**
      * Runs the pipeline like [`Lab::run`], but returns the time series as flat `Float64Array`s
@@ -60,8 +106,150 @@ export class Lab {
         const ret = wasm.lab_simulations(this.__wbg_ptr);
         return ret >>> 0;
     }
+    /**
+     * Every gain of the last result on the nonlinear robot (see
+     * [`crate::studies::validate_gains`]); `settings` as `{tiltDeg, horizon, boundDeg}`.
+     * @param {any} settings
+     * @returns {any}
+     */
+    validate(settings) {
+        const ret = wasm.lab_validate(this.__wbg_ptr, settings);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        return takeFromExternrefTable0(ret[0]);
+    }
 }
 if (Symbol.dispose) Lab.prototype[Symbol.dispose] = Lab.prototype.free;
+
+/**
+ * Collects a Monte Carlo study as its workers report, and summarises what has arrived.
+ */
+export class MonteCarlo {
+    __destroy_into_raw() {
+        const ptr = this.__wbg_ptr;
+        this.__wbg_ptr = 0;
+        MonteCarloFinalization.unregister(this);
+        return ptr;
+    }
+    free() {
+        const ptr = this.__destroy_into_raw();
+        wasm.__wbg_montecarlo_free(ptr, 0);
+    }
+    /**
+     * Adds a worker's record (`meta` as [`run_seeds`] returns it, its `data`); returns the
+     * number of seeds so far.
+     * @param {any} meta
+     * @param {Float64Array | number[]} data
+     * @returns {number}
+     */
+    add(meta, data) {
+        const ptr0 = passArrayF64ToWasm0(data, wasm.__wbindgen_malloc);
+        const len0 = WASM_VECTOR_LEN;
+        const ret = wasm.montecarlo_add(this.__wbg_ptr, meta, ptr0, len0);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        return ret[0] >>> 0;
+    }
+    /**
+     * A study of `config` varying `vary`.
+     * @param {any} config
+     * @param {string} vary
+     */
+    constructor(config, vary) {
+        const ptr0 = passStringToWasm0(vary, wasm.__wbindgen_malloc, wasm.__wbindgen_realloc);
+        const len0 = WASM_VECTOR_LEN;
+        const ret = wasm.montecarlo_new(config, ptr0, len0);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        this.__wbg_ptr = ret[0];
+        MonteCarloFinalization.register(this, this.__wbg_ptr, this);
+        return this;
+    }
+    /**
+     * The summary of the seeds so far (the CLI's `montecarlo --json` shape).
+     * @returns {any}
+     */
+    summary() {
+        const ret = wasm.montecarlo_summary(this.__wbg_ptr);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        return takeFromExternrefTable0(ret[0]);
+    }
+}
+if (Symbol.dispose) MonteCarlo.prototype[Symbol.dispose] = MonteCarlo.prototype.free;
+
+/**
+ * Collects a sweep as its workers report, and summarises what has arrived.
+ */
+export class Sweep {
+    __destroy_into_raw() {
+        const ptr = this.__wbg_ptr;
+        this.__wbg_ptr = 0;
+        SweepFinalization.unregister(this);
+        return ptr;
+    }
+    free() {
+        const ptr = this.__destroy_into_raw();
+        wasm.__wbg_sweep_free(ptr, 0);
+    }
+    /**
+     * Adds a worker's record for value number `index`.
+     * @param {number} index
+     * @param {any} meta
+     * @param {Float64Array | number[]} data
+     */
+    add(index, meta, data) {
+        const val2 = +index;
+        const ptr0 = passArrayF64ToWasm0(data, wasm.__wbindgen_malloc);
+        const len0 = WASM_VECTOR_LEN;
+        const ret = wasm.sweep_add(this.__wbg_ptr, val2, meta, ptr0, len0);
+        if (ret[1]) {
+            throw takeFromExternrefTable0(ret[0]);
+        }
+    }
+    /**
+     * A sweep of `config` along `axis` over `values`.
+     * @param {any} config
+     * @param {string} axis
+     * @param {Float64Array | number[]} values
+     */
+    constructor(config, axis, values) {
+        let ptr0, len0, ptr1, len1;
+        try {
+            ptr0 = passStringToWasm0(axis, wasm.__wbindgen_malloc, wasm.__wbindgen_realloc);
+            len0 = WASM_VECTOR_LEN;
+            ptr1 = passArrayF64ToWasm0(values, wasm.__wbindgen_malloc);
+            len1 = WASM_VECTOR_LEN;
+        } catch (e) {
+            if (ptr1) { wasm.__wbindgen_free(ptr1, len1 * 8, 8); }
+            if (ptr0) { wasm.__wbindgen_free(ptr0, len0 * 1, 1); }
+            throw e;
+        }
+        const ret = wasm.sweep_new(config, ptr0, len0, ptr1, len1);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        this.__wbg_ptr = ret[0];
+        SweepFinalization.register(this, this.__wbg_ptr, this);
+        return this;
+    }
+    /**
+     * The summary of the seeds so far (the CLI's `sweep --json` shape).
+     * @returns {any}
+     */
+    summary() {
+        const ret = wasm.sweep_summary(this.__wbg_ptr);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        return takeFromExternrefTable0(ret[0]);
+    }
+}
+if (Symbol.dispose) Sweep.prototype[Symbol.dispose] = Sweep.prototype.free;
 
 /**
  * Decodes a location hash into `{config, presetId}` against the configuration's allow-list
@@ -147,6 +335,23 @@ export function identify(input) {
 }
 
 /**
+ * The values of a noise sweep, logarithmically spaced (the CLI's `--noise-scale LOW..HIGH:STEPS`).
+ * @param {number} low
+ * @param {number} high
+ * @param {number} steps
+ * @returns {Float64Array}
+ */
+export function noiseValues(low, high, steps) {
+    const ret = wasm.noiseValues(low, high, steps);
+    if (ret[3]) {
+        throw takeFromExternrefTable0(ret[2]);
+    }
+    var v1 = getArrayF64FromWasm0(ret[0], ret[1]).slice();
+    wasm.__wbindgen_free(ret[0], ret[1] * 8, 8);
+    return v1;
+}
+
+/**
  * The paper's Table 2 values as `{columns, metrics, values}`: `values[c][k]` is metric
  * `metrics[k]` (the order of [`crate::studies::METRICS`]) of column `columns[c]`.
  * @returns {any}
@@ -200,10 +405,63 @@ export function presets() {
 }
 
 /**
+ * One worker's share of a Monte Carlo study: seeds `from .. to` of `config` varying `vary`
+ * (`noise`, `excitation` or `both`), as `{solves, labels, poleCounts, indices, failedRuns,
+ * data: Float64Array}` (see [`crate::studies::Outcomes`]).
+ * @param {any} config
+ * @param {string} vary
+ * @param {number} from
+ * @param {number} to
+ * @returns {any}
+ */
+export function runSeeds(config, vary, from, to) {
+    const val2 = +from;
+    const val3 = +to;
+    const ptr0 = passStringToWasm0(vary, wasm.__wbindgen_malloc, wasm.__wbindgen_realloc);
+    const len0 = WASM_VECTOR_LEN;
+    const ret = wasm.runSeeds(config, ptr0, len0, val2, val3);
+    if (ret[2]) {
+        throw takeFromExternrefTable0(ret[1]);
+    }
+    return takeFromExternrefTable0(ret[0]);
+}
+
+/**
  * Installs the panic hook (a panic would otherwise show as "unreachable" with no message).
  */
 export function start() {
     wasm.start();
+}
+
+/**
+ * One worker's share of a sweep: seeds `from .. to` at every value of `values` along `axis`
+ * (`prefilterOrder` or `noiseScale`); an array of records, one per value.
+ * @param {any} config
+ * @param {string} axis
+ * @param {Float64Array | number[]} values
+ * @param {number} from
+ * @param {number} to
+ * @returns {Array<any>}
+ */
+export function sweepChunk(config, axis, values, from, to) {
+    const val3 = +from;
+    const val4 = +to;
+    let ptr0, len0, ptr1, len1;
+    try {
+        ptr0 = passStringToWasm0(axis, wasm.__wbindgen_malloc, wasm.__wbindgen_realloc);
+        len0 = WASM_VECTOR_LEN;
+        ptr1 = passArrayF64ToWasm0(values, wasm.__wbindgen_malloc);
+        len1 = WASM_VECTOR_LEN;
+    } catch (e) {
+        if (ptr1) { wasm.__wbindgen_free(ptr1, len1 * 8, 8); }
+        if (ptr0) { wasm.__wbindgen_free(ptr0, len0 * 1, 1); }
+        throw e;
+    }
+    const ret = wasm.sweepChunk(config, ptr0, len0, ptr1, len1, val3, val4);
+    if (ret[2]) {
+        throw takeFromExternrefTable0(ret[1]);
+    }
+    return takeFromExternrefTable0(ret[0]);
 }
 
 /**
@@ -317,6 +575,10 @@ function __wbg_get_imports() {
         },
         __wbg_call_40b008ba32f73991: function() { return handleError(function (arg0, arg1) {
             const ret = arg0.call(arg1);
+            return ret;
+        }, arguments); },
+        __wbg_deleteProperty_3ad7a085da623822: function() { return handleError(function (arg0, arg1) {
+            const ret = Reflect.deleteProperty(arg0, arg1);
             return ret;
         }, arguments); },
         __wbg_done_57e08d0be6e30c02: function(arg0) {
@@ -434,6 +696,10 @@ function __wbg_get_imports() {
         __wbg_prototypesetcall_13162965d1fe7aa3: function(arg0, arg1, arg2) {
             Uint8Array.prototype.set.call(getArrayU8FromWasm0(arg0, arg1), arg2);
         },
+        __wbg_push_c9f4893fc209f768: function(arg0, arg1) {
+            const ret = arg0.push(arg1);
+            return ret;
+        },
         __wbg_set_2793479888329cb6: function() { return handleError(function (arg0, arg1, arg2) {
             const ret = Reflect.set(arg0, arg1, arg2);
             return ret;
@@ -493,6 +759,12 @@ function __wbg_get_imports() {
 const LabFinalization = (typeof FinalizationRegistry === 'undefined')
     ? { register: () => {}, unregister: () => {} }
     : new FinalizationRegistry(ptr => wasm.__wbg_lab_free(ptr, 1));
+const MonteCarloFinalization = (typeof FinalizationRegistry === 'undefined')
+    ? { register: () => {}, unregister: () => {} }
+    : new FinalizationRegistry(ptr => wasm.__wbg_montecarlo_free(ptr, 1));
+const SweepFinalization = (typeof FinalizationRegistry === 'undefined')
+    ? { register: () => {}, unregister: () => {} }
+    : new FinalizationRegistry(ptr => wasm.__wbg_sweep_free(ptr, 1));
 
 function addToExternrefTable0(obj) {
     const idx = wasm.__externref_table_alloc();
@@ -608,6 +880,13 @@ function handleError(f, args) {
 
 function isLikeNone(x) {
     return x === undefined || x === null;
+}
+
+function passArrayF64ToWasm0(arg, malloc) {
+    const ptr = malloc(arg.length * 8, 8) >>> 0;
+    getFloat64ArrayMemory0().set(arg, ptr / 8);
+    WASM_VECTOR_LEN = arg.length;
+    return ptr;
 }
 
 function passStringToWasm0(arg, malloc, realloc) {
