@@ -9,7 +9,8 @@
 //! Layers, dependencies pointing one way:
 //! - numerics: [`linalg`], [`rng`], [`robot`], [`design`], [`solver`], [`metrics`];
 //! - experiment: [`config`], [`experiment`], [`identify`] (own data), [`table`], [`urlstate`]
-//!   (the page's URL hash, decoded against an allow-list);
+//!   (the page's URL hash, decoded against an allow-list), [`figures`] (Figs. 2–5 drawn with
+//!   plotters: SVG natively, a canvas in the page);
 //! - the WebAssembly boundary (`wasm`, compiled for `wasm32` only).
 //!
 //! ## References
@@ -35,6 +36,7 @@ pub mod config;
 pub mod design;
 pub mod error;
 pub mod experiment;
+pub mod figures;
 pub mod identify;
 pub mod linalg;
 pub mod metrics;

@@ -1,0 +1,315 @@
+//! The pole map of one subsystem in the z-plane (Fig. 5 of \[SY17\]).
+//!
+//! What is drawn, from the back:
+//! - the grid, the real and imaginary axes through the origin, and the unit circle (dashed);
+//! - the achieved closed-loop poles eig(A + BF) of each solve that is not the selected one, each
+//!   solve with its own marker shape *and* colour ([`palette::solve_style`]: LS square, TLS
+//!   diamond, TLS+PF triangle, LS+PF circle);
+//! - the poles of the initial gain, eig(A + BF₀), as "×";
+//! - the desired poles Λ as "+";
+//! - the selected solve's poles as filled dots on top (emphasised);
+//! - optionally a ring around one desired pole (keyboard selection, dragging).
+//!
+//! The data area is square with equal scales on both axes, so circles stay circles: the unit
+//! disc (−1.15 … 1.15, widened up to ±3 to take in unstable poles), or with [`PoleMap::zoom`] the
+//! extent of all poles with a 25 % margin. A pole outside the view is pinned to the border of the
+//! plot area, so none disappears. Axis titles "Re z" and "Im z"; the legend sits below the plot in
+//! two columns (one when two do not fit), never over the data.
+//!
+//! Poles are complex numbers as `[re, im]` (dimensionless, the z-plane).
+
+use plotters::coord::Shift;
+use plotters::prelude::{DrawingArea, DrawingAreaErrorKind, DrawingBackend};
+use plotters::style::text_anchor::{HPos, VPos};
+
+use super::axes;
+use super::marks::{self, fill_rect, Dash, Marker, Pen, Stroke};
+use super::palette;
+use super::text::{self, Label};
+use super::{Color, FigureError, Layout, PixelRect, Style};
+
+/// The achieved poles of one solve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PoleSet<'a> {
+    /// The solve's label (`LS`, `TLS`, `TLS+PF`, `LS+PF`).
+    pub label: String,
+    /// Its closed-loop poles `[re, im]`.
+    pub poles: &'a [[f64; 2]],
+    /// The solve the configuration selects: drawn as emphasised filled dots.
+    pub selected: bool,
+    /// Marker when not selected.
+    pub marker: Marker,
+    /// Colour when not selected.
+    pub color: Color,
+}
+
+impl<'a> PoleSet<'a> {
+    /// A solve with the standard marker and colour of its label.
+    pub fn new(label: impl Into<String>, poles: &'a [[f64; 2]], selected: bool) -> Self {
+        let label = label.into();
+        let (marker, color) = palette::solve_style(&label);
+        PoleSet { label, poles, selected, marker, color }
+    }
+}
+
+/// A pole map of one subsystem.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PoleMap<'a> {
+    /// Title above the plot (empty: none).
+    pub title: String,
+    /// Desired poles Λ `[re, im]`.
+    pub desired: &'a [[f64; 2]],
+    /// Closed-loop poles of the initial gain `[re, im]`.
+    pub initial: &'a [[f64; 2]],
+    /// The solves.
+    pub solves: Vec<PoleSet<'a>>,
+    /// Zoom to the poles' extent instead of the unit disc.
+    pub zoom: bool,
+    /// Index into `desired` of a pole to ring (an index out of range rings nothing).
+    pub highlight: Option<usize>,
+}
+
+/// Draws the pole map on `area` and returns where the z-plane went.
+///
+/// # Errors
+/// [`FigureError`] when the backend fails to draw (never for any data).
+pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, map: &PoleMap<'_>, style: &Style) -> Result<Layout, FigureError> {
+    draw_on(area, map, style).map_err(FigureError::from_drawing)
+}
+
+/// Half the side of the unit-disc view.
+const DISC_HALF: f64 = 1.15;
+/// The unit-disc view widens to take in unstable poles, up to this half side.
+const DISC_HALF_MAX: f64 = 3.0;
+
+fn finite(p: &[f64; 2]) -> bool {
+    p[0].is_finite() && p[1].is_finite()
+}
+
+/// All finite poles of the map.
+fn all_poles<'m>(map: &'m PoleMap<'_>) -> impl Iterator<Item = &'m [f64; 2]> {
+    map.desired.iter().chain(map.initial).chain(map.solves.iter().flat_map(|s| s.poles.iter())).filter(|p| finite(p))
+}
+
+/// The square data domain: (centre re, centre im, half side).
+fn domain(map: &PoleMap<'_>) -> (f64, f64, f64) {
+    let mut e: Option<[f64; 4]> = None;
+    for p in all_poles(map) {
+        e = Some(match e {
+            None => [p[0], p[0], p[1], p[1]],
+            Some([a, b, c, d]) => [a.min(p[0]), b.max(p[0]), c.min(p[1]), d.max(p[1])],
+        });
+    }
+    match (map.zoom, e) {
+        (true, Some([a, b, c, d])) => {
+            let half = (0.05_f64).max((b - a) / 2.0).max((d - c) / 2.0) * 1.25;
+            let half = half.min(1e300);
+            (a / 2.0 + b / 2.0, c / 2.0 + d / 2.0, half)
+        }
+        (_, Some([a, b, c, d])) => {
+            let reach = a.abs().max(b.abs()).max(c.abs()).max(d.abs()) * 1.1;
+            (0.0, 0.0, reach.clamp(DISC_HALF, DISC_HALF_MAX))
+        }
+        (_, None) => (0.0, 0.0, DISC_HALF),
+    }
+}
+
+/// One legend entry: marker, colour, size (CSS px), text.
+type Entry = (Marker, Color, f64, String);
+
+const DESIRED_SIZE: f64 = 12.0;
+const SELECTED_SIZE: f64 = 10.0;
+const OTHER_SIZE: f64 = 9.0;
+
+/// Legend entries in order of importance.
+fn entries(map: &PoleMap<'_>) -> Vec<Entry> {
+    let mut out = vec![(palette::DESIRED.0, palette::DESIRED.1, DESIRED_SIZE, "desired Λ".to_string())];
+    for s in map.solves.iter().filter(|s| s.selected && !s.poles.is_empty()) {
+        out.push((palette::SELECTED.0, palette::SELECTED.1, SELECTED_SIZE, format!("{}: eig(A+BF)", s.label)));
+    }
+    out.push((palette::INITIAL.0, palette::INITIAL.1, OTHER_SIZE, "initial gain: eig(A+BF₀)".to_string()));
+    for s in map.solves.iter().filter(|s| !s.selected && !s.poles.is_empty()) {
+        out.push((s.marker, s.color, OTHER_SIZE, s.label.clone()));
+    }
+    out
+}
+
+const LEGEND_SWATCH: f64 = 14.0;
+const LEGEND_GAP: f64 = 5.0;
+const COLUMN_GAP: f64 = 18.0;
+
+/// Column count and widths of the legend for `avail` px (two columns when they fit).
+fn legend_columns(style: &Style, items: &[Entry], avail: f64) -> (usize, [f64; 2]) {
+    let small = style.small_px();
+    let item_w = |e: &Entry| style.px(LEGEND_SWATCH + LEGEND_GAP) + text::width(&e.3, small, false);
+    let half = items.len().div_ceil(2);
+    let w0 = items.iter().take(half).map(item_w).fold(0.0, f64::max);
+    let w1 = items.iter().skip(half).map(item_w).fold(0.0, f64::max);
+    if w0 + style.px(COLUMN_GAP) + w1 <= avail {
+        (2, [w0, w1])
+    } else {
+        (1, [w0.max(w1), 0.0])
+    }
+}
+
+fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, map: &PoleMap<'_>, style: &Style) -> Result<Layout, DrawingAreaErrorKind<DB::ErrorType>> {
+    let (xr, yr) = area.get_pixel_range();
+    let bounds = PixelRect { left: f64::from(xr.start), top: f64::from(yr.start), right: f64::from(xr.end), bottom: f64::from(yr.end) };
+    let screen = area.use_screen_coord();
+    fill_rect(&screen, &bounds, palette::BACKGROUND, 1.0)?;
+
+    let pad = style.px(6.0);
+    let small = style.small_px();
+    let body = style.body_px();
+    let row_h = text::line_height(small) + style.px(3.0);
+
+    let avail = bounds.width() - 2.0 * pad;
+    let mut items = entries(map);
+    for e in &mut items {
+        e.3 = text::fit(&e.3, small, false, avail - style.px(LEGEND_SWATCH + LEGEND_GAP)).into_owned();
+    }
+    let (columns, col_w) = legend_columns(style, &items, avail);
+    let rows = items.len().div_ceil(columns);
+    let legend_h = rows as f64 * row_h;
+
+    let (cx, cy, half) = domain(map);
+    let (x_axis, x_ticks) = axes::linear(cx - half, cx + half, 4, true);
+    let (y_axis, y_ticks) = axes::linear(cy - half, cy + half, 4, true);
+
+    let title_h = if map.title.is_empty() { 0.0 } else { text::line_height(body) + style.px(6.0) };
+    let top = (bounds.top + pad + title_h + style.px(4.0)).round();
+    let below = axes::x_labels_height(style) + style.px(2.0) + text::line_height(body) + style.px(8.0) + legend_h + pad;
+    let left_margin = pad + text::line_height(body) + style.px(4.0) + axes::y_labels_width(style, axes::widest_label(&y_ticks, small));
+    let right_margin = style.px(14.0);
+    let side = (bounds.width() - left_margin - right_margin).min(bounds.bottom - below - top).floor().max(1.0);
+    // Centre the plot with its labels in the area.
+    let slack = (bounds.width() - left_margin - right_margin - side).max(0.0);
+    let left = (bounds.left + left_margin + slack / 2.0).round();
+    let plot = PixelRect { left, top, right: left + side, bottom: top + side };
+
+    // The legend block, centred under the plot's axis title.
+    let legend_w = col_w[0] + if columns == 2 { style.px(COLUMN_GAP) + col_w[1] } else { 0.0 };
+    let legend_top = plot.bottom + axes::x_labels_height(style) + style.px(2.0) + text::line_height(body) + style.px(8.0);
+    let legend_left = (bounds.left + (bounds.width() - legend_w) / 2.0).max(bounds.left + pad);
+    let label = Label::new(small, HPos::Left, VPos::Center);
+    let mut legend = PixelRect::default();
+    let mut placed = Vec::with_capacity(items.len());
+    for (i, entry) in items.iter().enumerate() {
+        let (col, row) = if columns == 2 { (i / rows, i % rows) } else { (0, i) };
+        let x = legend_left + if col == 1 { col_w[0] + style.px(COLUMN_GAP) } else { 0.0 };
+        let y = legend_top + row as f64 * row_h + row_h / 2.0;
+        let swatch = PixelRect { left: x, top: y - row_h / 2.0, right: x + style.px(LEGEND_SWATCH), bottom: y + row_h / 2.0 };
+        legend = legend.union(&swatch).union(&label.bounds(&entry.3, x + style.px(LEGEND_SWATCH + LEGEND_GAP), y));
+        placed.push((x, y));
+    }
+
+    let layout = Layout { plot, x: x_axis, y: y_axis, legend };
+
+    axes::draw_grid(&screen, style, &layout, &x_ticks, &y_ticks)?;
+    draw_reference(&screen, style, &layout)?;
+    draw_poles(&screen, style, &layout, map)?;
+    axes::draw_frame(&screen, style, &layout, &x_ticks, &y_ticks)?;
+    axes::draw_titles(&screen, style, &plot, "Re z", "Im z", bounds.left + pad + text::line_height(body) / 2.0)?;
+    let title = Label::new(body, HPos::Left, VPos::Center).bold();
+    let title_text = text::fit(&map.title, body, true, bounds.width() - 2.0 * pad);
+    text::draw(&screen, style, &title_text, (bounds.left + pad, bounds.top + pad + text::line_height(body) / 2.0), &title)?;
+
+    for ((marker, color, size, name), &(x, y)) in items.iter().zip(&placed) {
+        marks::marker(&screen, style, *marker, (x + style.px(LEGEND_SWATCH) / 2.0, y), size.min(11.0), *color)?;
+        text::draw(&screen, style, name, (x + style.px(LEGEND_SWATCH + LEGEND_GAP), y), &label)?;
+    }
+    Ok(layout)
+}
+
+/// The real and imaginary axes through the origin and the dashed unit circle, clipped.
+fn draw_reference<DB: DrawingBackend>(screen: &DrawingArea<DB, Shift>, style: &Style, layout: &Layout) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let p = layout.plot;
+    let mut pen = Pen::new();
+    let axis = Stroke::solid(palette::AXIS_LINE, 1.0);
+    let (x0, y0) = layout.to_pixel(0.0, 0.0);
+    pen.polyline(screen, style, &p, &axis, [Some((p.left, y0)), Some((p.right, y0))])?;
+    pen.polyline(screen, style, &p, &axis, [Some((x0, p.top)), Some((x0, p.bottom))])?;
+    // About 2 px per vertex, 64 … 720 vertices.
+    let (x1, _) = layout.to_pixel(1.0, 0.0);
+    let n = ((x1 - x0).abs() * std::f64::consts::PI).clamp(64.0, 720.0) as usize;
+    let circle = (0..=n).map(|k| {
+        let a = std::f64::consts::TAU * k as f64 / n as f64;
+        Some(layout.to_pixel(a.cos(), a.sin()))
+    });
+    pen.polyline(screen, style, &p, &Stroke::solid(palette::UNIT_CIRCLE, 1.0).dashed(Dash::REFERENCE), circle)
+}
+
+/// The pixel of pole `z`, pinned to the plot area's border when it lies outside.
+fn pole_pixel(layout: &Layout, z: &[f64; 2]) -> Option<(f64, f64)> {
+    if !finite(z) {
+        return None;
+    }
+    let (px, py) = layout.to_pixel(z[0], z[1]);
+    let p = &layout.plot;
+    Some((px.clamp(p.left, p.right), py.clamp(p.top, p.bottom)))
+}
+
+fn draw_set<DB: DrawingBackend>(screen: &DrawingArea<DB, Shift>, style: &Style, layout: &Layout, poles: &[[f64; 2]], marker: Marker, size: f64, color: Color) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    for c in poles.iter().filter_map(|z| pole_pixel(layout, z)) {
+        marks::marker(screen, style, marker, c, size, color)?;
+    }
+    Ok(())
+}
+
+/// Other solves, the initial gain, the desired poles, the selected solve, the highlight ring.
+fn draw_poles<DB: DrawingBackend>(screen: &DrawingArea<DB, Shift>, style: &Style, layout: &Layout, map: &PoleMap<'_>) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    for s in map.solves.iter().filter(|s| !s.selected) {
+        draw_set(screen, style, layout, s.poles, s.marker, OTHER_SIZE, s.color)?;
+    }
+    draw_set(screen, style, layout, map.initial, palette::INITIAL.0, OTHER_SIZE, palette::INITIAL.1)?;
+    draw_set(screen, style, layout, map.desired, palette::DESIRED.0, DESIRED_SIZE, palette::DESIRED.1)?;
+    for s in map.solves.iter().filter(|s| s.selected) {
+        draw_set(screen, style, layout, s.poles, palette::SELECTED.0, SELECTED_SIZE, palette::SELECTED.1)?;
+    }
+    if let Some(c) = map.highlight.and_then(|i| map.desired.get(i)).and_then(|z| pole_pixel(layout, z)) {
+        marks::ring(screen, style, c, DESIRED_SIZE * 0.85, palette::BLACK)?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn map<'a>(desired: &'a [[f64; 2]], zoom: bool) -> PoleMap<'a> {
+        PoleMap { title: String::new(), desired, initial: &[], solves: Vec::new(), zoom, highlight: None }
+    }
+
+    #[test]
+    fn the_unit_disc_view_is_centred_and_takes_in_unstable_poles() {
+        let (cx, cy, h) = domain(&map(&[[0.5, 0.1]], false));
+        assert!(cx.abs() < 1e-12 && cy.abs() < 1e-12 && (h - DISC_HALF).abs() < 1e-12);
+        let (_, _, h) = domain(&map(&[[1.8, 0.0]], false));
+        assert!((h - 1.98).abs() < 1e-9);
+        let (_, _, h) = domain(&map(&[[1e9, 0.0]], false));
+        assert!((h - DISC_HALF_MAX).abs() < 1e-12);
+    }
+
+    #[test]
+    fn zoom_fits_the_poles_with_a_margin() {
+        let (cx, cy, h) = domain(&map(&[[0.5, 0.0], [0.7, 0.0], [0.6, 0.05]], true));
+        assert!((cx - 0.6).abs() < 1e-12 && (cy - 0.025).abs() < 1e-12 && (h - 0.125).abs() < 1e-12);
+        // A single pole: the smallest view, not a zero-width one.
+        let (_, _, h) = domain(&map(&[[0.5, 0.0]], true));
+        assert!((h - 0.0625).abs() < 1e-12);
+        // No finite pole at all: the unit disc.
+        let (_, _, h) = domain(&map(&[[f64::NAN, 0.0]], true));
+        assert!((h - DISC_HALF).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_legend_lists_the_selected_solve_second_and_skips_empty_sets() {
+        let poles = [[0.5, 0.0]];
+        let m = PoleMap {
+            solves: vec![PoleSet::new("LS", &poles, false), PoleSet::new("TLS", &[], false), PoleSet::new("TLS+PF", &poles, true)],
+            ..map(&poles, false)
+        };
+        let names: Vec<String> = entries(&m).into_iter().map(|e| e.3).collect();
+        assert_eq!(names, vec!["desired Λ", "TLS+PF: eig(A+BF)", "initial gain: eig(A+BF₀)", "LS"]);
+    }
+}
