@@ -193,3 +193,31 @@ pub fn paper_figures(run: &RunResult, config: &Config) -> Result<Vec<(&'static s
         ("fig5-poles.svg", fig5_poles(run, config)?),
     ])
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn the_four_paper_figures_render_in_this_target() {
+        // Natively and under wasm32 (node, no DOM): the whole drawing path, text included,
+        // never reaches plotters' DOM-based text measurement.
+        let config = Config::default();
+        let run = crate::experiment::run(&config).expect("the default configuration runs");
+        let figures = paper_figures(&run, &config).expect("figures render");
+        let names: Vec<&str> = figures.iter().map(|(n, _)| *n).collect();
+        assert_eq!(names, ["fig2-noise.svg", "fig3-excitation.svg", "fig4-response.svg", "fig5-poles.svg"]);
+        for (name, svg) in &figures {
+            assert!(svg.starts_with("<svg ") && svg.trim_end().ends_with("</svg>"), "{name}");
+            assert!(svg.len() > 10_000, "{name} has only {} bytes", svg.len());
+        }
+    }
+
+    #[test]
+    fn captions_name_the_window_in_samples_and_seconds() {
+        assert_eq!(window_words(&Config::default()), "samples 50 to 450 (5 s to 45 s)");
+        assert_eq!(seconds(0.25), "0.25");
+    }
+}

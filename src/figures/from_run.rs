@@ -124,6 +124,8 @@ fn solve_sets<'a>(run: &RunResult, sub: &'a SubsystemResult) -> Vec<PoleSet<'a>>
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn the_window_band_is_in_seconds() {

@@ -215,8 +215,8 @@ impl Pen {
         self.pixels.clear();
         let Some(&first) = self.run.first() else { return Ok(()) };
         self.pixels.push(to_backend(first));
-        for w in self.run.windows(2) {
-            let (mut a, b) = (w[0], w[1]);
+        for (&start, &b) in self.run.iter().zip(self.run.iter().skip(1)) {
+            let mut a = start;
             let mut d = (b.0 - a.0).hypot(b.1 - a.1);
             // At most one dash per pixel of length: a bound that also ends the loop on rounding.
             let mut guard = (d / on.min(off)).ceil() as usize + 2;
@@ -254,37 +254,32 @@ impl Pen {
 /// Rounds `run` to backend pixels keeping, per pixel column, the first, lowest, highest and last
 /// vertex in their order (and dropping repeated pixels).
 fn reduce_m4(run: &[(f64, f64)], out: &mut Vec<BackendCoord>) {
-    out.clear();
     fn push(out: &mut Vec<BackendCoord>, p: BackendCoord) {
         if out.last() != Some(&p) {
             out.push(p);
         }
     }
-    let mut i = 0;
-    while i < run.len() {
-        let first = to_backend(run[i]);
-        let mut j = i + 1;
-        let (mut lo, mut hi, mut last) = ((first.1, i), (first.1, i), first);
-        while j < run.len() {
-            let p = to_backend(run[j]);
-            if p.0 != first.0 {
-                break;
-            }
+    out.clear();
+    let mut points = run.iter().map(|&p| to_backend(p)).peekable();
+    while let Some(first) = points.next() {
+        // (y, order of occurrence) of the column's lowest and highest vertex, and its last one
+        let (mut lo, mut hi, mut last) = ((first.1, 0), (first.1, 0), first);
+        let mut k = 0;
+        while let Some(p) = points.next_if(|p| p.0 == first.0) {
+            k += 1;
             if p.1 < lo.0 {
-                lo = (p.1, j);
+                lo = (p.1, k);
             }
             if p.1 > hi.0 {
-                hi = (p.1, j);
+                hi = (p.1, k);
             }
             last = p;
-            j += 1;
         }
         push(out, first);
         let (a, b) = if lo.1 <= hi.1 { (lo.0, hi.0) } else { (hi.0, lo.0) };
         push(out, (first.0, a));
         push(out, (first.0, b));
         push(out, last);
-        i = j;
     }
 }
 
@@ -351,6 +346,8 @@ pub(crate) fn fill_rect<DB: DrawingBackend>(screen: &DrawingArea<DB, Shift>, r: 
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     const R: PixelRect = PixelRect { left: 0.0, top: 0.0, right: 10.0, bottom: 10.0 };
 

@@ -102,6 +102,8 @@ pub fn contrast_ratio(a: Color, b: Color) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn contrast_ratio_has_the_wcag_end_points() {

@@ -275,6 +275,8 @@ fn draw_poles<DB: DrawingBackend>(screen: &DrawingArea<DB, Shift>, style: &Style
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     fn map<'a>(desired: &'a [[f64; 2]], zoom: bool) -> PoleMap<'a> {
         PoleMap { title: String::new(), desired, initial: &[], solves: Vec::new(), zoom, highlight: None }

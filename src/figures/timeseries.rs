@@ -219,7 +219,7 @@ fn plan_header(figure: &TimeSeries<'_>, style: &Style, bounds: &PixelRect) -> Le
     for (r, &(a, b, w)) in rows.iter().enumerate() {
         let y = first_y + r as f64 * text::line_height(small) + row_h / 2.0;
         let mut x = (right - w).max(bounds.left + pad);
-        for (wi, label) in widths[a..b].iter().zip(labels.iter().skip(a)) {
+        for (wi, label) in widths.iter().zip(&labels).take(b).skip(a) {
             items.push((x, y));
             let h = text::line_height(small);
             let mark = PixelRect { left: x, top: y - h / 2.0, right: x + style.px(SWATCH), bottom: y + h / 2.0 };
@@ -366,6 +366,8 @@ fn draw_legend<DB: DrawingBackend>(screen: &DrawingArea<DB, Shift>, style: &Styl
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
     use crate::figures::Axis;
     use plotters::prelude::{IntoDrawingArea, SVGBackend};
 
