@@ -659,3 +659,34 @@ fn a_panel_in_a_sub_area_keeps_all_its_drawing_inside_that_area() {
         }
     }
 }
+
+#[test]
+fn tick_labels_and_the_frame_sit_where_to_pixel_puts_their_values() {
+    // Ties the layout's transform to what a reader sees: the frame is the plot area, the axis
+    // ends are its edges, and each tick label is written at its value's pixel.
+    let d = [[0.3, 0.4]];
+    let map = PoleMap { title: String::new(), desired: &d, initial: &[], solves: vec![], zoom: false, highlight: None };
+    let (svg, layout) = render_poles(&map, (400, 500), &Style::svg());
+    let frame = polylines(&svg).into_iter().find(|p| p.stroke == hex(palette::FRAME) && p.points.len() == 5).expect("the frame");
+    let p = layout.plot;
+    for (q, e) in frame.points.iter().zip([(p.left, p.top), (p.right, p.top), (p.right, p.bottom), (p.left, p.bottom)]) {
+        assert!((q.0 - e.0).abs() <= 0.5 && (q.1 - e.1).abs() <= 0.5, "frame corner {q:?}, plot corner {e:?}");
+    }
+    let (l, b) = layout.to_pixel(layout.x.min, layout.y.min);
+    let (r, t) = layout.to_pixel(layout.x.max, layout.y.max);
+    assert!((l - p.left).abs() < 1e-9 && (b - p.bottom).abs() < 1e-9 && (r - p.right).abs() < 1e-9 && (t - p.top).abs() < 1e-9);
+    let labels = texts(&svg);
+    for (text, value) in [("0.5", 0.5), ("−0.5", -0.5), ("1.0", 1.0), ("0.0", 0.0)] {
+        let (px, _) = layout.to_pixel(value, 0.0);
+        let (_, py) = layout.to_pixel(0.0, value);
+        let below = labels.iter().find(|t| t.content == text && t.y > p.bottom).unwrap_or_else(|| panic!("x label {text}"));
+        let left = labels.iter().find(|t| t.content == text && t.x < p.left).unwrap_or_else(|| panic!("y label {text}"));
+        assert!((below.x - px).abs() <= 0.5, "x label {text} at {}, its value at {px}", below.x);
+        assert!((left.y - py).abs() <= 0.5, "y label {text} at {}, its value at {py}", left.y);
+    }
+    // and the data the labels promise: 0.5 on the x axis is halfway between 0 and 1.0
+    let (p0, _) = layout.to_pixel(0.0, 0.0);
+    let (p1, _) = layout.to_pixel(1.0, 0.0);
+    let (ph, _) = layout.to_pixel(0.5, 0.0);
+    assert!((ph - (p0 + p1) / 2.0).abs() < 1e-9);
+}
