@@ -181,7 +181,7 @@ pub(crate) fn logarithmic(lo: f64, hi: f64, count: usize) -> (Axis, Ticks) {
         })
         .collect();
     let mut minor = Vec::new();
-    if k == 1 && decades <= 6 {
+    if k == 1 && decades <= 3 {
         for e in a..top {
             for m in 2..=9 {
                 minor.push(f64::from(m) * 10f64.powi(e));
@@ -353,7 +353,9 @@ mod tests {
         let (axis, t) = logarithmic(3e-4, 2.0, 8);
         assert!(axis.log && close(axis.min, 1e-4) && close(axis.max, 10.0));
         assert_eq!(t.labels, vec!["10⁻⁴", "10⁻³", "10⁻²", "10⁻¹", "1", "10"]);
-        assert!(!t.minor.is_empty());
+        assert!(t.minor.is_empty(), "five decades: no minor grid");
+        let (_, near) = logarithmic(2e-3, 5e-2, 8);
+        assert_eq!(near.minor.len(), 16, "two decades: 2 … 9 in each");
         let (wide, w) = logarithmic(1e-200, 1e200, 5);
         assert!(wide.min <= 1e-200 && wide.max >= 1e200 && w.values.len() <= 7);
         let (bad, _) = logarithmic(-1.0, 0.0, 5);

@@ -189,7 +189,9 @@ impl Pen {
         let result = match (self.run.len(), self.has_segment) {
             (0, _) => Ok(()),
             (_, false) => self.run.first().map_or(Ok(()), |&p| {
-                let r = (style.px(stroke.width) * 0.9).round().max(1.0) as i32;
+                // A lone sample: a dot clearly wider than the line (2.5 CSS px at least).
+                let w = if stroke.width.is_finite() { stroke.width.clamp(0.0, 16.0) } else { 1.0 };
+                let r = style.px((1.5 * w).max(2.5)).round().max(1.0) as i32;
                 screen.draw(&Circle::new(to_backend(p), r, stroke.shape(style).filled()))
             }),
             _ => match stroke.dash {

@@ -173,8 +173,8 @@ fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, map: &PoleMap<'_>,
     let legend_h = rows as f64 * row_h;
 
     let (cx, cy, half) = domain(map);
-    let (x_axis, x_ticks) = axes::linear(cx - half, cx + half, 4, true);
-    let (y_axis, y_ticks) = axes::linear(cy - half, cy + half, 4, true);
+    let (x_axis, mut x_ticks) = axes::linear(cx - half, cx + half, 4, true);
+    let (y_axis, mut y_ticks) = axes::linear(cy - half, cy + half, 4, true);
 
     let title_h = if map.title.is_empty() { 0.0 } else { text::line_height(body) + style.px(6.0) };
     let top = (bounds.top + pad + title_h + style.px(4.0)).round();
@@ -186,6 +186,13 @@ fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, map: &PoleMap<'_>,
     let slack = (bounds.width() - left_margin - right_margin - side).max(0.0);
     let left = (bounds.left + left_margin + slack / 2.0).round();
     let plot = PixelRect { left, top, right: left + side, bottom: top + side };
+    // A small map gets fewer ticks, so that the x labels keep apart (the y labels follow).
+    let mut count = 4;
+    while count > 2 && (axes::widest_label(&x_ticks, small) + style.px(10.0)) * x_ticks.values.len() as f64 > side {
+        count -= 1;
+        x_ticks = axes::linear(cx - half, cx + half, count, true).1;
+        y_ticks = axes::linear(cy - half, cy + half, count, true).1;
+    }
 
     // The legend block, centred under the plot's axis title.
     let legend_w = col_w[0] + if columns == 2 { style.px(COLUMN_GAP) + col_w[1] } else { 0.0 };
@@ -209,7 +216,9 @@ fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, map: &PoleMap<'_>,
     draw_reference(&screen, style, &layout)?;
     draw_poles(&screen, style, &layout, map)?;
     axes::draw_frame(&screen, style, &layout, &x_ticks, &y_ticks)?;
-    axes::draw_titles(&screen, style, &plot, "Re z", "Im z", bounds.left + pad + text::line_height(body) / 2.0)?;
+    // The y title beside its tick labels (the plot is centred, so not at the area's edge).
+    let y_title_x = plot.left - axes::y_labels_width(style, axes::widest_label(&y_ticks, small)) - style.px(4.0) - text::line_height(body) / 2.0;
+    axes::draw_titles(&screen, style, &plot, "Re z", "Im z", y_title_x.max(bounds.left + text::line_height(body) / 2.0))?;
     let title = Label::new(body, HPos::Left, VPos::Center).bold();
     let title_text = text::fit(&map.title, body, true, bounds.width() - 2.0 * pad);
     text::draw(&screen, style, &title_text, (bounds.left + pad, bounds.top + pad + text::line_height(body) / 2.0), &title)?;

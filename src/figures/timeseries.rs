@@ -266,7 +266,7 @@ fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, figure: &TimeSerie
     let y_title_x = bounds.left + pad + text::line_height(body) / 2.0;
     let plot_left = (bounds.left + pad + text::line_height(body) + style.px(4.0) + axes::y_labels_width(style, axes::widest_label(&y_ticks, small))).round();
     let mut plot_right = (bounds.right - style.px(14.0)).round().max(plot_left + 1.0);
-    let mut x_count = ((plot_right - plot_left) / style.px(70.0)).floor().max(2.0) as usize;
+    let mut x_count = ((plot_right - plot_left) / style.px(60.0)).floor().max(2.0) as usize;
     let (x_axis, x_ticks) = loop {
         let (axis, ticks) = axes::linear(x_lo, x_hi, x_count, true);
         let widest = axes::widest_label(&ticks, small) + style.px(8.0);
