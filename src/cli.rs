@@ -27,6 +27,8 @@ usage:
                                      every solve's metrics over K seeds (default 200)
   ddpp validate [CONFIG.json|-] [--preset ID] [--tilt DEG] [--horizon S] [--bound DEG] [--json]
                                      each identified gain on the nonlinear robot from a tilt
+  ddpp figures [CONFIG.json|-] [--preset ID] [--link URL#HASH] --out DIR
+                                     Figs. 2–5 of the run as SVG: fig2-noise.svg … fig5-poles.svg
   ddpp run [CONFIG.json|-] [--preset ID] [--link URL#HASH] [--seed N|random]
                                      the full pipeline, result as JSON (--link: a setting
                                      copied from the page's address bar; --seed random: fresh
@@ -47,6 +49,20 @@ CONFIG.json holds any subset of the configuration (missing fields take the paper
 /// # Errors
 /// An [`Error`] whose message names the offending field or argument.
 pub fn main_with(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, note: &mut dyn FnMut(&str)) -> Result<String> {
+    main_with_files(args, read, note, &mut |path, _| Err(std::io::Error::new(std::io::ErrorKind::Unsupported, format!("cannot write {path} here"))))
+}
+
+/// As [`main_with`], with `write` creating the files a command produces (`ddpp figures`):
+/// `write(path, contents)`.
+///
+/// # Errors
+/// As [`main_with`].
+pub fn main_with_files(
+    args: &[String],
+    read: &dyn Fn(&str) -> std::io::Result<String>,
+    note: &mut dyn FnMut(&str),
+    write: &mut dyn FnMut(&str, &str) -> std::io::Result<()>,
+) -> Result<String> {
     let Some(cmd) = args.first() else {
         return Err(Error::invalid("command", format!("is missing\n{USAGE}")));
     };
@@ -67,6 +83,7 @@ pub fn main_with(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>
         }
         "sweep" => cmd_sweep(rest, read, note),
         "montecarlo" => cmd_montecarlo(rest, read, note),
+        "figures" => cmd_figures(rest, read, note, write),
         "validate" => cmd_validate(rest, read, note),
         "run" => {
             let (cfg, extra) = experiment_config(rest, read, note)?;
@@ -509,6 +526,27 @@ fn cmd_montecarlo(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String
         out.push_str(&format!("{} runs failed entirely, e.g. seed {}: {}\n", r.failed_runs.len(), r.failed_runs[0].0, r.failed_runs[0].1));
     }
     Ok(out)
+}
+
+/// `ddpp figures [CONFIG|-] [--preset ID] --out DIR`: Figs. 2–5 of the run as SVG files.
+fn cmd_figures(
+    args: &[String],
+    read: &dyn Fn(&str) -> std::io::Result<String>,
+    note: &mut dyn FnMut(&str),
+    write: &mut dyn FnMut(&str, &str) -> std::io::Result<()>,
+) -> Result<String> {
+    let (cfg, extra) = experiment_config(args, read, note)?;
+    check_extra(&extra, &["--out"], &[])?;
+    let dir = flag_value(&extra, "--out")?.ok_or_else(|| Error::invalid("--out", "is required: the directory to write fig2-noise.svg … fig5-poles.svg into"))?;
+    let run = crate::experiment::run(&cfg)?;
+    let figures = crate::figures::compose::paper_figures(&run, &cfg).map_err(|e| Error::Internal(format!("drawing the figures: {}", e.message)))?;
+    let mut written = Vec::new();
+    for (name, svg) in figures {
+        let path = format!("{}/{name}", dir.trim_end_matches('/'));
+        write(&path, &svg).map_err(|e| Error::invalid("--out", format!("cannot write {path}: {e}")))?;
+        written.push(format!("{path} ({} KB)", svg.len().div_ceil(1024)));
+    }
+    Ok(format!("wrote {}", written.join(", ")))
 }
 
 fn cmd_validate(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, note: &mut dyn FnMut(&str)) -> Result<String> {

@@ -356,6 +356,97 @@ impl Lab {
     }
 }
 
+/// Which panel a canvas shows.
+fn panel<'a>(config: &crate::config::Config, run: &'a crate::experiment::RunResult, kind: &str, index: u32) -> Result<crate::figures::timeseries::TimeSeries<'a>, JsError> {
+    use crate::figures::from_run;
+    let i = index as usize;
+    match kind {
+        "noise" if i < 6 => Ok(from_run::noise(run, config, i)),
+        "excitation" if i < 2 => Ok(from_run::excitation(run, config, i)),
+        "state" if i < 6 => Ok(from_run::response(run, config, i)),
+        _ => Err(JsError::new(&format!("no panel {kind} {index}"))),
+    }
+}
+
+fn canvas_area(canvas: web_sys::HtmlCanvasElement) -> Result<plotters::drawing::DrawingArea<plotters_canvas::CanvasBackend, plotters::coord::Shift>, JsError> {
+    use plotters::prelude::IntoDrawingArea;
+    let backend = plotters_canvas::CanvasBackend::with_canvas_object(canvas).ok_or_else(|| internal("the canvas has no 2D context"))?;
+    let area = backend.into_drawing_area();
+    area.fill(&crate::figures::palette::BACKGROUND).map_err(|e| internal(e.to_string()))?;
+    Ok(area)
+}
+
+fn figure_err(e: crate::figures::FigureError) -> JsError {
+    internal(format!("drawing: {}", e.message))
+}
+
+#[wasm_bindgen]
+impl Lab {
+    /// Draws the pole map of subsystem `sub` (0 or 1) of the last result on `canvas` (its
+    /// backing store sized by the page for `dpr`); `zoom` to the poles' extent; `highlight` the
+    /// index of a desired pole to ring (negative: none). Returns the layout `{plot, x, y,
+    /// legend}` in device pixels, for dragging poles.
+    #[wasm_bindgen(js_name = drawPoleMap)]
+    pub fn draw_pole_map(&self, canvas: web_sys::HtmlCanvasElement, sub: u32, zoom: bool, highlight: i32, dpr: f64) -> Result<JsValue, JsError> {
+        let (_, r) = self.last()?;
+        let mut map = crate::figures::from_run::pole_map(r, sub as usize);
+        map.zoom = zoom;
+        map.highlight = usize::try_from(highlight).ok();
+        let layout = crate::figures::polemap::draw(&canvas_area(canvas)?, &map, &crate::figures::Style::canvas(dpr)).map_err(figure_err)?;
+        to_js(&layout)
+    }
+
+    /// Draws a time-series panel of the last result: `kind` is `noise` (state index), `excitation`
+    /// (input index) or `state` (state index). Returns the layout, for hover readouts.
+    #[wasm_bindgen(js_name = drawPanel)]
+    pub fn draw_panel(&self, canvas: web_sys::HtmlCanvasElement, kind: &str, index: u32, dpr: f64) -> Result<JsValue, JsError> {
+        let (c, r) = self.last()?;
+        let figure = panel(c, r, kind, index)?;
+        let layout = crate::figures::timeseries::draw(&canvas_area(canvas)?, &figure, &crate::figures::Style::canvas(dpr)).map_err(figure_err)?;
+        to_js(&layout)
+    }
+
+    /// The same panel (or pole map: `kind` = `poles`, `index` = subsystem) as SVG of
+    /// `width` × `height` CSS pixels, from the same drawing code (the page's "SVG" export).
+    #[wasm_bindgen(js_name = panelSvg)]
+    pub fn panel_svg(&self, kind: &str, index: u32, width: u32, height: u32, zoom: bool) -> Result<String, JsError> {
+        use plotters::prelude::IntoDrawingArea;
+        let (c, r) = self.last()?;
+        let (w, h) = (width.clamp(100, 4000), height.clamp(100, 4000));
+        let mut out = String::new();
+        {
+            let area = plotters::prelude::SVGBackend::with_string(&mut out, (w, h)).into_drawing_area();
+            area.fill(&crate::figures::palette::BACKGROUND).map_err(|e| internal(e.to_string()))?;
+            let style = crate::figures::Style::svg();
+            if kind == "poles" {
+                let mut map = crate::figures::from_run::pole_map(r, index as usize);
+                map.zoom = zoom;
+                crate::figures::polemap::draw(&area, &map, &style).map_err(figure_err)?;
+            } else {
+                crate::figures::timeseries::draw(&area, &panel(c, r, kind, index)?, &style).map_err(figure_err)?;
+            }
+            area.present().map_err(|e| internal(e.to_string()))?;
+        }
+        Ok(out)
+    }
+
+    /// One of the paper's figures of the last result as SVG (`fig2-noise.svg` …
+    /// `fig5-poles.svg`; what `ddpp figures` writes).
+    #[wasm_bindgen(js_name = figureSvg)]
+    pub fn figure_svg(&self, name: &str) -> Result<String, JsError> {
+        use crate::figures::compose;
+        let (c, r) = self.last()?;
+        let draw = match name {
+            "fig2-noise.svg" => compose::fig2_noise,
+            "fig3-excitation.svg" => compose::fig3_excitation,
+            "fig4-response.svg" => compose::fig4_response,
+            "fig5-poles.svg" => compose::fig5_poles,
+            other => return Err(JsError::new(&format!("no figure {other}"))),
+        };
+        draw(r, c).map_err(figure_err)
+    }
+}
+
 /// The analysis as plain objects, the time series as flat `Float64Array`s.
 fn run_to_js(r: &crate::experiment::RunResult) -> Result<JsValue, JsError> {
     {

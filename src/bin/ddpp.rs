@@ -15,7 +15,13 @@ fn read(path: &str) -> std::io::Result<String> {
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut note = |m: &str| eprintln!("ddpp: {m}");
-    match ddpp::cli::main_with(&args, &read, &mut note) {
+    let mut write = |path: &str, contents: &str| -> std::io::Result<()> {
+        if let Some(dir) = std::path::Path::new(path).parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)?;
+        }
+        std::fs::write(path, contents)
+    };
+    match ddpp::cli::main_with_files(&args, &read, &mut note, &mut write) {
         Ok(out) => {
             // A reader that stops early (`ddpp run | head`) closes the pipe: that is not an
             // error of ours, and must not become a panic.

@@ -117,7 +117,7 @@ fn subsystem_title(index: usize, sub: &SubsystemResult) -> String {
 fn solve_sets<'a>(run: &RunResult, sub: &'a SubsystemResult) -> Vec<PoleSet<'a>> {
     sub.solves
         .iter()
-        .filter_map(|s| s.outcome.as_ref().map(|o| PoleSet::new(s.label.clone(), &o.closed_loop_poles, s.label == run.selected)))
+        .filter_map(|s| s.outcome.as_ref().map(|o| PoleSet::new(s.label.clone(), &o.closed_loop_poles, s.id() == run.selected_solve)))
         .collect()
 }
 

@@ -28,6 +28,10 @@ pub enum Marker {
     Diamond,
     /// An open upward triangle.
     Triangle,
+    /// An open downward triangle.
+    TriangleDown,
+    /// An asterisk (three crossing strokes).
+    Star,
 }
 
 /// A dash pattern: `on` pixels drawn, `off` pixels skipped (CSS px; scaled by [`Style::scale`]).
@@ -324,6 +328,12 @@ pub(crate) fn marker<DB: DrawingBackend>(
         }
         Marker::Diamond => path(screen, &[at(0.0, -r), at(r, 0.0), at(0.0, r), at(-r, 0.0), at(0.0, -r)], line),
         Marker::Triangle => path(screen, &[at(0.0, -r), at(r, 0.8 * r), at(-r, 0.8 * r), at(0.0, -r)], line),
+        Marker::TriangleDown => path(screen, &[at(0.0, r), at(r, -0.8 * r), at(-r, -0.8 * r), at(0.0, r)], line),
+        Marker::Star => {
+            path(screen, &[at(0.0, -r), at(0.0, r)], line)?;
+            path(screen, &[at(-0.87 * r, -0.5 * r), at(0.87 * r, 0.5 * r)], line)?;
+            path(screen, &[at(-0.87 * r, 0.5 * r), at(0.87 * r, -0.5 * r)], line)
+        }
     }
 }
 

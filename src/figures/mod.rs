@@ -155,7 +155,7 @@ impl FigureError {
 }
 
 /// A rectangle in backend pixels (x grows to the right, y downwards).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct PixelRect {
     /// Left edge (px).
     pub left: f64,
@@ -211,7 +211,7 @@ impl PixelRect {
 }
 
 /// One axis of a chart: the data range it shows and whether it is logarithmic.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Axis {
     /// Value at the left (x) or bottom (y) edge of the plot area.
     pub min: f64,
@@ -263,7 +263,7 @@ impl Axis {
 /// `devicePixelRatio`: multiply a pointer's CSS offset by `devicePixelRatio` before
 /// [`Layout::to_data`]. In a figure of several panels on one backend they are the backend's,
 /// not the panel's.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Layout {
     /// The plot area (px, backend coordinates).
     pub plot: PixelRect,

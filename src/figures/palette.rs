@@ -76,6 +76,8 @@ pub fn solve_style(label: &str) -> (Marker, Color) {
         "TLS" => (Marker::Diamond, GREEN),
         "TLS+PF" => (Marker::Triangle, PURPLE),
         "LS+PF" => (Marker::Circle, SKY),
+        "2-step" => (Marker::TriangleDown, GREY),
+        "2-step+PF" => (Marker::Star, BLACK),
         _ => (Marker::Square, ORANGE),
     }
 }
