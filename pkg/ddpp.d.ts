@@ -14,9 +14,31 @@ export class Lab {
      */
     csv(): string;
     /**
+     * Draws a time-series panel of the last result: `kind` is `noise` (state index), `excitation`
+     * (input index) or `state` (state index). Returns the layout, for hover readouts.
+     */
+    drawPanel(canvas: HTMLCanvasElement, kind: string, index: number, dpr: number): any;
+    /**
+     * Draws the pole map of subsystem `sub` (0 or 1) of the last result on `canvas` (its
+     * backing store sized by the page for `dpr`); `zoom` to the poles' extent; `highlight` the
+     * index of a desired pole to ring (negative: none). Returns the layout `{plot, x, y,
+     * legend}` in device pixels, for dragging poles.
+     */
+    drawPoleMap(canvas: HTMLCanvasElement, sub: number, zoom: boolean, highlight: number, dpr: number): any;
+    /**
+     * One of the paper's figures of the last result as SVG (`fig2-noise.svg` …
+     * `fig5-poles.svg`; what `ddpp figures` writes).
+     */
+    figureSvg(name: string): string;
+    /**
      * A lab with empty caches.
      */
     constructor();
+    /**
+     * The same panel (or pole map: `kind` = `poles`, `index` = subsystem) as SVG of
+     * `width` × `height` CSS pixels, from the same drawing code (the page's "SVG" export).
+     */
+    panelSvg(kind: string, index: number, width: number, height: number, zoom: boolean): string;
     /**
      * The last result in the CLI's `run` shape, as JSON text (the page's "result (JSON)" export).
      */
@@ -184,7 +206,11 @@ export interface InitOutput {
     readonly freshSeed: () => [number, number, number];
     readonly identify: (a: any) => [number, number, number];
     readonly lab_csv: (a: number) => [number, number, number, number];
+    readonly lab_drawPanel: (a: number, b: any, c: number, d: number, e: number, f: number) => [number, number, number];
+    readonly lab_drawPoleMap: (a: number, b: any, c: number, d: number, e: number, f: number) => [number, number, number];
+    readonly lab_figureSvg: (a: number, b: number, c: number) => [number, number, number, number];
     readonly lab_new: () => number;
+    readonly lab_panelSvg: (a: number, b: number, c: number, d: number, e: number, f: number, g: number) => [number, number, number, number];
     readonly lab_resultJson: (a: number) => [number, number, number, number];
     readonly lab_run: (a: number, b: any) => [number, number, number];
     readonly lab_runFast: (a: number, b: any) => [number, number, number];

@@ -228,7 +228,7 @@ fn every_legend_entry_of_the_paper_figures_is_written() {
         ("fig2-noise.svg", vec!["raw", m.as_str()]),
         ("fig3-excitation.svg", vec!["raw", m.as_str()]),
         ("fig4-response.svg", vec!["measured", "true"]),
-        ("fig5-poles.svg", vec!["desired Λ", "TLS+PF: eig(A+BF)", "initial gain: eig(A+BF₀)", "LS", "TLS"]),
+        ("fig5-poles.svg", vec!["desired Λ", "TLS+PF (selected)", "initial gain F₀", "LS", "TLS"]),
     ] {
         for e in entries {
             assert!(has_text(figure(name), e), "{name} lacks the legend entry {e:?}");
@@ -549,7 +549,7 @@ fn the_pole_legend_is_below_the_plot_and_lists_every_set() {
         let (svg, layout) = render_poles(&map, (width, 520), &Style::svg());
         assert!(!layout.legend.overlaps(&layout.plot) && layout.legend.top >= layout.plot.bottom, "width {width}: legend {:?}, plot {:?}", layout.legend, layout.plot);
         assert!(layout.legend.right <= f64::from(width) + 0.5 && layout.legend.bottom <= 520.0, "width {width}: the legend fits: {:?}", layout.legend);
-        for label in ["desired Λ", "TLS+PF: eig(A+BF)", "initial gain: eig(A+BF₀)", "LS", "TLS", "LS+PF"] {
+        for label in ["desired Λ", "TLS+PF (selected)", "initial gain F₀", "LS", "TLS", "LS+PF"] {
             let t = texts(&svg).into_iter().find(|t| t.content == label).unwrap_or_else(|| panic!("{label:?} missing"));
             assert!(inside(&layout.legend, (t.x, t.y), 0.5) && !inside(&layout.plot, (t.x, t.y), 0.0), "{label:?} at ({}, {})", t.x, t.y);
         }

@@ -2,7 +2,10 @@
 // animation frame), keeps the last good result on screen when an input is wrong, and keeps the
 // configuration in the URL hash.
 
-import { drawPoleMap, drawNoise, drawExcitation, drawState, drawMessage } from './figures.js';
+import { drawPoleMap, drawPanel, drawMessage, drawn } from './figures.js';
+import { attachPoleInteraction, attachCrosshair, polesText } from './interact.js';
+import { exportPng, exportSvg, exportCsv, exportJson } from './exports.js';
+import { attachTabs } from './tabs.js';
 import { renderMetrics, renderPoleTable, renderMatrices, renderDiagnostics } from './tables.js';
 import { buildNoiseGrid, fillForm, readForm, syncFromSlider, syncSliders, syncDerived, fieldIdForPath, showErrors, clearErrors } from './form.js';
 import { linkFromHash, hashForConfig } from './urlstate.js';
@@ -22,6 +25,8 @@ const state = {
   restarts: 0, // how many times the module trapped and was replaced
   trapNextRun: false, // test hook: make the next run trap, to exercise the recovery
   lastGood: null, // {config, presetId} of the result on screen
+  poleSelection: [-1, -1], // the desired pole chosen on each pole map (keyboard, drag), or -1
+  crosshair: null,
   defaults: null,
   presets: [],
   paper: null,
@@ -214,24 +219,86 @@ function renderAll(force = false) {
 /** What the last drawing of each canvas showed (data key and size), to skip redrawing unchanged plots. */
 const drawnKeys = new WeakMap();
 
-/** Calls draw() unless `canvas` already shows `key` at its current size. */
+/** Calls draw() unless `canvas` already shows `key` at its current size, or is hidden (in another tab). */
 function drawIfChanged(canvas, key, force, draw) {
+  if (canvas.clientWidth === 0) return;
   const full = `${key}|${canvas.clientWidth}x${canvas.clientHeight}@${window.devicePixelRatio}`;
   if (!force && drawnKeys.get(canvas) === full) return;
   draw();
   drawnKeys.set(canvas, full);
 }
 
-/** Draws the pole maps and Figs. 2–4 (the time series only when the data they show changed). */
+/** Draws the pole maps and Figs. 2–4 through the module (the time series only when the data they show changed). */
 function drawFigures(r, c, force) {
   const zoom = byId('pole-zoom').checked;
-  r.subsystems.forEach((sub, s) => drawPoleMap(byId(`fig-pole-sub${s + 1}`), sub, r.selected, { zoom }));
+  r.subsystems.forEach((_, s) => {
+    const canvas = byId(`fig-pole-sub${s + 1}`);
+    if (canvas.clientWidth > 0) drawPoleMap(state.lab, canvas, s, zoom, document.activeElement === canvas ? state.poleSelection[s] : -1);
+  });
   // The records depend on these settings only; solver, poles and target change the solves alone.
   const data = JSON.stringify([c.robot, c.samplingPeriod, c.initialGain, c.experiment]);
   const filtered = `${data}|M=${c.solver.prefilter.order}`;
-  for (const i of [0, 1, 4]) drawIfChanged(byId(`fig-noise-${i}`), filtered, force, () => drawNoise(byId(`fig-noise-${i}`), r, c, i));
-  for (const i of [0, 1]) drawIfChanged(byId(`fig-exc-${i}`), filtered, force, () => drawExcitation(byId(`fig-exc-${i}`), r, c, i));
-  for (let i = 0; i < 6; i++) drawIfChanged(byId(`fig-state-${i}`), data, force, () => drawState(byId(`fig-state-${i}`), r, c, i));
+  for (const i of [0, 1, 4]) drawIfChanged(byId(`fig-noise-${i}`), filtered, force, () => drawPanel(state.lab, byId(`fig-noise-${i}`), 'noise', i));
+  for (const i of [0, 1]) drawIfChanged(byId(`fig-exc-${i}`), filtered, force, () => drawPanel(state.lab, byId(`fig-exc-${i}`), 'excitation', i));
+  for (let i = 0; i < 6; i++) drawIfChanged(byId(`fig-state-${i}`), data, force, () => drawPanel(state.lab, byId(`fig-state-${i}`), 'state', i));
+}
+
+/** The pole maps' side of the interaction: current poles, edits and the selected pole. */
+const poleHost = {
+  /** Desired poles of subsystem s on screen ([re, im] in the field's order). */
+  poles: (s) => (state.result?.subsystems[s]?.desiredPoles ?? []).map((p) => [...p]),
+  /** Poles can be moved unless the target is explicit (then they are eig(Ad)). */
+  editable: () => byId('target-kind').value !== 'explicit',
+  /** Writes a moved pole list into the field, as typing would, and reruns. */
+  apply(s, poles) {
+    const input = byId(`poles-sub${s + 1}`);
+    input.value = polesText(poles);
+    input.dispatchEvent(new Event('input', { bubbles: true }));
+    announcePole(s, poles);
+  },
+  select(s, i) {
+    state.poleSelection[s] = i;
+    announcePole(s, poleHost.poles(s));
+    scheduleDraw();
+  },
+  selected: (s) => state.poleSelection[s],
+};
+
+/** Says which desired pole is selected and where (a polite live region beside the maps). */
+function announcePole(s, poles) {
+  const i = state.poleSelection[s];
+  const p = poles[i];
+  if (!p) return;
+  const text = p[1] === 0 ? String(p[0]) : `${p[0]}${p[1] < 0 ? '−' : '+'}${Math.abs(p[1])}i`;
+  byId('pole-live').textContent = `Λ${s + 1}, pole ${i + 1} of ${poles.length}: ${text}`;
+}
+
+/** Wires the figures' interaction and export buttons. */
+function attachFigureTools() {
+  [0, 1].forEach((s) => {
+    const canvas = byId(`fig-pole-sub${s + 1}`);
+    attachPoleInteraction(canvas, s, poleHost);
+    canvas.addEventListener('focus', () => {
+      if (state.poleSelection[s] < 0) state.poleSelection[s] = 0;
+      announcePole(s, poleHost.poles(s));
+      scheduleDraw();
+    });
+    canvas.addEventListener('blur', scheduleDraw);
+  });
+  state.crosshair = attachCrosshair([...document.querySelectorAll('canvas.timeplot')], () => state.result);
+  document.addEventListener('click', guarded((e) => {
+    const b = e.target.closest?.('button[data-export]');
+    if (!b || !state.result) return;
+    const kind = b.dataset.export;
+    if (kind === 'csv') exportCsv(state.lab);
+    else if (kind === 'json') exportJson(state.lab);
+    else {
+      const canvas = byId(b.dataset.canvas);
+      if (!canvas) return;
+      if (kind === 'png') exportPng(canvas);
+      else exportSvg(state.lab, canvas);
+    }
+  }));
 }
 
 /** The paper's Table 2 column for the active preset, as {label, values: {metricKey: value}}, or null. */
@@ -448,6 +515,15 @@ function exposeHooks() {
     /** Time (ms) the last Lab.run took. */
     get lastRunMs() { return state.lastRunMs; },
     get activePreset() { return state.activePreset; },
+    /** Where the figure on canvas `id` put its data ({layout, dpr, kind, index}), for tests. */
+    figure: (id) => {
+      const d = drawn.get(byId(id));
+      return d ? JSON.parse(JSON.stringify(d)) : null;
+    },
+    /** Selects a results tab by its panel id ('panel-signals', …). */
+    showTab: (id) => state.tabs.select(id),
+    /** The crosshair of the time plots (show(k), hide(), sample). */
+    get crosshair() { return state.crosshair; },
     /** How many times the module trapped and was replaced. */
     get restarts() { return state.restarts; },
     /** True while a fresh module instance is loading. */
@@ -472,6 +548,8 @@ export function start(api, reload) {
     buildNoiseGrid();
     buildPresetButtons();
     attachListeners();
+    attachFigureTools();
+    state.tabs = attachTabs(document.querySelector('.tabs'), () => scheduleDraw());
     exposeHooks();
     drawPlaceholders();
     loadFromHash();

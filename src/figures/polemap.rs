@@ -125,9 +125,9 @@ const OTHER_SIZE: f64 = 9.0;
 fn entries(map: &PoleMap<'_>) -> Vec<Entry> {
     let mut out = vec![(palette::DESIRED.0, palette::DESIRED.1, DESIRED_SIZE, "desired Λ".to_string())];
     for s in map.solves.iter().filter(|s| s.selected && !s.poles.is_empty()) {
-        out.push((palette::SELECTED.0, palette::SELECTED.1, SELECTED_SIZE, format!("{}: eig(A+BF)", s.label)));
+        out.push((palette::SELECTED.0, palette::SELECTED.1, SELECTED_SIZE, format!("{} (selected)", s.label)));
     }
-    out.push((palette::INITIAL.0, palette::INITIAL.1, OTHER_SIZE, "initial gain: eig(A+BF₀)".to_string()));
+    out.push((palette::INITIAL.0, palette::INITIAL.1, OTHER_SIZE, "initial gain F₀".to_string()));
     for s in map.solves.iter().filter(|s| !s.selected && !s.poles.is_empty()) {
         out.push((s.marker, s.color, OTHER_SIZE, s.label.clone()));
     }
@@ -321,6 +321,6 @@ mod tests {
             ..map(&poles, false)
         };
         let names: Vec<String> = entries(&m).into_iter().map(|e| e.3).collect();
-        assert_eq!(names, vec!["desired Λ", "TLS+PF: eig(A+BF)", "initial gain: eig(A+BF₀)", "LS"]);
+        assert_eq!(names, vec!["desired Λ", "TLS+PF (selected)", "initial gain F₀", "LS"]);
     }
 }

@@ -8,6 +8,7 @@ import path from 'node:path';
 import { spawn } from 'node:child_process';
 import { startServer, launchBrowser, waitForRender, renderCount, ROOT, results, check, assert, openPage, columnTexts, setValue, setAndRender, canvasPixels, settle } from './lib.mjs';
 import { runHostile } from './hostile.mjs';
+import { runFigures } from './figures.mjs';
 
 const OUT = path.join(ROOT, 'tests', 'e2e', 'out');
 const METRIC_KEYS = ['dlAd1', 'dA1', 'dB1', 'dlA1', 'dG1', 'dlAd2', 'dA2', 'dB2', 'dlA2', 'dG2'];
@@ -35,7 +36,7 @@ async function expectRejected(page, selector, value, field, errorSelector, extra
 function focusableIds(page) {
   return page.$$eval('#controls input, #controls select, #controls textarea, #controls button, #presets button, #pole-zoom', (els) => els
     .filter((e) => !e.disabled && e.offsetParent !== null)
-    .map((e) => e.id || `${e.tagName.toLowerCase()}[${e.dataset.preset ?? e.dataset.seed ?? e.textContent}]`));
+    .map((e) => e.id || `${e.tagName.toLowerCase()}[${e.dataset.preset ?? e.dataset.seed ?? e.getAttribute('aria-label') ?? e.textContent}]`));
 }
 
 /** Presses Tab until focus comes back round, collecting what was focused. */
@@ -47,7 +48,7 @@ async function tabThrough(page, max = 200) {
     const id = await page.evaluate(() => {
       const e = document.activeElement;
       if (!e || e === document.body) return null;
-      return e.id || `${e.tagName.toLowerCase()}[${e.dataset.preset ?? e.dataset.seed ?? e.textContent}]`;
+      return e.id || `${e.tagName.toLowerCase()}[${e.dataset.preset ?? e.dataset.seed ?? e.getAttribute('aria-label') ?? e.textContent}]`;
     });
     if (id && seen.includes(id)) break;
     if (id) seen.push(id);
@@ -239,7 +240,8 @@ async function run(browser, url) {
 
   await check('high-DPI: canvas backing stores are sized by devicePixelRatio', async () => {
     const hi = await openPage(browser, url, problems, { scale: 2 });
-    const sizes = await hi.$$eval('canvas.plot', (cs) => cs.map((c) => [c.width, c.clientWidth, c.height, c.clientHeight]));
+    const sizes = await hi.$$eval('canvas.plot', (cs) => cs.filter((c) => c.clientWidth > 0).map((c) => [c.width, c.clientWidth, c.height, c.clientHeight]));
+    assert(sizes.length >= 2, 'no visible canvas');
     assert(sizes.every(([w, cw, h, ch]) => w === Math.round(2 * cw) && h === Math.round(2 * ch)), `sizes ${JSON.stringify(sizes.slice(0, 3))}`);
     await hi.close();
   });
@@ -294,6 +296,7 @@ let browser;
 try {
   browser = await launchBrowser();
   await run(browser, server.url);
+  await runFigures(browser, server.url);
   await runHostile(browser, server.url);
 } catch (e) {
   results.failed += 1;

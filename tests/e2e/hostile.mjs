@@ -2,9 +2,7 @@
 // Content-Security-Policy, recovery from a trap of the WebAssembly module, and the
 // accessibility fixes. Part of e2e.mjs (same server, browser and "N passed" count).
 
-import path from 'node:path';
-import { pathToFileURL } from 'node:url';
-import { check, assert, openPage, settle, setValue, renderCount, waitForRender, ROOT } from './lib.mjs';
+import { check, assert, openPage, settle, setValue, renderCount, waitForRender } from './lib.mjs';
 
 /** Payload that would set window.__pwned if any markup or handler from it ever ran. */
 const XSS = '<img src=x onerror="window.__pwned=1">';
@@ -45,12 +43,6 @@ async function assertUnharmed(page, what) {
   assert(s.handlers.length === 0, `${what}: event-handler attributes appeared: ${s.handlers.join(', ')}`);
   assert(s.images === 0 && s.scripts === 1, `${what}: ${s.images} injected elements, ${s.scripts} scripts`);
   assert(s.restarts === 0, `${what}: the module trapped (${s.restarts} restarts)`);
-}
-
-/** WCAG relative luminance of a #rrggbb colour. */
-function luminance(hex) {
-  const c = [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16) / 255).map((v) => (v <= 0.04045 ? v / 12.92 : ((v + 0.055) / 1.055) ** 2.4));
-  return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
 }
 
 /** The controls a user can type into, by id (visible in the default layout). */
@@ -209,12 +201,6 @@ export async function runHostile(browser, url) {
     const size = await page.evaluate(() => getComputedStyle(document.documentElement).fontSize);
     assert(size === '21px', `root font size ${size}, expected 87.5 % of 24 px`);
     await page.close();
-  });
-
-  await check('accessibility: every colour that draws data has ≥ 3:1 contrast on white (WCAG 1.4.11)', async () => {
-    const { COLORS, DATA_COLORS } = await import(pathToFileURL(path.join(ROOT, 'www', 'plots.js')).href);
-    const low = DATA_COLORS.map((k) => [k, 1.05 / (luminance(COLORS[k]) + 0.05)]).filter(([, r]) => r < 3);
-    assert(low.length === 0, `below 3:1: ${low.map(([k, r]) => `${k} ${r.toFixed(2)}`).join(', ')}`);
   });
 
   await check('no console errors, page errors or CSP violations during the hostile checks', async () => {

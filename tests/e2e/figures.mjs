@@ -1,0 +1,185 @@
+// The figures drawn by the module (plotters through a canvas) and the interaction on top of them:
+// dragging desired poles with the conjugate, snap and unit-circle rules, the keyboard
+// equivalents, the synchronised crosshair, the exports, the tabs and fresh seeds. Part of e2e.mjs.
+
+import fs from 'node:fs';
+import { check, assert, openPage, setAndRender, renderCount, waitForRender, settle } from './lib.mjs';
+
+/** Device pixel of (x, y) through a layout (as the module's Layout::to_pixel). */
+function toPixel(layout, x, y) {
+  const frac = (a, v) => (a.log ? (Math.log10(v) - Math.log10(a.min)) / (Math.log10(a.max) - Math.log10(a.min)) : (v - a.min) / (a.max - a.min));
+  const p = layout.plot;
+  return [p.left + frac(layout.x, x) * (p.right - p.left), p.bottom - frac(layout.y, y) * (p.bottom - p.top)];
+}
+
+/** The page coordinates (CSS px) of the z-plane point (re, im) on pole map `id`. */
+async function zToPage(page, id, re, im) {
+  const fig = await page.evaluate((i) => window.ddpp.figure(i), id);
+  const box = await page.locator(`#${id}`).boundingBox();
+  const [px, py] = toPixel(fig.layout, re, im);
+  return [box.x + px / fig.dpr, box.y + py / fig.dpr];
+}
+
+/** Drags on pole map `id` from one z-plane point to another and waits for the rerun. */
+async function dragPole(page, id, from, to) {
+  const n = await renderCount(page);
+  await page.locator(`#${id}`).scrollIntoViewIfNeeded();
+  const [x0, y0] = await zToPage(page, id, ...from);
+  const [x1, y1] = await zToPage(page, id, ...to);
+  await page.mouse.move(x0, y0);
+  await page.mouse.down();
+  for (let k = 1; k <= 5; k++) await page.mouse.move(x0 + ((x1 - x0) * k) / 5, y0 + ((y1 - y0) * k) / 5);
+  await page.mouse.up();
+  await waitForRender(page, n);
+  await settle(page);
+}
+
+/** Parses a pole field's text into [re, im] pairs. */
+function parsePoles(text) {
+  return text.split(',').map((t) => t.trim()).filter(Boolean).map((t) => {
+    const m = /^(-?[\d.e-]+)([+-][\d.e-]+)i$/.exec(t);
+    return m ? [Number(m[1]), Number(m[2])] : [Number(t), 0];
+  });
+}
+
+/** Clicks an export button and returns the downloaded file's name and bytes. */
+async function downloadOf(page, selector) {
+  const [download] = await Promise.all([page.waitForEvent('download', { timeout: 10000 }), page.click(selector)]);
+  const file = await download.path();
+  return { name: download.suggestedFilename(), bytes: fs.readFileSync(file) };
+}
+
+/** All figure and interaction checks on one browser. */
+export async function runFigures(browser, url) {
+  const problems = [];
+
+  await check('figures are drawn by the module: every visible canvas has a layout with units on its axes', async () => {
+    const page = await openPage(browser, url, problems, { scale: 2 });
+    const fig = await page.evaluate(() => window.ddpp.figure('fig-pole-sub1'));
+    assert(fig && fig.kind === 'poles' && fig.dpr === 2, `pole map layout ${JSON.stringify(fig)}`);
+    assert(fig.layout.plot.right > fig.layout.plot.left && fig.layout.x.min < 0 && fig.layout.x.max > 1, 'the unit disc is not in view');
+    await page.evaluate(() => window.ddpp.showTab('panel-signals'));
+    await page.waitForFunction(() => window.ddpp.figure('fig-state-1')?.kind === 'state', null, { timeout: 5000 });
+    const state = await page.evaluate(() => window.ddpp.figure('fig-state-1'));
+    assert(state.layout.x.min >= 0 && state.layout.x.max >= 45, `time axis ${JSON.stringify(state.layout.x)}`);
+    await page.close();
+  });
+
+  await check('dragging a real desired pole moves it along the real axis, reruns, and never leaves the unit circle', async () => {
+    const page = await openPage(browser, url, problems);
+    await setAndRender(page, '#noise-scale', '1');
+    await dragPole(page, 'fig-pole-sub1', [0.763, 0], [0.70, 0.12]);
+    const poles = parsePoles(await page.inputValue('#poles-sub1'));
+    assert(poles.length === 4 && poles.every(([, im]) => im === 0), `not all real: ${JSON.stringify(poles)}`);
+    assert(poles.some(([re]) => Math.abs(re - 0.70) < 0.01), `no pole near 0.70: ${JSON.stringify(poles)}`);
+    assert(/up to date/.test(await page.textContent('#status')), 'the drag did not rerun');
+    await dragPole(page, 'fig-pole-sub1', [0.70, 0], [1.3, 0]);
+    const out = parsePoles(await page.inputValue('#poles-sub1'));
+    assert(out.every(([re, im]) => Math.hypot(re, im) < 1), `a pole left the unit circle: ${JSON.stringify(out)}`);
+    assert(out.some(([re]) => Math.abs(re - 0.995) < 1e-9), `not clamped to 0.995: ${JSON.stringify(out)}`);
+    await page.close();
+  });
+
+  await check('dragging a complex pole mirrors its conjugate and snaps onto the real axis', async () => {
+    const page = await openPage(browser, url, problems);
+    await setAndRender(page, '#poles-sub1', '0.000060355, 0.5253, 0.3+0.2i, 0.3-0.2i');
+    await dragPole(page, 'fig-pole-sub1', [0.3, 0.2], [0.45, 0.35]);
+    let poles = parsePoles(await page.inputValue('#poles-sub1'));
+    const upper = poles.find(([, im]) => im > 0);
+    const lower = poles.find(([, im]) => im < 0);
+    assert(upper && lower && Math.abs(upper[0] - 0.45) < 0.01 && Math.abs(upper[1] - 0.35) < 0.01, `pair ${JSON.stringify(poles)}`);
+    assert(Math.abs(upper[0] - lower[0]) < 1e-12 && Math.abs(upper[1] + lower[1]) < 1e-12, `not conjugate: ${JSON.stringify(poles)}`);
+    await dragPole(page, 'fig-pole-sub1', upper, [0.45, 0.004]);
+    poles = parsePoles(await page.inputValue('#poles-sub1'));
+    assert(poles.every(([, im]) => im === 0) && poles.filter(([re]) => Math.abs(re - 0.45) < 0.01).length === 2, `no snap: ${JSON.stringify(poles)}`);
+    await page.close();
+  });
+
+  await check('keyboard: [ ] choose a desired pole, arrow keys move it, and the choice is announced', async () => {
+    const page = await openPage(browser, url, problems);
+    const before = parsePoles(await page.inputValue('#poles-sub1'));
+    await page.focus('#fig-pole-sub1');
+    await page.keyboard.press(']');
+    await settle(page);
+    assert(/Λ1, pole 2 of 4/.test(await page.textContent('#pole-live')), `live region "${await page.textContent('#pole-live')}"`);
+    const n = await renderCount(page);
+    await page.keyboard.press('ArrowLeft');
+    await waitForRender(page, n);
+    const after = parsePoles(await page.inputValue('#poles-sub1'));
+    assert(Math.abs(after[1][0] - (before[1][0] - 0.01)) < 1e-9 && after[0][0] === before[0][0], `${JSON.stringify(before)} → ${JSON.stringify(after)}`);
+    await page.close();
+  });
+
+  await check('hover: a crosshair shows the same time in every time plot, with each plot\'s values; the keyboard moves it', async () => {
+    const page = await openPage(browser, url, problems);
+    await page.evaluate(() => window.ddpp.showTab('panel-signals'));
+    await page.waitForFunction(() => window.ddpp.figure('fig-state-1')?.kind === 'state', null, { timeout: 5000 });
+    await page.locator('#fig-state-1').scrollIntoViewIfNeeded();
+    const fig = await page.evaluate(() => window.ddpp.figure('fig-state-1'));
+    const box = await page.locator('#fig-state-1').boundingBox();
+    const [px, py] = toPixel(fig.layout, 20, (fig.layout.y.min + fig.layout.y.max) / 2);
+    await page.mouse.move(box.x + px / fig.dpr, box.y + py / fig.dpr);
+    await settle(page);
+    const shown = await page.$$eval('.readout', (els) => els.filter((e) => !e.hidden).map((e) => e.textContent));
+    assert(shown.length === 11, `${shown.length} readouts shown`);
+    const times = new Set(shown.map((t) => /t = ([^ ]+) s/.exec(t)?.[1]));
+    assert(times.size === 1 && Math.abs(Number([...times][0]) - 20) < 0.11, `times ${[...times]}`);
+    assert(shown.some((t) => /true .* rad/.test(t)) && shown.some((t) => /prefiltered .* V/.test(t)), shown[0]);
+    await page.mouse.move(1, 1);
+    await page.focus('#fig-noise-0');
+    await page.keyboard.press('End');
+    await settle(page);
+    const end = await page.$$eval('.readout', (els) => els.filter((e) => !e.hidden).map((e) => e.textContent));
+    assert(end.length > 0 && end.every((t) => Math.abs(Number(/t = ([^ ]+) s/.exec(t)?.[1]) - 46) < 1e-9), `after End: ${end[0]}`);
+    await page.keyboard.press('Escape');
+    await page.close();
+  });
+
+  await check('exports: PNG and SVG of a figure, the record as CSV, the result as JSON', async () => {
+    const page = await openPage(browser, url, problems);
+    const png = await downloadOf(page, 'button[data-export="png"][data-canvas="fig-pole-sub1"]');
+    assert(png.name === 'ddpp-fig5-poles-sub1.png' && png.bytes.subarray(1, 4).toString() === 'PNG', `${png.name}`);
+    const svg = await downloadOf(page, 'button[data-export="svg"][data-canvas="fig-pole-sub1"]');
+    const text = svg.bytes.toString();
+    assert(svg.name.endsWith('.svg') && text.startsWith('<svg') && text.includes('Re z') && text.includes('desired'), `${svg.name}: ${text.slice(0, 80)}`);
+    const csv = (await downloadOf(page, 'button[data-export="csv"]')).bytes.toString().trim().split('\n');
+    assert(csv[0].startsWith('#') && csv[1].startsWith('t_s,theta_w,') && csv.length === 2 + 461, `${csv.length} CSV lines`);
+    const json = JSON.parse((await downloadOf(page, 'button[data-export="json"]')).bytes.toString());
+    assert(json.subsystems.length === 2 && json.states.length === 461, 'JSON result shape');
+    await page.evaluate(() => window.ddpp.showTab('panel-signals'));
+    await settle(page);
+    const state = (await downloadOf(page, 'button[data-export="svg"][data-canvas="fig-state-1"]')).bytes.toString();
+    assert(state.includes('time (s)') && state.includes('(rad)'), 'state SVG lacks units');
+    await page.close();
+  });
+
+  await check('tabs follow the keyboard (← → Home End) and show one panel at a time', async () => {
+    const page = await openPage(browser, url, problems);
+    await page.focus('#tab-overview');
+    await page.keyboard.press('ArrowRight');
+    assert((await page.getAttribute('#tab-signals', 'aria-selected')) === 'true', 'ArrowRight did not select the next tab');
+    assert(await page.isVisible('#panel-signals') && !(await page.isVisible('#panel-overview')), 'panels do not follow the tab');
+    await page.keyboard.press('End');
+    assert((await page.getAttribute('#tab-plant', 'aria-selected')) === 'true', 'End did not select the last tab');
+    await page.keyboard.press('Home');
+    assert(await page.isVisible('#panel-overview'), 'Home did not come back');
+    await page.close();
+  });
+
+  await check('"new" draws a fresh seed from the module, shows it, and the noise changes without re-simulating', async () => {
+    const page = await openPage(browser, url, problems);
+    const sims = await page.evaluate(() => window.ddpp.simulations());
+    const before = await page.inputValue('#seed-noise');
+    const n = await renderCount(page);
+    await page.click('button[data-seed="seed-noise"]');
+    await waitForRender(page, n);
+    const after = await page.inputValue('#seed-noise');
+    assert(/^\d+$/.test(after) && after !== before && Number(after) <= 4294967295, `seed "${before}" → "${after}"`);
+    assert((await page.evaluate(() => window.ddpp.simulations())) === sims, 'a new noise seed re-simulated');
+    await page.close();
+  });
+
+  await check('no console errors or page errors during the figure checks', async () => {
+    assert(problems.length === 0, problems.join('; '));
+  });
+}
