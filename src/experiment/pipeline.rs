@@ -87,6 +87,7 @@ fn analyse(
     traj: &Trajectory,
     exc: &DMatrix<f64>,
     cache: &mut Vec<CachedFactorization>,
+    reports: &mut Vec<CachedReport>,
 ) -> Result<(Vec<SubsystemResult>, String, SolveId, Vec<String>)> {
     let c = &v.config;
     let h = c.sampling_period;
@@ -103,42 +104,23 @@ fn analyse(
         let truth = &models.truth[s];
         let nominal = &models.nominal[s];
         let mut solves = Vec::new();
+        let poles = pairs(&v.poles[s]);
         for &(method, order) in &variants {
-            if method == Method::TwoStep {
-                let result = crate::solver::two_step(&x0, &u0, &v.poles[s], order).and_then(|sol| {
-                    let met = metrics_and_poles(&truth.a, &truth.b, &sol.f, &sol.a, &sol.b, &v.poles[s], h)?;
-                    Ok((sol, met))
-                });
-                solves.push(solve_report(method, order, result));
+            // A solve whose data, target, poles and order did not change is not solved again
+            // (changing M reruns TLS+PF and 2-step+PF only).
+            let key = ReportKey { sub: s, method, order, start: w.start, length: w.length, ad: ad.clone(), bd: bd.clone(), poles: poles.clone() };
+            if let Some(hit) = reports.iter_mut().find(|r| r.key == key) {
+                hit.used = true;
+                // Keep its factorisation alive too.
+                for e in cache.iter_mut().filter(|e| e.sub == s && e.order == order && e.start == w.start && e.length == w.length && e.ad == *ad && e.bd == *bd) {
+                    e.used = true;
+                }
+                solves.push(hit.report.clone());
                 continue;
             }
-            let hit = |e: &CachedFactorization| e.sub == s && e.order == order && e.start == w.start && e.length == w.length && e.ad == *ad && e.bd == *bd;
-            if !cache.iter().any(hit) {
-                cache.push(CachedFactorization {
-                    sub: s,
-                    order,
-                    start: w.start,
-                    length: w.length,
-                    ad: ad.clone(),
-                    bd: bd.clone(),
-                    factorization: Factorization::new(&x0, &u0, ad, bd, order),
-                    used: false,
-                });
-            }
-            let entry = cache.iter_mut().find(|e| hit(e));
-            let fact = entry.map(|e| {
-                e.used = true;
-                &e.factorization
-            });
-            let result: Result<(Solution, (Metrics, crate::metrics::Poles))> = match fact {
-                Some(Ok(f)) => f.solve(method).and_then(|sol| {
-                    let met = metrics_and_poles(&truth.a, &truth.b, &sol.f, &sol.a, &sol.b, &v.poles[s], h)?;
-                    Ok((sol, met))
-                }),
-                Some(Err(e)) => Err(e.clone()),
-                None => Err(Error::Internal("missing factorisation".into())),
-            };
-            solves.push(solve_report(method, order, result));
+            let report = solve_once(v, s, method, order, (&x0, &u0), (ad, bd), truth, h, cache);
+            reports.push(CachedReport { key, report: report.clone(), used: true });
+            solves.push(report);
         }
         let v_win = DMatrix::from_fn(1, w.length, |_, k| exc[(s, w.start + k)]);
         let ratio = excitation_ratio(&v_win, pf_order);
@@ -186,6 +168,78 @@ pub fn solve_ids(v: &ValidConfig) -> Vec<(SolveId, String)> {
     }
     variants.dedup();
     variants.into_iter().map(|(method, order)| (SolveId { method, prefilter_order: order }, solve_label(method, order))).collect()
+}
+
+/// One solve of subsystem `s`, with its metrics (the factorisation comes from `cache` when the
+/// data and target did not change).
+#[allow(clippy::too_many_arguments)]
+fn solve_once(
+    v: &ValidConfig,
+    s: usize,
+    method: Method,
+    order: usize,
+    (x0, u0): (&DMatrix<f64>, &DMatrix<f64>),
+    (ad, bd): (&DMatrix<f64>, &DMatrix<f64>),
+    truth: &LinearModel,
+    h: f64,
+    cache: &mut Vec<CachedFactorization>,
+) -> SolveReport {
+    let w = &v.config.experiment.window;
+    if method == Method::TwoStep {
+        let result = crate::solver::two_step(x0, u0, &v.poles[s], order).and_then(|sol| {
+            let met = metrics_and_poles(&truth.a, &truth.b, &sol.f, &sol.a, &sol.b, &v.poles[s], h)?;
+            Ok((sol, met))
+        });
+        return solve_report(method, order, result);
+    }
+    let hit = |e: &CachedFactorization| e.sub == s && e.order == order && e.start == w.start && e.length == w.length && e.ad == *ad && e.bd == *bd;
+    if !cache.iter().any(hit) {
+        cache.push(CachedFactorization {
+            sub: s,
+            order,
+            start: w.start,
+            length: w.length,
+            ad: ad.clone(),
+            bd: bd.clone(),
+            factorization: Factorization::new(x0, u0, ad, bd, order),
+            used: false,
+        });
+    }
+    let entry = cache.iter_mut().find(|e| hit(e));
+    let fact = entry.map(|e| {
+        e.used = true;
+        &e.factorization
+    });
+    let result: Result<(Solution, (Metrics, crate::metrics::Poles))> = match fact {
+        Some(Ok(f)) => f.solve(method).and_then(|sol| {
+            let met = metrics_and_poles(&truth.a, &truth.b, &sol.f, &sol.a, &sol.b, &v.poles[s], h)?;
+            Ok((sol, met))
+        }),
+        Some(Err(e)) => Err(e.clone()),
+        None => Err(Error::Internal("missing factorisation".into())),
+    };
+    solve_report(method, order, result)
+}
+
+/// What a cached solve report depends on, besides the data (the cache is cleared when they change).
+#[derive(Debug, Clone, PartialEq)]
+struct ReportKey {
+    sub: usize,
+    method: Method,
+    order: usize,
+    start: usize,
+    length: usize,
+    ad: DMatrix<f64>,
+    bd: DMatrix<f64>,
+    poles: Vec<[f64; 2]>,
+}
+
+/// A solve's report kept between runs of a [`Lab`].
+#[derive(Debug, Clone)]
+struct CachedReport {
+    key: ReportKey,
+    report: SolveReport,
+    used: bool,
 }
 
 /// The report of one solve from its outcome.
@@ -251,6 +305,8 @@ pub struct Lab {
     /// Factorisations of the current data used by the last run (order 1 serves LS and TLS;
     /// the prefilter order is recomputed when it changes).
     factorizations: Vec<CachedFactorization>,
+    /// Solve reports of the current data used by the last run.
+    reports: Vec<CachedReport>,
     /// How many times the robot has been integrated (for tests of the cache).
     pub simulations: usize,
 }
@@ -319,13 +375,18 @@ impl Lab {
         let measured = &traj.states + &noise;
         if self.data_key.as_ref() != Some(&data_key) {
             self.factorizations.clear();
+            self.reports.clear();
             self.data_key = Some(data_key);
         }
-        let (subsystems, selected, selected_solve, warnings) = analyse(v, &models, &measured, traj, exc, &mut self.factorizations)?;
-        // Keep only what this run used, so the cache stays small.
+        let (subsystems, selected, selected_solve, warnings) = analyse(v, &models, &measured, traj, exc, &mut self.factorizations, &mut self.reports)?;
+        // Keep only what this run used, so the caches stay small.
         self.factorizations.retain(|f| f.used);
         for f in &mut self.factorizations {
             f.used = false;
+        }
+        self.reports.retain(|r| r.used);
+        for r in &mut self.reports {
+            r.used = false;
         }
         Ok((Analysis { subsystems, selected, selected_solve, warnings }, noise, measured))
     }
