@@ -40,6 +40,11 @@ const OPTIONAL_PATHS: [&str; 7] = [
     "target.explicit.sub2.bd",
 ];
 
+/// The panels an embedded page may show (`#embed=polemap,metrics,controls`).
+pub const EMBED_PANELS: [&str; 13] = [
+    "controls", "polemap", "metrics", "diagnostics", "model", "poles", "noise", "excitation", "response", "montecarlo", "sweep", "plant", "animation",
+];
+
 /// A decoded link.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(rename_all = "camelCase")]
@@ -48,6 +53,26 @@ pub struct Link {
     pub config: Config,
     /// The preset it names, when it names one and changes nothing else.
     pub preset_id: Option<String>,
+    /// For a page embedded in a course page: the panels to show, in the order given.
+    pub embed: Option<Vec<String>>,
+}
+
+/// Parses the `embed` list, refusing unknown and repeated panels.
+fn embed_list(value: &str) -> Result<Vec<String>> {
+    let mut out: Vec<String> = Vec::new();
+    for name in value.split(',').map(str::trim) {
+        if !EMBED_PANELS.contains(&name) {
+            return Err(Error::invalid("link", format!("asks to embed {}; the panels are {}", quote(name), EMBED_PANELS.join(", "))));
+        }
+        if out.iter().any(|p| p == name) {
+            return Err(Error::invalid("link", format!("embeds {} twice", quote(name))));
+        }
+        out.push(name.to_string());
+    }
+    if out.iter().all(|p| p == "controls") {
+        return Err(Error::invalid("link", "embeds no result panel: add one of polemap, metrics, …"));
+    }
+    Ok(out)
 }
 
 /// What kind of JSON value a path holds.
@@ -248,6 +273,7 @@ pub fn decode_hash(hash: &str) -> Result<Link> {
     let allowed = allow_list()?;
     let mut seen: Vec<String> = Vec::new();
     let mut preset_id: Option<String> = None;
+    let mut embed: Option<Vec<String>> = None;
     let mut patch = Map::new();
     let mut entries: Vec<(String, Value)> = Vec::new();
     for part in parts {
@@ -261,6 +287,10 @@ pub fn decode_hash(hash: &str) -> Result<Link> {
             return Err(Error::invalid("link", format!("sets {} twice", quote(&key))));
         }
         seen.push(key.clone());
+        if key == "embed" {
+            embed = Some(embed_list(&value)?);
+            continue;
+        }
         if key == "preset" {
             let all = presets();
             if !all.iter().any(|p| p.id == value) {
@@ -297,7 +327,7 @@ pub fn decode_hash(hash: &str) -> Result<Link> {
         Ok(c) => c,
         Err(e) => return Err(name_the_entry(&entries).unwrap_or(e)),
     };
-    Ok(Link { config, preset_id: if changed { None } else { preset_id } })
+    Ok(Link { config, preset_id: if changed { None } else { preset_id }, embed })
 }
 
 /// The first entry that serde refuses on its own, as an error naming its setting (the
@@ -395,6 +425,17 @@ mod tests {
         let p = decode_hash("preset=b").unwrap();
         assert_eq!(p.preset_id.as_deref(), Some("b"));
         assert_eq!(p.config, crate::config::preset("b").unwrap().config);
+    }
+
+    #[test]
+    fn an_embed_list_names_known_panels_once() {
+        let l = decode_hash("preset=e&embed=polemap,metrics,controls").unwrap();
+        assert_eq!(l.embed.as_deref(), Some(&["polemap".to_string(), "metrics".to_string(), "controls".to_string()][..]));
+        assert_eq!(l.preset_id.as_deref(), Some("e"));
+        for (hash, want) in [("embed=polemap,hack", "the panels are"), ("embed=metrics,metrics", "twice"), ("embed=controls", "no result panel"), ("embed=", "the panels are")] {
+            let e = decode_hash(hash).unwrap_err().to_string();
+            assert!(e.contains(want), "{hash}: {e}");
+        }
     }
 
     #[test]

@@ -6,6 +6,7 @@ import { drawPoleMap, drawPanel, drawMessage, drawn } from './figures.js';
 import { attachPoleInteraction, attachCrosshair, polesText } from './interact.js';
 import { exportPng, exportSvg, exportCsv, exportJson } from './exports.js';
 import { attachTabs } from './tabs.js';
+import { applyEmbed, buildSnippetTool } from './embed.js';
 import { renderMetrics, renderPoleTable, renderMatrices, renderDiagnostics } from './tables.js';
 import { buildNoiseGrid, fillForm, readForm, syncFromSlider, syncSliders, syncDerived, fieldIdForPath, showErrors, clearErrors } from './form.js';
 import { linkFromHash, hashForConfig } from './urlstate.js';
@@ -26,6 +27,7 @@ const state = {
   trapNextRun: false, // test hook: make the next run trap, to exercise the recovery
   lastGood: null, // {config, presetId} of the result on screen
   poleSelection: [-1, -1], // the desired pole chosen on each pole map (keyboard, drag), or -1
+  embed: null, // the panels of an embedded page, or null
   crosshair: null,
   defaults: null,
   presets: [],
@@ -332,6 +334,8 @@ function loadFromHash() {
   const hash = location.hash.replace(/^#/, '');
   state.notice = '';
   if (!hash) {
+    state.embed = null;
+    applyEmbed(null);
     loadConfig(clone(state.defaults), defaultPreset(state.defaults));
     return;
   }
@@ -344,6 +348,8 @@ function loadFromHash() {
     return;
   }
   state.fromLink = true;
+  state.embed = link.embed;
+  applyEmbed(state.embed);
   loadConfig(link.config, link.presetId ?? defaultPreset(link.config));
 }
 
@@ -356,17 +362,24 @@ function scheduleHash() {
   }, HASH_DELAY);
 }
 
+/** The hash of the setting on screen (no embed list): the preset alone, its differences from the defaults, or ''. */
+function settingHash() {
+  if (!state.config) return '';
+  const plain = sameJson(state.config, state.defaults) && state.activePreset === defaultPreset(state.defaults);
+  return plain ? '' : hashForConfig(state.api, state.config, state.activePreset);
+}
+
 /** Writes the current configuration into the URL hash (without adding history entries). */
 function writeHash() {
   if (!state.config || state.restarting) return;
-  const plain = sameJson(state.config, state.defaults) && state.activePreset === defaultPreset(state.defaults);
   let hash = '';
   try {
-    hash = plain ? '' : hashForConfig(state.api, state.config, state.activePreset);
+    hash = settingHash();
   } catch (e) {
     if (isTrap(e)) return void recoverFromTrap(e, 'writing the link');
     throw e;
   }
+  if (state.embed) hash = `${hash ? `${hash}&` : ''}embed=${state.embed.join(',')}`;
   const url = `${location.pathname}${location.search}${hash ? `#${hash}` : ''}`;
   if (url !== `${location.pathname}${location.search}${location.hash}`) history.replaceState(null, '', url);
   byId('permalink').href = hash ? `#${hash}` : '#';
@@ -411,7 +424,7 @@ function updatePresetUi() {
 /** Handles any edit of a control. */
 function onControlInput(e) {
   const el = e.target;
-  if (!el || !el.id || el.closest('#controls') === null) return;
+  if (!el || !el.id || el.closest('#controls') === null || el.closest('#embed-tool')) return;
   syncFromSlider(el) || syncSliders();
   syncDerived();
   if (el.id === 'target-kind' && el.value === 'explicit') prefillExplicit();
@@ -550,6 +563,8 @@ export function start(api, reload) {
     attachListeners();
     attachFigureTools();
     state.tabs = attachTabs(document.querySelector('.tabs'), () => scheduleDraw());
+    const snippetTool = buildSnippetTool(byId('embed-tool-body'), () => settingHash());
+    byId('embed-tool').addEventListener('toggle', () => snippetTool.refresh());
     exposeHooks();
     drawPlaceholders();
     loadFromHash();

@@ -11,8 +11,8 @@ export function linkFromHash(api, hash) {
   if (hash.length > MAX_HASH_LENGTH) {
     throw new Error(`link is too long (${hash.length} characters; at most ${MAX_HASH_LENGTH})`);
   }
-  const { config, presetId } = api.decodeHash(hash);
-  return { config, presetId: presetId ?? null };
+  const { config, presetId, embed } = api.decodeHash(hash);
+  return { config, presetId: presetId ?? null, embed: embed ?? null };
 }
 
 /** The hash (without '#') for a configuration: the active preset alone, or its differences from the defaults. */

@@ -35,7 +35,7 @@ async function expectRejected(page, selector, value, field, errorSelector, extra
 /** Every visible, enabled control that Tab should reach. */
 function focusableIds(page) {
   return page.$$eval('#controls input, #controls select, #controls textarea, #controls button, #presets button, #pole-zoom', (els) => els
-    .filter((e) => !e.disabled && e.offsetParent !== null)
+    .filter((e) => !e.disabled && e.offsetParent !== null && !e.closest('details:not([open])'))
     .map((e) => e.id || `${e.tagName.toLowerCase()}[${e.dataset.preset ?? e.dataset.seed ?? e.getAttribute('aria-label') ?? e.textContent}]`));
 }
 

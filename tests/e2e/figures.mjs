@@ -179,6 +179,44 @@ export async function runFigures(browser, url) {
     await page.close();
   });
 
+  await check('embed: the snippet tool writes an iframe that, loaded in a real iframe, shows only the chosen panels', async () => {
+    const page = await openPage(browser, `${url}#preset=e`, problems);
+    await page.click('#embed-tool summary');
+    await page.check('#embed-controls');
+    await page.uncheck('#embed-metrics');
+    await page.check('#embed-metrics');
+    const text = await page.inputValue('#embed-snippet');
+    assert(/^<iframe src="http:\/\/127\.0\.0\.1:\d+\/www\/#preset=e&amp;embed=controls,polemap,metrics" /.test(text), `snippet ${text}`);
+    await page.close();
+    // The snippet, as a course page would hold it (decode &amp; as the browser does).
+    const host = await browser.newPage({ viewport: { width: 900, height: 1000 } });
+    host.on('console', (m) => { if (m.type() === 'error') problems.push(`iframe console: ${m.text()}`); });
+    await host.setContent(`<!doctype html><h1>Lecture 7</h1>${text.replace('height="700"', 'height="900"')}`);
+    const frame = await (async () => {
+      for (let i = 0; i < 100; i++) {
+        const f = host.frames().find((fr) => fr.url().includes('embed='));
+        if (f) return f;
+        await host.waitForTimeout(50);
+      }
+      throw new Error('no iframe');
+    })();
+    await frame.waitForFunction(() => window.ddpp && window.ddpp.renderCount > 0, null, { timeout: 20000 });
+    const vis = await frame.evaluate(() => Object.fromEntries(['card-poles', 'card-metrics', 'controls', 'card-noise', 'card-diagnostics', 'card-montecarlo'].map((id) => {
+      const e = document.getElementById(id);
+      return [id, Boolean(e && e.offsetParent !== null && e.getClientRects().length)];
+    })));
+    assert(vis['card-poles'] && vis['card-metrics'] && vis.controls, `chosen panels hidden: ${JSON.stringify(vis)}`);
+    assert(!vis['card-noise'] && !vis['card-diagnostics'] && !vis['card-montecarlo'], `other panels shown: ${JSON.stringify(vis)}`);
+    assert(!(await frame.isVisible('.tabs')), 'tabs shown in embed mode');
+    const open = await frame.getAttribute('#embed-open', 'href');
+    assert(open.includes('preset=e') && !open.includes('embed='), `open-in-full-lab link ${open}`);
+    const [sw, iw] = await frame.evaluate(() => [document.documentElement.scrollWidth, window.innerWidth]);
+    assert(sw <= iw, `horizontal scroll in the iframe: ${sw} > ${iw}`);
+    const cells = await frame.$$eval('#metrics td[data-col="TLS+PF"]', (c) => c.map((x) => x.textContent));
+    assert(cells.length === 10 && cells.every((t) => Number.isFinite(Number(t))), 'metrics not shown in the iframe');
+    await host.close();
+  });
+
   await check('no console errors or page errors during the figure checks', async () => {
     assert(problems.length === 0, problems.join('; '));
   });
