@@ -31,6 +31,10 @@
 //!   Regelungstechnik 20 (1972) 297–300.
 //! - \[Hey68\] M. Heymann, "Comments on pole assignment in multi-input controllable linear
 //!   systems", IEEE Trans. Automatic Control 13 (1968) 748–749.
+//! - \[VHV91\] S. Van Huffel, J. Vandewalle, "The Total Least Squares Problem: Computational
+//!   Aspects and Analysis", SIAM (1991).
+//! - \[Zhe02\] W. X. Zheng, "A bias correction method for identification of linear dynamic
+//!   errors-in-variables models", IEEE Trans. Automatic Control 47 (2002) 1142–1147.
 //! - \[BM58\] G. E. P. Box, M. E. Muller, "A note on the generation of random normal deviates",
 //!   Annals of Mathematical Statistics 29 (1958) 610–611.
 //! - \[BV21\] D. Blackman, S. Vigna, "Scrambled linear pseudorandom number generators", ACM TOMS

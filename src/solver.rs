@@ -32,16 +32,49 @@ pub enum Method {
     /// Χη = 𝒰.
     #[serde(rename = "twostep")]
     TwoStep,
+    /// Bias-compensated least squares: the expected noise term of the normal equations,
+    /// `E[ΔΧᵀΔΧ]`, which follows from the per-state noise levels, is subtracted
+    /// ([`Factorization::solve_with_noise`]).
+    Bcls,
+    /// Mixed LS–TLS: the columns of Χ built from noise-free states are exact and are projected
+    /// out before the TLS step (Van Huffel & Vandewalle).
+    Mixed,
+    /// σ-weighted TLS: each state scaled by 1/σ before forming Χ, so that TLS's equal-variance
+    /// assumption holds, then scaled back.
+    Wtls,
 }
 
+/// Every method, in the order the comparison lists them.
+pub const METHODS: [Method; 6] = [Method::Ls, Method::Tls, Method::Bcls, Method::Mixed, Method::Wtls, Method::TwoStep];
+
 impl Method {
-    /// Short label, `LS`, `TLS` or `2-step`.
+    /// Short label: `LS`, `TLS`, `2-step`, `BC-LS`, `Mixed` or `W-TLS`.
     pub fn label(self) -> &'static str {
         match self {
             Method::Ls => "LS",
             Method::Tls => "TLS",
             Method::TwoStep => "2-step",
+            Method::Bcls => "BC-LS",
+            Method::Mixed => "Mixed",
+            Method::Wtls => "W-TLS",
         }
+    }
+
+    /// The name in JSON and on the command line (`ls`, `tls`, `twostep`, `bcls`, `mixed`, `wtls`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Ls => "ls",
+            Method::Tls => "tls",
+            Method::TwoStep => "twostep",
+            Method::Bcls => "bcls",
+            Method::Mixed => "mixed",
+            Method::Wtls => "wtls",
+        }
+    }
+
+    /// True for the estimators that need the measurement-noise levels.
+    pub fn needs_noise(self) -> bool {
+        matches!(self, Method::Bcls | Method::Mixed | Method::Wtls)
     }
 }
 
@@ -216,6 +249,8 @@ pub struct Factorization {
     chi_svd: Option<Svd>,
     /// See [`reachability`].
     reachability: Option<Reachability>,
+    /// The square triangular factor of `[Χ 𝒰]` (`(k+1)²`), for the noise-aware estimators.
+    factor: DMatrix<f64>,
 }
 
 /// Dimension of `{(T', F') : T' Bd = 0, T' Ad − Ad T' + Bd F' = 0}`.
@@ -373,7 +408,8 @@ impl Factorization {
             None => singular_values(&chi_factor)?,
         };
         let rhs = rf.view((0, k), (k, 1)).column(0).into_owned();
-        Ok(Factorization { sizes, ad: ad.clone(), bd: bd.clone(), full, chi_singular_values, chi_factor, rhs, freedom, chi_svd, reachability })
+        let factor = rf.rows(0, k + 1).into_owned();
+        Ok(Factorization { sizes, ad: ad.clone(), bd: bd.clone(), full, chi_singular_values, chi_factor, rhs, freedom, chi_svd, reachability, factor })
     }
 
     /// Singular values of `[Χ 𝒰]`, descending.
@@ -435,6 +471,9 @@ impl Factorization {
         let eta: Vec<f64> = match method {
             Method::TwoStep => {
                 return Err(Error::Internal("the two-step method is not a solve of Χη = 𝒰; use solver::two_step".into()));
+            }
+            Method::Bcls | Method::Mixed | Method::Wtls => {
+                return Err(Error::Internal(format!("{} needs the noise levels: use Factorization::solve_with_noise", method.label())));
             }
             Method::Ls => {
                 if !(smin > 1e-13 * smax) {
@@ -509,6 +548,302 @@ impl Factorization {
         diagnostics.condition_t = cond_t.min(f64::MAX);
         Ok(Solution { diagnostics, ..sol })
     }
+}
+
+impl Factorization {
+    /// Solves by `method` with the measurement noise's standard deviations `noise_std` (one per
+    /// state of `x0`, in its units): LS and TLS ignore them ([`Factorization::solve`]); the
+    /// three estimators beyond the paper use them.
+    ///
+    /// - **BC-LS** (bias-compensated LS). With white noise ε of covariance `Σ = diag(σ²)` on
+    ///   the recorded states, the noise part of Χ is `ΔΧ = S1 ⊗ E1ᵀ + S2 ⊗ E2ᵀ` (E1, E2 the noise
+    ///   at samples i+1 … and i …), and `𝒰` is exact, so the LS normal equations are biased by
+    ///   ```text
+    ///   E[ΔΧᵀΔΧ] = L [ (S1ᵀS1 + S2ᵀS2)/M + (M−1)/M² (S1ᵀS2 + S2ᵀS1) ] ⊗ Σ
+    ///   ```
+    ///   (L = N − M + 1 filtered samples; the second term is the lag correlation the order-M
+    ///   moving average leaves between the shifted X0P1Φ and X0P2Φ; it vanishes for M = 1).
+    ///   BC-LS solves `(ΧᵀΧ − E[ΔΧᵀΔΧ]) η = Χᵀ𝒰`, refusing a correction that leaves the matrix
+    ///   indefinite (σ too large for the data).
+    /// - **Mixed LS–TLS.** The columns (c, s) of Χ come from state s alone, so a noise-free
+    ///   state (σ = 0) gives exact columns. They are moved first and factored out
+    ///   (`[Χ_E Χ_N 𝒰] = Q [R11 R12 r1; 0 R22 r2]`), TLS is solved on `[R22 r2]` for η_N, and
+    ///   `η_E = R11⁻¹ (r1 − R12 η_N)`. No noise-free state: plain TLS.
+    /// - **W-TLS** (σ-weighted TLS). Scaling state s by `w_s = 1/σ_s` scales the columns (c, s)
+    ///   of Χ, so TLS is solved on `[Χ D_w 𝒰]` and `η = D_w η̃`. A noise-free state gets the
+    ///   weight of `σ = 10⁻³ σ_max` (a finite, large weight).
+    ///
+    /// # Errors
+    /// As [`Factorization::solve`]; [`Error::Invalid`] for noise levels of the wrong length or
+    /// negative ones; [`Error::NotSupported`] for the three estimators when the target leaves a
+    /// structural freedom (several inputs); [`Error::NoSolution`] when the bias correction
+    /// exceeds the data.
+    ///
+    /// ## Reference
+    /// S. Van Huffel, J. Vandewalle, "The Total Least Squares Problem: Computational Aspects and
+    /// Analysis", SIAM (1991), §3.6 (mixed LS–TLS) \[VHV91\]; W. X. Zheng, "A bias correction
+    /// method for identification of linear dynamic errors-in-variables models", IEEE Trans.
+    /// Automatic Control 47 (2002) \[Zhe02\].
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    pub fn solve_with_noise(&self, method: Method, noise_std: &[f64]) -> Result<Solution> {
+        if !method.needs_noise() {
+            return self.solve(method);
+        }
+        let Sizes { n, m, rows, order, .. } = self.sizes;
+        let k = (n + m) * n;
+        if noise_std.len() != n || noise_std.iter().any(|x| !(x.is_finite() && *x >= 0.0)) {
+            return Err(Error::invalid("noiseStd", format!("must hold {n} non-negative standard deviations, one per state (got {})", list(noise_std))));
+        }
+        if self.freedom > 0 {
+            return Err(Error::NotSupported(format!(
+                "{} is implemented for targets without structural freedom (one input, or m = n); this target leaves {}",
+                method.label(),
+                self.freedom
+            )));
+        }
+        let eta: Vec<f64> = match method {
+            Method::Bcls => self.bias_compensated(noise_std, rows, order)?,
+            Method::Mixed => self.mixed(noise_std)?,
+            Method::Wtls => self.weighted(noise_std)?,
+            _ => return Err(Error::Internal("not a noise-aware method".into())),
+        };
+        let smax = self.chi_singular_values.first().copied().unwrap_or(0.0);
+        let smin = self.chi_singular_values.last().copied().unwrap_or(0.0);
+        let mut diagnostics = Diagnostics {
+            singular_values: self.full.s.clone(),
+            condition_x: if smin > 0.0 { (smax / smin).min(f64::MAX) } else { f64::MAX },
+            condition_t: f64::NAN,
+            equations: n * rows,
+            unknowns: k,
+            prefilter_order: order,
+            structural_freedom: 0,
+            reachability: None,
+            warnings: Vec::new(),
+        };
+        let (sol, cond_t) = model_from_eta(&eta, n, m, &self.ad, &self.bd)?;
+        diagnostics.condition_t = cond_t.min(f64::MAX);
+        Ok(Solution { diagnostics, ..sol })
+    }
+
+    /// BC-LS: `(ΧᵀΧ − E[ΔΧᵀΔΧ]) η = Χᵀ𝒰` from the triangular factor.
+    fn bias_compensated(&self, noise_std: &[f64], rows: usize, order: usize) -> Result<Vec<f64>> {
+        let correction = expected_noise_gram(&self.ad, &self.bd, noise_std, rows, order);
+        let r = &self.chi_factor;
+        let normal = r.transpose() * r - correction;
+        let rhs = r.transpose() * &self.rhs;
+        let chol = normal.clone().cholesky().ok_or_else(|| {
+            Error::NoSolution("BC-LS: the noise correction exceeds the information in the data (ΧᵀΧ − E[ΔΧᵀΔΧ] is not positive definite): are the noise levels too large for this record?".into())
+        })?;
+        let eta = chol.solve(&rhs);
+        // The solve must explain the equations it solved (a badly conditioned correction would
+        // not): a relative residual above 1e-8 is refused.
+        let residual = (&normal * &eta - &rhs).norm() / rhs.norm().max(f64::MIN_POSITIVE);
+        if !(residual <= 1e-8) {
+            return Err(Error::Numerical(format!("BC-LS: the corrected normal equations are too ill-conditioned (residual {})", Sig(residual, 3))));
+        }
+        Ok(eta.iter().copied().collect())
+    }
+
+    /// Mixed LS–TLS with the columns of noise-free states exact.
+    fn mixed(&self, noise_std: &[f64]) -> Result<Vec<f64>> {
+        let (n, m) = (self.sizes.n, self.sizes.m);
+        let k = (n + m) * n;
+        let exact: Vec<usize> = (0..k).filter(|col| noise_std[col % n] <= 0.0).collect();
+        let noisy: Vec<usize> = (0..k).filter(|col| noise_std[col % n] > 0.0).collect();
+        if noisy.is_empty() {
+            // Every column exact: the LS solution is the exact one.
+            let eta = self.chi_factor.solve_upper_triangular(&self.rhs).ok_or_else(|| Error::Data("rank-deficient data: the triangular factor of Χ is singular".into()))?;
+            return Ok(eta.iter().copied().collect());
+        }
+        let e = exact.len();
+        let mut perm = DMatrix::zeros(k + 1, k + 1);
+        for (j, &col) in exact.iter().chain(noisy.iter()).enumerate() {
+            perm.set_column(j, &self.factor.column(col));
+        }
+        perm.set_column(k, &self.factor.column(k));
+        let r = perm.qr().r();
+        let tail = r.view((e, e), (k + 1 - e, k + 1 - e)).into_owned();
+        let d = svd(&tail)?;
+        let last = d.s.len() - 1;
+        if d.s.len() >= 2 && d.s[last - 1] - d.s[last] <= 1e-12 * d.s[0] {
+            return Err(Error::NoSolution("mixed LS–TLS: the TLS solution is not unique (its two smallest singular values coincide)".into()));
+        }
+        let v = d.v.column(last);
+        let vk = v[v.len() - 1];
+        if vk.abs() <= 1e-12 {
+            return Err(Error::NoSolution("mixed LS–TLS: the TLS step has no solution (the data are rank-deficient or the excitation is too weak)".into()));
+        }
+        let eta_n: Vec<f64> = (0..noisy.len()).map(|i| -v[i] / vk).collect();
+        let mut eta = vec![0.0; k];
+        for (i, &col) in noisy.iter().enumerate() {
+            eta[col] = eta_n[i];
+        }
+        if e > 0 {
+            let r11 = r.view((0, 0), (e, e)).into_owned();
+            let r12 = r.view((0, e), (e, noisy.len())).into_owned();
+            let r1 = r.view((0, k), (e, 1)).column(0).into_owned();
+            let b = r1 - r12 * nalgebra::DVector::from_vec(eta_n);
+            let eta_e = r11.solve_upper_triangular(&b).ok_or_else(|| Error::Data("mixed LS–TLS: the exact columns are rank-deficient".into()))?;
+            for (i, &col) in exact.iter().enumerate() {
+                eta[col] = eta_e[i];
+            }
+        }
+        Ok(eta)
+    }
+
+    /// σ-weighted TLS on `[Χ D_w 𝒰]`, `η = D_w η̃`.
+    fn weighted(&self, noise_std: &[f64]) -> Result<Vec<f64>> {
+        let (n, m) = (self.sizes.n, self.sizes.m);
+        let k = (n + m) * n;
+        let top = noise_std.iter().copied().fold(0.0, f64::max);
+        if !(top > 0.0) {
+            return Err(Error::invalid("noiseStd", "W-TLS needs at least one noisy state (every σ is 0: use LS)"));
+        }
+        // Relative weights σ_max/σ_s: the noisiest state keeps its scale, so the balance between Χ
+        // and the (exact) 𝒰 that TLS sees stays that of plain TLS (absolute weights 1/σ would
+        // make every column of Χ huge beside 𝒰, and TLS would collapse to LS).
+        let floor = 1e-3 * top;
+        let w: Vec<f64> = (0..k).map(|col| top / noise_std[col % n].max(floor)).collect();
+        let mut scaled = self.factor.clone();
+        for (col, wc) in w.iter().enumerate() {
+            scaled.column_mut(col).scale_mut(*wc);
+        }
+        let d = svd(&scaled)?;
+        let last = d.s.len() - 1;
+        if d.s[last - 1] - d.s[last] <= 1e-12 * d.s[0] {
+            return Err(Error::NoSolution("W-TLS: the solution is not unique (the two smallest singular values coincide)".into()));
+        }
+        let v = d.v.column(last);
+        let vk = v[k];
+        if vk.abs() <= 1e-12 {
+            return Err(Error::NoSolution("W-TLS: no solution (the data are rank-deficient or the excitation is too weak)".into()));
+        }
+        Ok((0..k).map(|i| -v[i] / vk * w[i]).collect())
+    }
+}
+
+/// Measurement-noise levels estimated from a record (for own data without known σ).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct NoiseEstimate {
+    /// Estimated standard deviation per state (its units).
+    pub std: Vec<f64>,
+    /// Fixed-point iterations taken.
+    pub iterations: usize,
+    /// Whether the iteration settled (relative change below 1e-4).
+    pub converged: bool,
+    /// How it was estimated, in words (shown beside the estimate).
+    pub method: String,
+}
+
+/// Estimates the white measurement noise on each recorded state from the record alone.
+///
+/// With the plant `x(k+1) = A x(k) + B u(k)` and measurements `x0 = x + ε` (ε white, covariance
+/// `Σ = diag(σ²)`, independent of u), the one-step residuals `r(k) = x0(k+1) − A x0(k) − B u(k)
+/// = ε(k+1) − A ε(k)` have the lag-1 covariance `E[r(k+1) r(k)ᵀ] = −A Σ`, whatever the signal.
+/// Starting from the least-squares model, each iteration reads σ_s² column by column from the
+/// measured lag-1 covariance R1 (`σ_s² = −A[:,s]·R1[:,s] / ‖A[:,s]‖²`, clipped at 0) and
+/// re-estimates (A, B) by bias-compensated least squares (the regressors' Gram matrix less
+/// `N diag(Σ, 0)`), until σ changes by less than 1e-4 relative (at most 30 iterations).
+///
+/// # Errors
+/// As [`least_squares_model`].
+pub fn estimate_noise(x0: &DMatrix<f64>, u0: &DMatrix<f64>) -> Result<NoiseEstimate> {
+    let model = least_squares_model(x0, u0, 1)?;
+    let (n, m) = (x0.nrows(), u0.nrows());
+    let samples = u0.ncols();
+    let (mut a, mut b) = (model.a, model.b);
+    let z = {
+        let mut z = DMatrix::zeros(n + m, samples);
+        z.view_mut((0, 0), (n, samples)).copy_from(&x0.columns(0, samples));
+        z.view_mut((n, 0), (m, samples)).copy_from(u0);
+        z
+    };
+    let y = x0.columns(1, samples).into_owned();
+    let gram = &z * z.transpose();
+    let cross = &y * z.transpose();
+    let mut sigma2 = vec![0.0; n];
+    let mut iterations = 0;
+    let mut converged = false;
+    for it in 1..=30 {
+        iterations = it;
+        let theta = {
+            let mut t = DMatrix::zeros(n, n + m);
+            t.view_mut((0, 0), (n, n)).copy_from(&a);
+            t.view_mut((0, n), (n, m)).copy_from(&b);
+            t
+        };
+        let r = &y - &theta * &z;
+        let mut r1 = DMatrix::zeros(n, n);
+        for k in 0..samples.saturating_sub(1) {
+            r1 += r.column(k + 1) * r.column(k).transpose();
+        }
+        r1 /= samples.saturating_sub(1).max(1) as f64;
+        let next: Vec<f64> = (0..n)
+            .map(|st| {
+                let col = a.column(st);
+                let norm2 = col.norm_squared();
+                if norm2 > 0.0 {
+                    (-(col.dot(&r1.column(st))) / norm2).max(0.0)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let change = next.iter().zip(&sigma2).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max) / next.iter().copied().fold(f64::MIN_POSITIVE, f64::max);
+        sigma2 = next;
+        // Bias-compensated least squares for (A, B) with the current Σ.
+        let mut corrected = gram.clone();
+        for (st, s2) in sigma2.iter().enumerate() {
+            corrected[(st, st)] -= samples as f64 * s2;
+        }
+        let Some(inv) = corrected.try_inverse() else { break };
+        let theta = &cross * inv;
+        if !all_finite(&theta) {
+            break;
+        }
+        a = theta.columns(0, n).into_owned();
+        b = theta.columns(n, m).into_owned();
+        if change < 1e-4 {
+            converged = true;
+            break;
+        }
+    }
+    Ok(NoiseEstimate {
+        std: sigma2.iter().map(|v| v.sqrt()).collect(),
+        iterations,
+        converged,
+        method: "lag-1 covariance of the one-step residuals (E[r(k+1)r(k)ᵀ] = −AΣ), iterated with bias-compensated least squares".into(),
+    })
+}
+
+/// The expected noise part of the normal matrix of eq. (18), `E[ΔΧᵀΔΧ]`, for white measurement
+/// noise of standard deviations `noise_std` (one per state) on the recorded states, `rows`
+/// filtered samples and the order-`order` moving average (1 = none):
+/// ```text
+/// E[ΔΧᵀΔΧ] = L [ (S1ᵀS1 + S2ᵀS2)/M + (M−1)/M² (S1ᵀS2 + S2ᵀS1) ] ⊗ diag(σ²),   S1 = [I 0], S2 = [−Ad Bd]
+/// ```
+/// (columns ordered as η: the row c of [T; F] outer, the state s inner). `tests/estimators.rs`
+/// checks it against the average of ΔΧᵀΔΧ over many noise draws.
+pub fn expected_noise_gram(ad: &DMatrix<f64>, bd: &DMatrix<f64>, noise_std: &[f64], rows: usize, order: usize) -> DMatrix<f64> {
+    let (n, m) = (ad.nrows(), bd.ncols());
+    let k = (n + m) * n;
+    let mut s1 = DMatrix::zeros(n, n + m);
+    s1.view_mut((0, 0), (n, n)).fill_with_identity();
+    let mut s2 = DMatrix::zeros(n, n + m);
+    s2.view_mut((0, 0), (n, n)).copy_from(&(-ad));
+    s2.view_mut((0, n), (n, m)).copy_from(bd);
+    let mf = order.max(1) as f64;
+    let blocks = (s1.transpose() * &s1 + s2.transpose() * &s2) / mf + (s1.transpose() * &s2 + s2.transpose() * &s1) * ((mf - 1.0) / (mf * mf));
+    let mut out = DMatrix::zeros(k, k);
+    for c in 0..(n + m) {
+        for c2 in 0..(n + m) {
+            for (st, sigma) in noise_std.iter().enumerate().take(n) {
+                out[(c * n + st, c2 * n + st)] = rows as f64 * blocks[(c, c2)] * sigma * sigma;
+            }
+        }
+    }
+    out
 }
 
 /// Unpacks `η = [t_1 … t_n f_1 … f_m]` (rows of T, then rows of F, eq. (19)) and builds
@@ -791,7 +1126,7 @@ pub mod reference {
         let m = u0.nrows();
         let k = chi.ncols();
         let eta: Vec<f64> = match method {
-            Method::TwoStep => return Err(Error::Internal("the dense reference solves Χη = 𝒰 only".into())),
+            Method::TwoStep | Method::Bcls | Method::Mixed | Method::Wtls => return Err(Error::Internal("the dense reference solves LS and TLS only".into())),
             Method::Ls => {
                 let d = chi.clone().svd(true, true);
                 let x = d.solve(&u, 1e-14).map_err(|e| Error::Numerical(e.to_string()))?;

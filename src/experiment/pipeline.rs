@@ -157,14 +157,20 @@ fn analyse(
 
 /// The solves every run of `v` reports, in order, with their labels: LS, TLS and TLS+PF (the
 /// paper's columns), the two-step baseline without and with the prefilter, and the selected
-/// solve if it is none of those.
+/// solve if it is none of those (LS+PF, or an estimator beyond the paper: BC-LS, Mixed, W-TLS).
 pub fn solve_ids(v: &ValidConfig) -> Vec<(SolveId, String)> {
     let c = &v.config;
     let pf_order = c.solver.prefilter.order;
     let m_sel = v.selected_order;
     let mut variants = vec![(Method::Ls, 1), (Method::Tls, 1), (Method::Tls, pf_order), (Method::TwoStep, 1), (Method::TwoStep, pf_order)];
-    if c.solver.method == Method::Ls && m_sel > 1 {
-        variants.insert(3, (Method::Ls, m_sel));
+    let selected = (c.solver.method, m_sel);
+    if !variants.contains(&selected) {
+        // LS+PF goes beside LS; an estimator beyond the paper goes last.
+        if c.solver.method == Method::Ls {
+            variants.insert(3, selected);
+        } else {
+            variants.push(selected);
+        }
     }
     variants.dedup();
     variants.into_iter().map(|(method, order)| (SolveId { method, prefilter_order: order }, solve_label(method, order))).collect()
@@ -210,8 +216,9 @@ fn solve_once(
         e.used = true;
         &e.factorization
     });
+    let sigma: Vec<f64> = SUBSYSTEM_STATES[s].iter().map(|&i| v.noise_std[i]).collect();
     let result: Result<(Solution, (Metrics, crate::metrics::Poles))> = match fact {
-        Some(Ok(f)) => f.solve(method).and_then(|sol| {
+        Some(Ok(f)) => f.solve_with_noise(method, &sigma).and_then(|sol| {
             let met = metrics_and_poles(&truth.a, &truth.b, &sol.f, &sol.a, &sol.b, &v.poles[s], h)?;
             Ok((sol, met))
         }),
