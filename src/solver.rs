@@ -638,7 +638,7 @@ impl Factorization {
         // The solve must explain the equations it solved (a badly conditioned correction would
         // not): a relative residual above 1e-8 is refused.
         let residual = (&normal * &eta - &rhs).norm() / rhs.norm().max(f64::MIN_POSITIVE);
-        if !(residual <= 1e-8) {
+        if residual.is_nan() || residual > 1e-8 {
             return Err(Error::Numerical(format!("BC-LS: the corrected normal equations are too ill-conditioned (residual {})", Sig(residual, 3))));
         }
         Ok(eta.iter().copied().collect())
