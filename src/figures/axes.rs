@@ -191,6 +191,90 @@ pub(crate) fn logarithmic(lo: f64, hi: f64, count: usize) -> (Axis, Ticks) {
     (Axis::log(10f64.powi(a), 10f64.powi(top)), Ticks { values, labels, exponent: 0, minor })
 }
 
+/// A linear axis for whole numbers `lo … hi` (a prefilter order): ticks on whole steps (1, 2,
+/// 5 × 10^k, never fractions), the axis half a unit wider than the range on each side so that
+/// the first and last values sit inside the frame.
+pub(crate) fn integer(lo: f64, hi: f64, count: usize) -> (Axis, Ticks) {
+    let (lo, hi) = if lo.is_finite() && hi.is_finite() && lo <= hi { (lo.round(), hi.round()) } else { (0.0, 1.0) };
+    let (lo, hi) = (lo.clamp(-1e15, 1e15), hi.clamp(-1e15, 1e15));
+    let (a, b) = (lo - 0.5, hi + 0.5);
+    let step = if hi > lo { nice_step(lo, hi, count.clamp(1, MAX_TICKS / 2)).max(1.0).round() } else { 1.0 };
+    let first = (a / step).ceil() * step;
+    let values: Vec<f64> = (0..MAX_TICKS).map(|i| first + i as f64 * step).take_while(|&v| v <= b).collect();
+    let labels = values.iter().map(|v| format_tick(*v, 1.0)).collect();
+    (Axis::linear(a, b), Ticks { values, labels, exponent: 0, minor: Vec::new() })
+}
+
+/// "0.5", "20", "10⁻⁴", "2×10⁻⁵", "2.4×10⁻⁶": a value of a logarithmic axis to two significant
+/// digits, plainly where that reads well (10⁻³ … 10⁴).
+pub(crate) fn log_label(v: f64) -> String {
+    if !(v > 0.0 && v.is_finite()) {
+        return String::new();
+    }
+    let mut e = v.log10().floor() as i32;
+    let mut m = (v / 10f64.powi(e) * 10.0).round() / 10.0;
+    if m >= 10.0 {
+        m = 1.0;
+        e += 1;
+    }
+    let fraction = (m - m.round()).abs() > 1e-9;
+    if (-3..=4).contains(&e) {
+        let decimals = ((-e).max(0) + i32::from(fraction)) as usize;
+        return format!("{:.decimals$}", m * 10f64.powi(e));
+    }
+    let mantissa = if fraction { format!("{m:.1}") } else { format!("{m:.0}") };
+    if mantissa == "1" {
+        format!("10{}", superscript(e))
+    } else {
+        format!("{mantissa}×10{}", superscript(e))
+    }
+}
+
+/// A logarithmic axis fitted tightly to the positive range `lo … hi` (widened by the factor
+/// `pad` on both sides) rather than to whole decades: for a swept factor such as 0.1 … 10 or
+/// 0.5 … 4. Ticks at the decades inside, or at 1, 2 and 5 × 10^k when fewer than two decades
+/// fall inside (then 1 … 9 × 10^k if still fewer than two), labelled plainly ("0.5", "2").
+pub(crate) fn logarithmic_tight(lo: f64, hi: f64, pad: f64, count: usize) -> (Axis, Ticks) {
+    let ok = |v: f64| v > 0.0 && v.is_finite();
+    let (lo, hi) = match (ok(lo), ok(hi)) {
+        (true, true) if lo <= hi => (lo, hi),
+        (true, _) => (lo, lo),
+        (false, true) => (hi, hi),
+        (false, false) => (1.0, 10.0),
+    };
+    let pad = if pad.is_finite() && pad >= 1.0 { pad.min(10.0) } else { 1.0 };
+    let (mut a, mut b) = ((lo / pad).max(1e-300), (hi * pad).min(1e300));
+    if b / a < 1.01 {
+        // a single value: a quarter decade around it
+        a = (a / 1.334).max(1e-300);
+        b = (b * 1.334).min(1e300);
+    }
+    let (ea, eb) = (a.log10().floor() as i32, b.log10().ceil() as i32);
+    let inside = |v: &f64| *v >= a * (1.0 - 1e-9) && *v <= b * (1.0 + 1e-9);
+    let candidates = |mantissas: &[f64]| -> Vec<f64> { (ea..=eb).flat_map(|e| mantissas.iter().map(move |m| m * 10f64.powi(e))).filter(inside).collect() };
+    let mut values = candidates(&[1.0]);
+    let mut minor = Vec::new();
+    if values.len() < 2 {
+        values = candidates(&[1.0, 2.0, 5.0]);
+    }
+    if values.len() < 2 {
+        values = candidates(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
+    }
+    if values.len() < 2 {
+        // narrower than one step of the mantissas: round linear steps
+        values = linear(a, b, 3, true).1.values;
+    } else if values.len() > count.max(2) + 1 {
+        // too many decades: every k-th
+        let k = values.len().div_ceil(count.max(2));
+        values = values.into_iter().step_by(k).collect();
+    } else if (b / a).log10() <= 3.0 {
+        minor = candidates(&[2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]).into_iter().filter(|m| !values.iter().any(|v| (v / m - 1.0).abs() < 1e-9)).collect();
+    }
+    values.truncate(MAX_TICKS);
+    let labels = values.iter().map(|&v| log_label(v)).collect();
+    (Axis::log(a, b), Ticks { values, labels, exponent: 0, minor })
+}
+
 /// Widest label of `ticks` at `size` px.
 pub(crate) fn widest_label(ticks: &Ticks, size: f64) -> f64 {
     ticks.labels.iter().map(|l| text::width(l, size, false)).fold(0.0, f64::max)
@@ -346,6 +430,40 @@ mod tests {
         assert_eq!(format_tick(-1.5, 0.5), "−1.5");
         assert_eq!(format_tick(-0.0000001, 0.5), "0.0");
         assert_eq!(format_tick(20.0, 10.0), "20");
+    }
+
+    #[test]
+    fn integer_ticks_are_whole_numbers_inside_a_half_unit_margin() {
+        let (axis, t) = integer(1.0, 12.0, 6);
+        assert!(close(axis.min, 0.5) && close(axis.max, 12.5));
+        assert!(t.values.iter().all(|v| close(*v, v.round()) && *v >= 0.5 && *v <= 12.5), "{:?}", t.values);
+        assert_eq!(t.labels.first().map(String::as_str), Some("2"));
+        let (_, few) = integer(2.0, 3.0, 8);
+        assert_eq!(few.labels, vec!["2", "3"], "never 2.5");
+        let (one, t1) = integer(6.0, 6.0, 5);
+        assert!(close(one.min, 5.5) && close(one.max, 6.5) && t1.labels == vec!["6"]);
+        let (bad, _) = integer(f64::NAN, 3.0, 5);
+        assert!(bad.min < bad.max);
+    }
+
+    #[test]
+    fn a_tight_log_axis_fits_the_range_and_labels_it_plainly() {
+        let (axis, t) = logarithmic_tight(0.1, 10.0, 1.1, 6);
+        assert!(axis.log && close(axis.min, 0.1 / 1.1) && close(axis.max, 11.0));
+        assert_eq!(t.labels, vec!["0.1", "1", "10"]);
+        assert_eq!(t.minor.len(), 16);
+        let (_, narrow) = logarithmic_tight(0.5, 4.0, 1.05, 6);
+        assert_eq!(narrow.labels, vec!["0.5", "1", "2"]);
+        let (_, tiny) = logarithmic_tight(2.2e-6, 2.8e-6, 1.0, 6);
+        assert!(tiny.values.len() >= 2 && tiny.labels.iter().all(|l| l.contains("×10⁻⁶")), "{:?}", tiny.labels);
+        assert!(tiny.labels.contains(&"2.4×10⁻⁶".to_string()), "{:?}", tiny.labels);
+        let (same, _) = logarithmic_tight(3.0, 3.0, 1.0, 6);
+        assert!(same.min < 3.0 && same.max > 3.0);
+        let (bad, _) = logarithmic_tight(-1.0, 0.0, 1.0, 6);
+        assert!(bad.min > 0.0 && bad.max > bad.min);
+        assert_eq!(log_label(1e-5), "10⁻⁵");
+        assert_eq!(log_label(0.002), "0.002");
+        assert_eq!(log_label(20000.0), "20000");
     }
 
     #[test]

@@ -298,11 +298,46 @@ pub(crate) fn marker<DB: DrawingBackend>(
     size: f64,
     color: Color,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    if !(c.0.is_finite() && c.1.is_finite()) {
+    marker_stroked(screen, style, shape, c, size, color, 1.6, 1.0)
+}
+
+/// A marker over a white halo `halo` CSS px wider than its stroke, so that it reads on top of
+/// dense data (the desired poles over a pole cloud, a marker over a box).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn marker_with_halo<DB: DrawingBackend>(
+    screen: &DrawingArea<DB, Shift>,
+    style: &Style,
+    shape: Marker,
+    c: (f64, f64),
+    size: f64,
+    color: Color,
+    halo: f64,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    if shape != Marker::Dot {
+        marker_stroked(screen, style, shape, c, size, super::palette::BACKGROUND, 1.6 + halo, 1.0)?;
+    }
+    marker(screen, style, shape, c, size, color)
+}
+
+/// One marker as [`marker`] with the stroke `width` (CSS px) and `opacity` given (the small
+/// marks of a pole cloud: thin and translucent).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn marker_stroked<DB: DrawingBackend>(
+    screen: &DrawingArea<DB, Shift>,
+    style: &Style,
+    shape: Marker,
+    c: (f64, f64),
+    size: f64,
+    color: Color,
+    width: f64,
+    opacity: f64,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    if !(c.0.is_finite() && c.1.is_finite() && size.is_finite()) {
         return Ok(());
     }
-    let r = style.px(size) / 2.0;
-    let line = ShapeStyle { color: color.to_rgba(), filled: false, stroke_width: style.stroke(1.6) };
+    let opacity = if opacity.is_finite() { opacity.clamp(0.0, 1.0) } else { 1.0 };
+    let r = style.px(size.clamp(0.0, 200.0)) / 2.0;
+    let line = ShapeStyle { color: color.mix(opacity), filled: false, stroke_width: style.stroke(width) };
     // Offsets from the centre, rounded once for the backend.
     let at = |dx: f64, dy: f64| to_backend((c.0 + dx, c.1 + dy));
     match shape {
@@ -318,8 +353,10 @@ pub(crate) fn marker<DB: DrawingBackend>(
         Marker::Dot => {
             // A white halo keeps the dot readable where it overlaps other markers.
             let rr = (0.7 * r).round().max(2.0) as i32;
-            screen.draw(&Circle::new(to_backend(c), rr + style.stroke(1.0) as i32, super::palette::BACKGROUND.filled()))?;
-            screen.draw(&Circle::new(to_backend(c), rr, color.filled()))
+            if opacity >= 1.0 {
+                screen.draw(&Circle::new(to_backend(c), rr + style.stroke(1.0) as i32, super::palette::BACKGROUND.filled()))?;
+            }
+            screen.draw(&Circle::new(to_backend(c), rr, color.mix(opacity).filled()))
         }
         Marker::Circle => screen.draw(&Circle::new(to_backend(c), (0.8 * r).round().max(1.0) as i32, line)),
         Marker::Square => {
@@ -353,6 +390,17 @@ pub(crate) fn fill_rect<DB: DrawingBackend>(screen: &DrawingArea<DB, Shift>, r: 
     }
     let shape = ShapeStyle { color: color.mix(opacity), filled: true, stroke_width: 1 };
     screen.draw(&plotters::prelude::Rectangle::new([to_backend((r.left, r.top)), to_backend((r.right, r.bottom))], shape))
+}
+
+/// Fills the polygon through `points` (backend pixels; non-finite vertices are dropped) with
+/// `color` at `opacity` (a sweep's 10–90 % band, the robot's body).
+pub(crate) fn fill_polygon<DB: DrawingBackend>(screen: &DrawingArea<DB, Shift>, points: &[(f64, f64)], color: Color, opacity: f64) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let pixels: Vec<BackendCoord> = points.iter().filter(|p| p.0.is_finite() && p.1.is_finite()).map(|&p| to_backend(p)).collect();
+    if pixels.len() < 3 {
+        return Ok(());
+    }
+    let opacity = if opacity.is_finite() { opacity.clamp(0.0, 1.0) } else { 1.0 };
+    screen.draw(&plotters::prelude::Polygon::new(pixels, ShapeStyle { color: color.mix(opacity), filled: true, stroke_width: 1 }))
 }
 
 #[cfg(test)]

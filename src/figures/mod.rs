@@ -40,6 +40,7 @@ pub mod polemap;
 pub mod timeseries;
 
 mod axes;
+mod legend;
 mod marks;
 mod text;
 

@@ -68,6 +68,9 @@ pub const SELECTED: (Marker, Color) = (Marker::Dot, VERMILLION);
 pub const DESIRED: (Marker, Color) = (Marker::Plus, BLACK);
 /// The initial gain's closed-loop poles: a cross.
 pub const INITIAL: (Marker, Color) = (Marker::Cross, BLUE);
+/// The exact model-based gain on the plant: it places the desired poles exactly, hence their
+/// black "+" (vermillion would be too close to the darkened orange of LS).
+pub const MODEL_GAIN: (Marker, Color) = (Marker::Plus, BLACK);
 
 /// Marker and colour of a solve that is not the selected one, by its label (`LS`, `TLS`,
 /// `TLS+PF`, `LS+PF`, as in `www/figures.js`); other labels get the `LS` style.

@@ -78,9 +78,9 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, map: &PoleMap<'_>
 }
 
 /// Half the side of the unit-disc view.
-const DISC_HALF: f64 = 1.15;
+pub(crate) const DISC_HALF: f64 = 1.15;
 /// The unit-disc view widens to take in unstable poles, up to this half side.
-const DISC_HALF_MAX: f64 = 3.0;
+pub(crate) const DISC_HALF_MAX: f64 = 3.0;
 
 fn finite(p: &[f64; 2]) -> bool {
     p[0].is_finite() && p[1].is_finite()
@@ -231,7 +231,7 @@ fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, map: &PoleMap<'_>,
 }
 
 /// The real and imaginary axes through the origin and the dashed unit circle, clipped.
-fn draw_reference<DB: DrawingBackend>(screen: &DrawingArea<DB, Shift>, style: &Style, layout: &Layout) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+pub(crate) fn draw_reference<DB: DrawingBackend>(screen: &DrawingArea<DB, Shift>, style: &Style, layout: &Layout) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let p = layout.plot;
     let mut pen = Pen::new();
     let axis = Stroke::solid(palette::AXIS_LINE, 1.0);
