@@ -34,6 +34,7 @@
 //! axis all draw something sensible (a panic would kill the WebAssembly module).
 
 pub mod compose;
+pub mod distribution;
 pub mod from_run;
 pub mod palette;
 pub mod polemap;
