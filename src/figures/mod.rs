@@ -33,6 +33,7 @@
 //! constant signal, a zero-width range, a single point or non-positive values on a logarithmic
 //! axis all draw something sensible (a panic would kill the WebAssembly module).
 
+pub mod cloud;
 pub mod compose;
 pub mod distribution;
 pub mod from_run;
