@@ -39,6 +39,7 @@ pub mod distribution;
 pub mod from_run;
 pub mod palette;
 pub mod polemap;
+pub mod responses;
 pub mod sweep;
 pub mod timeseries;
 
