@@ -40,6 +40,7 @@ pub mod from_run;
 pub mod palette;
 pub mod polemap;
 pub mod responses;
+pub mod robot_frame;
 pub mod sweep;
 pub mod timeseries;
 
