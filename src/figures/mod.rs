@@ -37,6 +37,7 @@ pub mod cloud;
 pub mod compose;
 pub mod distribution;
 pub mod from_run;
+pub mod from_studies;
 pub mod palette;
 pub mod polemap;
 pub mod responses;
