@@ -11,6 +11,17 @@
 //!
 //! [`paper_figures`] returns all four as `(file name, SVG)`; writing them is the caller's
 //! business (no file system here, so this compiles for wasm32 too).
+//!
+//! The figures of the studies:
+//!
+//! | function | file | panels |
+//! |---|---|---|
+//! | [`montecarlo_figure`] | `montecarlo.svg` | 6: distributions of δλ(Ad), ΔA, ΔG over the seeds × 2 subsystems |
+//! | [`montecarlo_poles_figure`] | `montecarlo-poles.svg` | 2: the pole clouds of both subsystems |
+//! | [`sweep_figure`] | `sweep-prefilter.svg` / `sweep-noise.svg` ([`sweep_file_name`]) | 6: δλ(Ad), ΔA, ΔG along the sweep × 2 subsystems |
+//! | [`validation_figure`] | `validation.svg` | 5: θb(t) of every gain, and four frames of the robot under one |
+//!
+//! [`montecarlo_figures`] returns the two Monte Carlo figures as `(file name, SVG)`.
 
 use plotters::coord::Shift;
 use plotters::prelude::{DrawingArea, DrawingAreaErrorKind, DrawingBackend, IntoDrawingArea, SVGBackend};
@@ -18,10 +29,12 @@ use plotters::style::text_anchor::{HPos, VPos};
 
 use crate::config::{Config, ExcitationKind};
 use crate::experiment::RunResult;
+use crate::robot::RobotParams;
+use crate::studies::{MonteCarloResult, SweepAxis, SweepResult, ValidationResult};
 
 use super::marks::fill_rect;
 use super::text::{self, Label};
-use super::{from_run, palette, polemap, timeseries, FigureError, PixelRect, Style};
+use super::{cloud, distribution, from_run, from_studies, palette, polemap, responses, robot_frame, sweep, timeseries, FigureError, PixelRect, Style};
 
 /// Width of every figure (SVG user units = CSS px).
 pub const WIDTH: u32 = 720;
@@ -79,6 +92,34 @@ where
         let body = root.margin(header, MARGIN as u32, 0, 0);
         for (i, area) in body.split_evenly((sheet.rows, sheet.cols)).iter().enumerate() {
             panel(i, area, &style)?;
+        }
+        root.present().map_err(FigureError::from_drawing)?;
+    }
+    Ok(svg)
+}
+
+/// Renders `sheet` with rows of their own heights: `rows[r] = (height, columns)`, calling
+/// `panel(i, area, style)` for panel i (row-major over all rows).
+fn render_rows<F>(sheet: &Sheet, rows: &[(u32, usize)], mut panel: F) -> Result<String, FigureError>
+where
+    F: FnMut(usize, &DrawingArea<SVGBackend<'_>, Shift>, &Style) -> Result<(), FigureError>,
+{
+    let style = Style::svg();
+    let header = sheet.header_height().ceil() as u32;
+    let height = header + rows.iter().map(|r| r.0).sum::<u32>() + MARGIN as u32;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
+        draw_header(&root, sheet, &style, height).map_err(FigureError::from_drawing)?;
+        let mut rest = root.margin(header, MARGIN as u32, 0, 0);
+        let mut i = 0;
+        for &(h, cols) in rows {
+            let (row, below) = rest.split_vertically(h);
+            for area in row.split_evenly((1, cols.max(1))) {
+                panel(i, &area, &style)?;
+                i += 1;
+            }
+            rest = below;
         }
         root.present().map_err(FigureError::from_drawing)?;
     }
@@ -192,6 +233,187 @@ pub fn paper_figures(run: &RunResult, config: &Config) -> Result<Vec<(&'static s
         ("fig4-response.svg", fig4_response(run, config)?),
         ("fig5-poles.svg", fig5_poles(run, config)?),
     ])
+}
+
+/// The metrics of the study figures: δλ(Ad), ΔA and ΔG (indices into
+/// [`crate::studies::METRIC_KEYS`]).
+pub const STUDY_METRICS: [usize; 3] = [0, 1, 4];
+
+/// The Monte Carlo figure (`montecarlo.svg`): the distributions over the seeds of δλ(Ad), ΔA and
+/// ΔG (rows) for both subsystems (columns), a row per solve. `this_seed`: the current run, whose
+/// values are marked; `paper_solve`: the solve whose Table 2 value is marked (LS, TLS or TLS+PF;
+/// see [`from_studies::paper_value`] for when that comparison is fair).
+///
+/// # Errors
+/// [`FigureError`] if the SVG backend fails.
+pub fn montecarlo_figure(mc: &MonteCarloResult, this_seed: Option<&RunResult>, paper_solve: Option<&str>) -> Result<String, FigureError> {
+    let failed = if mc.failed_runs.is_empty() { String::new() } else { format!(" {} of the runs failed as a whole (counted as failures of every solve).", mc.failed_runs.len()) };
+    let sheet = Sheet {
+        title: "Monte Carlo — error metrics over the seeds".into(),
+        caption: format!(
+            "{} seeds ({}). Per solve: the median (bar), 25–75 % (box), 10–90 % (whiskers) and the extremes (ticks) on a logarithmic axis; values of zero have no place on it and are left out.{}{}{}",
+            mc.seeds,
+            vary_words(mc.vary),
+            if this_seed.is_some() { " Blue dot: the current run." } else { "" },
+            if paper_solve.is_some() { " ×: the value Table 2 of the paper prints." } else { "" },
+            failed
+        ),
+        rows: STUDY_METRICS.len(),
+        cols: 2,
+        panel_height: (110 + 26 * mc.solves.len().max(1)).min(400) as u32,
+    };
+    render(&sheet, |i, area, style| {
+        let (k, sub) = (STUDY_METRICS.get(i / 2).copied().unwrap_or(usize::MAX), i % 2);
+        let paper = paper_solve.and_then(|l| from_studies::paper_value(l, sub, k).map(|v| (l, v)));
+        let mut d = from_studies::distribution(mc, sub, k, this_seed, paper);
+        d.title = format!("Subsystem {}: {}, {}", sub + 1, from_studies::metric_name(k, sub), from_studies::METRIC_DESCRIPTIONS.get(k).copied().unwrap_or(""));
+        distribution::draw(area, &d, style).map(|_| ())
+    })
+}
+
+fn vary_words(v: crate::studies::Vary) -> &'static str {
+    match v {
+        crate::studies::Vary::Noise => "the noise seed varied, the excitation fixed",
+        crate::studies::Vary::Excitation => "the excitation seed varied, the noise fixed",
+        crate::studies::Vary::Both => "noise and excitation seeds varied",
+    }
+}
+
+/// The pole clouds of a Monte Carlo study (`montecarlo-poles.svg`): the achieved poles of every
+/// seed, both subsystems, zoomed to the clouds.
+///
+/// # Errors
+/// [`FigureError`] if the SVG backend fails.
+pub fn montecarlo_poles_figure(mc: &MonteCarloResult) -> Result<String, FigureError> {
+    let sheet = Sheet {
+        title: "Monte Carlo — achieved closed-loop poles over the seeds".into(),
+        caption: format!(
+            "The poles eig(A + BF̂) each solve's gain achieves on the true robot, for the first {} of {} seeds ({}), against the desired poles Λ (+). Zoomed to the clouds' 1–99 % extent; dashed: the unit circle.",
+            mc.seeds.min(crate::studies::CLOUD_SEEDS),
+            mc.seeds,
+            vary_words(mc.vary)
+        ),
+        rows: 1,
+        cols: 2,
+        panel_height: 440,
+    };
+    render(&sheet, |i, area, style| {
+        let mut c = from_studies::pole_cloud(mc, i, true);
+        c.title = format!("Subsystem {}", i + 1);
+        cloud::draw(area, &c, style).map(|_| ())
+    })
+}
+
+/// The Monte Carlo figures as `(file name, SVG)`: `montecarlo.svg` and `montecarlo-poles.svg`.
+///
+/// # Errors
+/// The first [`FigureError`].
+pub fn montecarlo_figures(mc: &MonteCarloResult, this_seed: Option<&RunResult>, paper_solve: Option<&str>) -> Result<Vec<(&'static str, String)>, FigureError> {
+    Ok(vec![("montecarlo.svg", montecarlo_figure(mc, this_seed, paper_solve)?), ("montecarlo-poles.svg", montecarlo_poles_figure(mc)?)])
+}
+
+/// `sweep-prefilter.svg` or `sweep-noise.svg`.
+pub fn sweep_file_name(axis: SweepAxis) -> &'static str {
+    match axis {
+        SweepAxis::PrefilterOrder => "sweep-prefilter.svg",
+        SweepAxis::NoiseScale => "sweep-noise.svg",
+    }
+}
+
+/// The sweep figure ([`sweep_file_name`]): δλ(Ad), ΔA and ΔG (rows) for both subsystems
+/// (columns) along the sweep, a curve per solve.
+///
+/// # Errors
+/// [`FigureError`] if the SVG backend fails.
+pub fn sweep_figure(sw: &SweepResult) -> Result<String, FigureError> {
+    let (what, title) = match sw.axis {
+        SweepAxis::PrefilterOrder => ("the prefilter order M", "Sweep — the prefilter order M"),
+        SweepAxis::NoiseScale => ("a factor on every noise level", "Sweep — the noise level"),
+    };
+    let best = match (sw.axis, sw.best) {
+        (SweepAxis::PrefilterOrder, Some(b)) => format!(" Ring and ▼ (best): the order with the smallest median δλ(Ad1) of TLS+PF, M = {}.", b.round()),
+        (SweepAxis::NoiseScale, Some(b)) => format!(" Ring and ▼ (best): the factor with the smallest median δλ(Ad1) of TLS+PF, {}.", (b * 1000.0).round() / 1000.0),
+        _ => String::new(),
+    };
+    let current = match sw.axis {
+        SweepAxis::PrefilterOrder => format!("M = {}", sw.current.round()),
+        SweepAxis::NoiseScale => format!("factor {}", (sw.current * 1000.0).round() / 1000.0),
+    };
+    let sheet = Sheet {
+        title: title.into(),
+        caption: format!(
+            "The median over {} seeds per point (lines) and the 10–90 % range (bands) as {what} moves; the same seeds at every point. Dashed (current): the configuration's own value, {current}.{best}",
+            sw.seeds
+        ),
+        rows: STUDY_METRICS.len(),
+        cols: 2,
+        panel_height: 290,
+    };
+    render(&sheet, |i, area, style| {
+        let (k, sub) = (STUDY_METRICS.get(i / 2).copied().unwrap_or(usize::MAX), i % 2);
+        let mut c = from_studies::sweep_chart(sw, sub, k);
+        c.title = format!("Subsystem {}: {}", sub + 1, from_studies::metric_name(k, sub));
+        // the caption gives the values: short legend texts keep the legend to two rows
+        c.band_label = "10–90 %".into();
+        c.current_label = "current".into();
+        c.best_label = "best".into();
+        sweep::draw(area, &c, style).map(|_| ())
+    })
+}
+
+/// "settles in 1.2 s", "fell at 2.3 s", "stays up, does not settle".
+fn verdict_words(v: &crate::studies::Verdict) -> String {
+    match (v.fall_time, v.settling_time) {
+        (Some(t), _) => format!("fell at {} s", seconds((t * 100.0).round() / 100.0)),
+        (None, Some(t)) if v.stays_up => format!("settles in {} s, overshoot {:.0} %", seconds((t * 100.0).round() / 100.0), v.overshoot_percent),
+        _ if v.stays_up => "stays up, does not settle".to_string(),
+        _ => "stopped early".to_string(),
+    }
+}
+
+/// The validation figure (`validation.svg`): θb(t) of every gain on the nonlinear robot, the
+/// linear model's response dashed for the gains named in `dashed`; under it, four frames of the
+/// robot under the gain `focus` (or the first that fell, or the first identified one) at 0, 5 %,
+/// 20 % and 100 % of the horizon.
+///
+/// # Errors
+/// [`FigureError`] if the SVG backend fails.
+pub fn validation_figure(v: &ValidationResult, dashed: &[&str], focus: Option<&str>, params: &RobotParams) -> Result<String, FigureError> {
+    let s = v.settings;
+    let verdicts: Vec<String> = v.runs.iter().map(|r| format!("{}: {}", r.label, verdict_words(&r.verdict))).collect();
+    let skipped: Vec<String> = v.skipped.iter().map(|(l, why)| format!("{l} ({why})")).collect();
+    let focus_run = focus
+        .and_then(|f| v.runs.iter().position(|r| r.label == f))
+        .or_else(|| v.runs.iter().position(|r| r.verdict.fall_time.is_some()))
+        .or_else(|| v.runs.iter().position(|r| r.kind == crate::studies::GainKind::Identified))
+        .unwrap_or(0);
+    let focus_label = v.runs.get(focus_run).map_or("", |r| r.label.as_str());
+    let sheet = Sheet {
+        title: "The identified controllers on the plant".into(),
+        caption: format!(
+            "Every gain applied to the nonlinear robot from a {}° tilt, no excitation, for {} s; the robot falls when |θb| exceeds {}°. {}.{} Below: the robot under {focus_label}.",
+            s.tilt_deg,
+            s.horizon,
+            s.bound_deg,
+            verdicts.join("; "),
+            if skipped.is_empty() { String::new() } else { format!(" Without a gain: {}.", skipped.join("; ")) }
+        ),
+        rows: 2,
+        cols: 1,
+        panel_height: 0,
+    };
+    let n = v.time.len();
+    let rows_at = [0.0, 0.05, 0.2, 1.0].map(|f: f64| ((n.saturating_sub(1)) as f64 * f).round() as usize);
+    render_rows(&sheet, &[(380, 1), (210, 2), (210, 2)], |i, area, style| {
+        if i == 0 {
+            return responses::draw(area, &from_studies::responses(v, dashed), style).map(|_| ());
+        }
+        let row = rows_at.get(i - 1).copied().unwrap_or(0);
+        match from_studies::validation_frame(v, focus_run, row, params) {
+            Some(f) => robot_frame::draw(area, &f, style).map(|_| ()),
+            None => Ok(()),
+        }
+    })
 }
 
 #[cfg(test)]

@@ -1,10 +1,15 @@
 //! The figures of \[SY17\], drawn with plotters: the same code renders SVG natively
 //! ([`compose`]) and, through `plotters-canvas`, to a canvas in the page.
 //!
-//! | chart | module | paper figure |
+//! | chart | module | paper figure / study |
 //! |---|---|---|
 //! | pole map of one subsystem | [`polemap`] | Fig. 5 |
 //! | time series (noise, excitation, response) | [`timeseries`] | Figs. 2, 3, 4 |
+//! | distribution of one metric over seeds, a row per solve (log axis) | [`distribution`] | Monte Carlo |
+//! | cloud of achieved poles over seeds in the z-plane | [`cloud`] | Monte Carlo |
+//! | one metric along a sweep (median and 10–90 % band per solve) | [`sweep`] | sweeps of M and of the noise |
+//! | θb(t) of each gain on the nonlinear robot | [`responses`] | validation on the plant |
+//! | one frame of the robot animation (side and top view) | [`robot_frame`] | validation, the page's animation |
 //!
 //! Layers, dependencies pointing one way:
 //! - the charts ([`polemap::draw`], [`timeseries::draw`]) take plain slices and the small structs
@@ -14,7 +19,10 @@
 //!   hover readouts);
 //! - [`from_run`] builds those inputs from a [`crate::experiment::RunResult`] and a
 //!   [`crate::config::Config`] (a channel of a flat `Series`, the data-window band, labels);
-//! - [`compose`] arranges whole paper figures as SVG strings.
+//!   [`from_studies`] from the studies' results ([`crate::studies::MonteCarloResult`],
+//!   [`crate::studies::SweepResult`], [`crate::studies::ValidationResult`]) and the robot's
+//!   parameters;
+//! - [`compose`] arranges whole paper figures, and the figures of the studies, as SVG strings.
 //!
 //! **Text.** plotters' own text measurement is never called: without its `ttf` feature it
 //! estimates a width from the UTF-8 *byte* count (θ counts twice), and in WebAssembly it
