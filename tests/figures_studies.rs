@@ -805,3 +805,15 @@ fn drawing_a_robot_frame_and_a_large_cloud_is_cheap() {
     assert!(per_frame < std::time::Duration::from_millis(50), "{per_frame:?}");
     assert!(cloud < std::time::Duration::from_secs(3), "{cloud:?}");
 }
+
+#[test]
+fn a_long_sweep_thins_its_markers_but_not_its_line() {
+    let samples: Vec<SweepSample> = (1..=300).map(|m| SweepSample { x: m as f64, median: 0.1 + 1e-3 * m as f64, p10: 0.05, p90: 0.5 }).collect();
+    let c = SweepChart { curves: vec![SweepCurve::new("TLS+PF", samples)], best: Some(40.0), ..hand_sweep() };
+    let (svg, layout) = render_sweep(&c, (600, 360));
+    let purple = hex(palette::solve_style("TLS+PF").1);
+    let triangles = polylines(&svg).into_iter().filter(|p| p.stroke == purple && p.points.len() == 4).count();
+    assert!(triangles > 10 && triangles < 100, "{triangles} markers for 300 values on {} px", layout.plot.width());
+    let line = polylines(&svg).into_iter().filter(|p| p.stroke == purple).map(|p| p.points.len()).max().unwrap_or(0);
+    assert!(line > 100, "the line keeps its vertices ({line})");
+}

@@ -7,7 +7,8 @@
 //! - y: the metric on a logarithmic axis (non-positive values are skipped and break a line);
 //! - per curve, the 10–90 % range over the seeds as a translucent band (when
 //!   [`SweepChart::bands`]; a 10th percentile of zero takes the band to the bottom edge) and the
-//!   median as a line with a marker at every value, curves told apart by colour *and* marker
+//!   median as a line with a marker at every value (every k-th where the values are closer than
+//!   a marker's width), curves told apart by colour *and* marker
 //!   ([`palette::solve_style`]);
 //! - the configuration's own value as a dashed grey vertical line ("current"), and the best
 //!   value (given: the smallest median δλ(Ad1) of TLS+PF) as a black ring around that curve's
@@ -234,8 +235,17 @@ fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, figure: &SweepChar
         let points = c.samples.iter().map(|s| if positive(s.median) { Some(layout.to_pixel(s.x, s.median)) } else { None });
         pen.polyline(&screen, style, &plot, &stroke, points)?;
     }
+    // A marker at every sample, or every k-th where samples are closer than a marker's width.
+    let spacing = figure.curves.iter().filter_map(|c| {
+        let xs: Vec<f64> = c.samples.iter().map(|s| layout.to_pixel(s.x, y_axis.min).0).filter(|x| x.is_finite()).collect();
+        (xs.len() >= 2).then(|| (xs[xs.len() - 1] - xs[0]).abs() / (xs.len() - 1) as f64)
+    });
+    let spacing = spacing.fold(f64::INFINITY, f64::min);
+    let every = if spacing.is_finite() && spacing > 0.0 { (style.px(MARKER_SIZE + 4.0) / spacing).ceil().clamp(1.0, 1e6) as usize } else { 1 };
     for c in &figure.curves {
-        for s in c.samples.iter().filter(|s| positive(s.median)) {
+        let last = c.samples.len().saturating_sub(1);
+        let shown = c.samples.iter().enumerate().filter(|(k, s)| (k % every == 0 || *k == last) && positive(s.median)).map(|(_, s)| s);
+        for s in shown {
             let (px, py) = layout.to_pixel(s.x, s.median);
             if plot.contains(px, py) {
                 marks::marker_with_halo(&screen, style, c.marker, (px, py), MARKER_SIZE, c.color, 1.5)?;
