@@ -1,10 +1,15 @@
 //! The figures of \[SY17\], drawn with plotters: the same code renders SVG natively
 //! ([`compose`]) and, through `plotters-canvas`, to a canvas in the page.
 //!
-//! | chart | module | paper figure |
+//! | chart | module | paper figure / study |
 //! |---|---|---|
 //! | pole map of one subsystem | [`polemap`] | Fig. 5 |
 //! | time series (noise, excitation, response) | [`timeseries`] | Figs. 2, 3, 4 |
+//! | distribution of one metric over seeds, a row per solve (log axis) | [`distribution`] | Monte Carlo |
+//! | cloud of achieved poles over seeds in the z-plane | [`cloud`] | Monte Carlo |
+//! | one metric along a sweep (median and 10–90 % band per solve) | [`sweep`] | sweeps of M and of the noise |
+//! | θb(t) of each gain on the nonlinear robot | [`responses`] | validation on the plant |
+//! | one frame of the robot animation (side and top view) | [`robot_frame`] | validation, the page's animation |
 //!
 //! Layers, dependencies pointing one way:
 //! - the charts ([`polemap::draw`], [`timeseries::draw`]) take plain slices and the small structs
@@ -14,7 +19,10 @@
 //!   hover readouts);
 //! - [`from_run`] builds those inputs from a [`crate::experiment::RunResult`] and a
 //!   [`crate::config::Config`] (a channel of a flat `Series`, the data-window band, labels);
-//! - [`compose`] arranges whole paper figures as SVG strings.
+//!   [`from_studies`] from the studies' results ([`crate::studies::MonteCarloResult`],
+//!   [`crate::studies::SweepResult`], [`crate::studies::ValidationResult`]) and the robot's
+//!   parameters;
+//! - [`compose`] arranges whole paper figures, and the figures of the studies, as SVG strings.
 //!
 //! **Text.** plotters' own text measurement is never called: without its `ttf` feature it
 //! estimates a width from the UTF-8 *byte* count (θ counts twice), and in WebAssembly it
@@ -33,13 +41,20 @@
 //! constant signal, a zero-width range, a single point or non-positive values on a logarithmic
 //! axis all draw something sensible (a panic would kill the WebAssembly module).
 
+pub mod cloud;
 pub mod compose;
+pub mod distribution;
 pub mod from_run;
+pub mod from_studies;
 pub mod palette;
 pub mod polemap;
+pub mod responses;
+pub mod robot_frame;
+pub mod sweep;
 pub mod timeseries;
 
 mod axes;
+mod legend;
 mod marks;
 mod text;
 
