@@ -696,7 +696,7 @@ impl Factorization {
         let (n, m) = (self.sizes.n, self.sizes.m);
         let k = (n + m) * n;
         let top = noise_std.iter().copied().fold(0.0, f64::max);
-        if !(top > 0.0) {
+        if top.is_nan() || top <= 0.0 {
             return Err(Error::invalid("noiseStd", "W-TLS needs at least one noisy state (every σ is 0: use LS)"));
         }
         // Relative weights σ_max/σ_s: the noisiest state keeps its scale, so the balance between Χ
