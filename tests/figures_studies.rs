@@ -199,7 +199,7 @@ fn figures() -> &'static Vec<(&'static str, String)> {
     static F: OnceLock<Vec<(&'static str, String)>> = OnceLock::new();
     F.get_or_init(|| {
         let s = studies();
-        let mut out = compose::montecarlo_figures(&s.montecarlo, Some(&s.run), Some("TLS+PF")).expect("Monte Carlo figures");
+        let mut out = compose::montecarlo_figures(&s.montecarlo, Some(&s.run), true).expect("Monte Carlo figures");
         out.push((compose::sweep_file_name(s.prefilter.axis), compose::sweep_figure(&s.prefilter).expect("prefilter sweep figure")));
         out.push((compose::sweep_file_name(s.noise.axis), compose::sweep_figure(&s.noise).expect("noise sweep figure")));
         out.push(("validation.svg", compose::validation_figure(&s.validation, &["TLS+PF", "LS"], None, &s.config.robot).expect("validation figure")));
@@ -255,7 +255,7 @@ fn spread(median: f64, n: usize) -> Spread {
 }
 
 fn distribution_of(rows: Vec<DistributionRow>) -> Distribution {
-    Distribution { title: "δλ(Ad1) over the seeds".into(), quantity: "δλ(Ad1)".into(), unit: "–".into(), rows, paper: None, seed_label: "this seed".into(), paper_label: "paper (Table 2)".into() }
+    Distribution { title: "δλ(Ad1) over the seeds".into(), quantity: "δλ(Ad1)".into(), unit: "–".into(), rows, paper: Vec::new(), seed_label: "this seed".into(), paper_label: "paper (Table 2)".into() }
 }
 
 /// The vertical black median bars (3 px wide, two points) as (x, top, bottom).
@@ -272,7 +272,7 @@ fn a_median_is_drawn_where_the_log_axis_puts_it() {
     let mut rows = vec![DistributionRow::new("LS", Some(spread(0.3, 200)), 0), DistributionRow::new("TLS", Some(spread(2e-3, 197)), 3), DistributionRow::new("TLS+PF", Some(spread(4e-4, 200)), 0)];
     rows[2].this_seed = Some(1e-3);
     let mut d = distribution_of(rows);
-    d.paper = Some(PaperMark { row: 2, value: 0.0466 });
+    d.paper = vec![PaperMark { row: 2, value: 0.0466 }];
     let (svg, layout) = render_distribution(&d, (600, 320));
     keep("panel-distribution.svg", &svg);
     assert!(layout.x.log, "a logarithmic value axis");
@@ -311,11 +311,15 @@ fn the_monte_carlo_panels_from_the_adapter_have_a_row_per_solve_and_a_legend_out
     let s = studies();
     for sub in 0..2 {
         for k in 0..5 {
-            let d = from_studies::distribution(&s.montecarlo, sub, k, Some(&s.run), from_studies::paper_value("TLS+PF", sub, k).map(|v| ("TLS+PF", v)));
+            let d = from_studies::distribution(&s.montecarlo, sub, k, Some(&s.run), true);
             assert_eq!(d.rows.len(), s.montecarlo.solves.len());
             assert_eq!(d.rows.iter().map(|r| r.label.as_str()).collect::<Vec<_>>(), vec!["LS", "TLS", "TLS+PF", "2-step", "2-step+PF"]);
             assert!(d.rows.iter().all(|r| r.this_seed.is_some()), "the default run has every solve");
-            assert!(d.paper.is_some_and(|p| d.rows[p.row].label == "TLS+PF"));
+            let marked: Vec<&str> = d.paper.iter().map(|p| d.rows[p.row].label.as_str()).collect();
+            assert_eq!(marked, vec!["LS", "TLS", "TLS+PF"], "the paper prints LS (b), TLS (c) and TLS+PF (d)");
+            for p in &d.paper {
+                assert_eq!(Some(p.value), from_studies::paper_value(&d.rows[p.row].label, sub, k));
+            }
             let (svg, layout) = render_distribution(&d, (520, 300));
             if sub == 0 && k == 0 {
                 keep("panel-montecarlo-dlAd1.svg", &svg);
@@ -346,7 +350,7 @@ fn zeros_failures_and_empty_studies_draw_a_distribution_without_panicking() {
     ];
     for (what, rows) in cases {
         let mut d = distribution_of(rows);
-        d.paper = Some(PaperMark { row: 7, value: f64::NAN });
+        d.paper = vec![PaperMark { row: 7, value: f64::NAN }];
         for size in [(400, 250), (60, 40), (1, 1)] {
             let (svg, layout) = render_distribution(&d, size);
             assert!(!svg.contains("NaN") && !svg.contains("inf"), "{what}: a non-finite coordinate in the SVG");

@@ -246,7 +246,7 @@ pub const STUDY_METRICS: [usize; 3] = [0, 1, 4];
 ///
 /// # Errors
 /// [`FigureError`] if the SVG backend fails.
-pub fn montecarlo_figure(mc: &MonteCarloResult, this_seed: Option<&RunResult>, paper_solve: Option<&str>) -> Result<String, FigureError> {
+pub fn montecarlo_figure(mc: &MonteCarloResult, this_seed: Option<&RunResult>, paper: bool) -> Result<String, FigureError> {
     let failed = if mc.failed_runs.is_empty() { String::new() } else { format!(" {} of the runs failed as a whole (counted as failures of every solve).", mc.failed_runs.len()) };
     let sheet = Sheet {
         title: "Monte Carlo — error metrics over the seeds".into(),
@@ -255,7 +255,7 @@ pub fn montecarlo_figure(mc: &MonteCarloResult, this_seed: Option<&RunResult>, p
             mc.seeds,
             vary_words(mc.vary),
             if this_seed.is_some() { " Blue dot: the current run." } else { "" },
-            if paper_solve.is_some() { " ×: the value Table 2 of the paper prints." } else { "" },
+            if paper { " ×: the value Table 2 of the paper prints (LS: column b, TLS: c, TLS+PF: d)." } else { "" },
             failed
         ),
         rows: STUDY_METRICS.len(),
@@ -264,7 +264,6 @@ pub fn montecarlo_figure(mc: &MonteCarloResult, this_seed: Option<&RunResult>, p
     };
     render(&sheet, |i, area, style| {
         let (k, sub) = (STUDY_METRICS.get(i / 2).copied().unwrap_or(usize::MAX), i % 2);
-        let paper = paper_solve.and_then(|l| from_studies::paper_value(l, sub, k).map(|v| (l, v)));
         let mut d = from_studies::distribution(mc, sub, k, this_seed, paper);
         d.title = format!("Subsystem {}: {}, {}", sub + 1, from_studies::metric_name(k, sub), from_studies::METRIC_DESCRIPTIONS.get(k).copied().unwrap_or(""));
         distribution::draw(area, &d, style).map(|_| ())
@@ -308,8 +307,8 @@ pub fn montecarlo_poles_figure(mc: &MonteCarloResult) -> Result<String, FigureEr
 ///
 /// # Errors
 /// The first [`FigureError`].
-pub fn montecarlo_figures(mc: &MonteCarloResult, this_seed: Option<&RunResult>, paper_solve: Option<&str>) -> Result<Vec<(&'static str, String)>, FigureError> {
-    Ok(vec![("montecarlo.svg", montecarlo_figure(mc, this_seed, paper_solve)?), ("montecarlo-poles.svg", montecarlo_poles_figure(mc)?)])
+pub fn montecarlo_figures(mc: &MonteCarloResult, this_seed: Option<&RunResult>, paper: bool) -> Result<Vec<(&'static str, String)>, FigureError> {
+    Ok(vec![("montecarlo.svg", montecarlo_figure(mc, this_seed, paper)?), ("montecarlo-poles.svg", montecarlo_poles_figure(mc)?)])
 }
 
 /// `sweep-prefilter.svg` or `sweep-noise.svg`.

@@ -5,7 +5,7 @@
 //!   (light fill in the solve's colour, outlined in it) and the median as a black bar;
 //! - the smallest and largest value as short grey ticks;
 //! - optionally this seed's value (the current run) as a filled blue dot just above the box (so
-//!   that it hides neither the box nor the median), and on one row the paper's printed value as
+//!   that it hides neither the box nor the median), and on the rows the paper prints (LS, TLS, TLS+PF) its value as
 //!   a vermillion "×" on the row's centre line;
 //! - the solve's marker and label left of the plot, the number of seeds that contributed and
 //!   those that failed right of it ("n = 197 · 3 failed").
@@ -106,8 +106,8 @@ pub struct Distribution {
     pub unit: String,
     /// The rows, top to bottom.
     pub rows: Vec<DistributionRow>,
-    /// The paper's value, if shown.
-    pub paper: Option<PaperMark>,
+    /// The paper's printed values, one per row that has one (none: not shown).
+    pub paper: Vec<PaperMark>,
     /// Legend text of the this-seed marker ("this seed").
     pub seed_label: String,
     /// Legend text of the paper marker ("paper (Table 2)").
@@ -133,7 +133,7 @@ fn positive(v: f64) -> bool {
 /// down to zero, so that the part towards zero shows.
 fn extent(figure: &Distribution) -> Option<(f64, f64)> {
     let rows = figure.rows.iter().flat_map(|r| r.spread.iter().flat_map(|s| s.values()).chain(r.this_seed));
-    let paper = figure.paper.filter(|p| p.row < figure.rows.len()).map(|p| p.value);
+    let paper = figure.paper.iter().filter(|p| p.row < figure.rows.len()).map(|p| p.value);
     let e = rows.chain(paper).filter(|v| positive(*v)).fold(None, |e, v| Some(match e {
         None => (v, v),
         Some((a, b)) => (v.min(a), v.max(b)),
@@ -158,7 +158,7 @@ fn entries(figure: &Distribution) -> Vec<Entry> {
     if figure.rows.iter().any(|r| r.this_seed.is_some_and(positive)) {
         out.push(Entry::new(Swatch::Mark(SEED.0, SEED.1, SEED.2), figure.seed_label.clone()));
     }
-    if figure.paper.is_some_and(|p| p.row < figure.rows.len() && positive(p.value)) {
+    if figure.paper.iter().any(|p| p.row < figure.rows.len() && positive(p.value)) {
         out.push(Entry::new(Swatch::Mark(PAPER.0, PAPER.1, PAPER.2), figure.paper_label.clone()));
     }
     out
@@ -224,7 +224,7 @@ fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, figure: &Distribut
     for (i, row) in figure.rows.iter().enumerate() {
         draw_row(&screen, style, &layout, &mut pen, row, i, box_h)?;
     }
-    if let Some(p) = figure.paper.filter(|p| p.row < n && positive(p.value)) {
+    for p in figure.paper.iter().filter(|p| p.row < n && positive(p.value)) {
         let c = layout.to_pixel(p.value, p.row as f64);
         marks::marker_with_halo(&screen, style, PAPER.0, c, PAPER.2, PAPER.1, 1.5)?;
     }
@@ -357,7 +357,7 @@ mod tests {
     }
 
     fn figure(rows: Vec<DistributionRow>) -> Distribution {
-        Distribution { title: "t".into(), quantity: "δλ(Ad1)".into(), unit: "–".into(), rows, paper: None, seed_label: "this seed".into(), paper_label: "paper".into() }
+        Distribution { title: "t".into(), quantity: "δλ(Ad1)".into(), unit: "–".into(), rows, paper: Vec::new(), seed_label: "this seed".into(), paper_label: "paper".into() }
     }
 
     fn render(f: &Distribution) -> (String, Layout) {

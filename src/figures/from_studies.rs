@@ -93,9 +93,10 @@ fn vary_words(v: Vary) -> &'static str {
 }
 
 /// The distribution of metric `k` of subsystem `sub` over the seeds of `mc`: a row per solve,
-/// this seed's values from `this_seed` (the current run, matched by solve), and the paper's
-/// printed value on the row of the solve named by `paper` (`(label, value)`).
-pub fn distribution(mc: &MonteCarloResult, sub: usize, k: usize, this_seed: Option<&RunResult>, paper: Option<(&str, f64)>) -> Distribution {
+/// this seed's values from `this_seed` (the current run, matched by solve), and with `paper`
+/// the value Table 2 prints on every row that has one (LS, TLS, TLS+PF: see [`paper_value`];
+/// whether the configuration is the paper's is the caller's to judge).
+pub fn distribution(mc: &MonteCarloResult, sub: usize, k: usize, this_seed: Option<&RunResult>, paper: bool) -> Distribution {
     let rows: Vec<DistributionRow> = mc
         .solves
         .iter()
@@ -107,7 +108,7 @@ pub fn distribution(mc: &MonteCarloResult, sub: usize, k: usize, this_seed: Opti
             row
         })
         .collect();
-    let paper = paper.and_then(|(label, value)| rows.iter().position(|r| r.label == label).map(|row| PaperMark { row, value }));
+    let paper = if paper { rows.iter().enumerate().filter_map(|(row, r)| paper_value(&r.label, sub, k).map(|value| PaperMark { row, value })).collect() } else { Vec::new() };
     let what = METRIC_DESCRIPTIONS.get(k).copied().unwrap_or("no such metric");
     Distribution {
         title: format!("{} ({what}), {} seeds, {}", metric_name(k, sub), mc.seeds, vary_words(mc.vary)),
