@@ -98,3 +98,41 @@ fn the_noise_sweep_is_logarithmic_and_errors_grow_with_the_noise() {
     assert!(ls.windows(2).all(|w| w[1] > w[0]), "LS δλ(Ad1) does not grow with the noise: {ls:?}");
     assert!(sweep_noise(&c, 0.0, 1.0, 3, 2, None).unwrap_err().to_string().starts_with("--noise-scale"));
 }
+
+#[test]
+fn a_selected_estimator_beyond_the_paper_gets_its_own_sweep_curve() {
+    let mut c = Config::default();
+    c.solver.method = ddpp::solver::Method::Bcls;
+    let r = sweep_prefilter(&c, 5, 7, 4, None).unwrap();
+    assert_eq!(r.labels(), vec!["LS", "TLS", "TLS+PF", "2-step", "2-step+PF", "BC-LS+PF"]);
+    // At M = 6 the curve is the configuration's own selected solve: a Monte Carlo of the same
+    // seeds (the sweeps vary both seeds) gives the same median.
+    let mc = montecarlo(&c, 4, Vary::Both, None).unwrap();
+    let s = mc.solves.iter().find(|s| s.label == "BC-LS+PF").expect("the selected solve in the Monte Carlo");
+    let at6 = r.curve("BC-LS+PF", 0, 0)[1].unwrap().median;
+    assert!((at6 - s.subsystems[0].metrics[0].unwrap().median).abs() <= 1e-15 * at6, "{at6}");
+    // without the prefilter, the noise sweep's curve is plain BC-LS
+    c.solver.prefilter.enabled = false;
+    let n = sweep_noise(&c, 0.5, 2.0, 3, 3, None).unwrap();
+    assert_eq!(n.labels().last(), Some(&"BC-LS"));
+}
+
+#[test]
+fn the_paper_marks_only_the_papers_setting() {
+    for id in ["b", "c", "d"] {
+        assert!(ddpp::studies::is_paper_setting(&ddpp::preset(id).unwrap().config), "preset {id}");
+    }
+    let mut c = Config::default();
+    c.experiment.seeds.noise = 12345;
+    c.solver.method = ddpp::solver::Method::Wtls;
+    assert!(ddpp::studies::is_paper_setting(&c), "seeds and method are free");
+    for id in ["a", "e"] {
+        assert!(!ddpp::studies::is_paper_setting(&ddpp::preset(id).unwrap().config), "preset {id} is noiseless or chirp-excited");
+    }
+    let mut doubled = Config::default();
+    doubled.experiment.noise_scale = 2.0;
+    assert!(!ddpp::studies::is_paper_setting(&doubled));
+    let mut m = Config::default();
+    m.solver.prefilter.order = 8;
+    assert!(!ddpp::studies::is_paper_setting(&m), "TLS+PF at M = 8 is not column (d)");
+}

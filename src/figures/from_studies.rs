@@ -16,7 +16,7 @@
 
 use crate::experiment::{RunResult, Series, SolveId};
 use crate::robot::RobotParams;
-use crate::studies::{GainKind, MonteCarloResult, Quantiles, SweepAxis, SweepResult, ValidationResult, Vary, CURVES, PAPER};
+use crate::studies::{GainKind, MonteCarloResult, Quantiles, SweepAxis, SweepResult, ValidationResult, Vary, PAPER};
 
 use super::cloud::{CloudSet, PoleCloud};
 use super::distribution::{Distribution, DistributionRow, PaperMark, Spread};
@@ -139,15 +139,15 @@ fn setting_words(axis: SweepAxis, v: f64) -> String {
 }
 
 /// Metric `k` of subsystem `sub` along the sweep `sw`: a curve per solve (LS, TLS, TLS+PF,
-/// 2-step, 2-step+PF) of the median with its 10–90 % band, the current setting and the best one
+/// 2-step, 2-step+PF, and the selected estimator beyond the paper) of the median with its 10–90 % band, the current setting and the best one
 /// marked.
 pub fn sweep_chart(sw: &SweepResult, sub: usize, k: usize) -> SweepChart {
-    let curves: Vec<SweepCurve> = CURVES
-        .iter()
-        .filter_map(|label| {
+    let curves: Vec<SweepCurve> = sw
+        .labels()
+        .into_iter()
+        .map(|label| {
             let samples: Vec<SweepSample> = sw.curve(label, sub, k).iter().zip(&sw.points).filter_map(|(q, p)| q.map(|q| SweepSample { x: p.value, median: q.median, p10: q.p10, p90: q.p90 })).collect();
-            let present = sw.points.iter().any(|p| p.curves.iter().any(|c| c.label == *label));
-            present.then(|| SweepCurve::new(*label, samples))
+            SweepCurve::new(label, samples)
         })
         .collect();
     let (x_name, x_scale) = match sw.axis {

@@ -73,7 +73,7 @@ pub const INITIAL: (Marker, Color) = (Marker::Cross, BLUE);
 pub const MODEL_GAIN: (Marker, Color) = (Marker::Plus, BLACK);
 
 /// Marker and colour of a solve that is not the selected one, by its label (`LS`, `TLS`,
-/// `TLS+PF`, `LS+PF`, as in `www/figures.js`); other labels get the `LS` style.
+/// `TLS+PF`, `LS+PF`, `2-step`, the estimators beyond the paper); other labels get the `LS` style.
 pub fn solve_style(label: &str) -> (Marker, Color) {
     match label {
         "TLS" => (Marker::Diamond, GREEN),
@@ -81,6 +81,10 @@ pub fn solve_style(label: &str) -> (Marker, Color) {
         "LS+PF" => (Marker::Circle, SKY),
         "2-step" => (Marker::TriangleDown, GREY),
         "2-step+PF" => (Marker::Star, BLACK),
+        // the estimators beyond the paper (one at a time in a run: the selected one)
+        "BC-LS" | "BC-LS+PF" => (Marker::Circle, VERMILLION),
+        "Mixed" | "Mixed+PF" => (Marker::Diamond, SKY),
+        "W-TLS" | "W-TLS+PF" => (Marker::Square, BLUE),
         _ => (Marker::Square, ORANGE),
     }
 }
@@ -142,6 +146,17 @@ mod tests {
                 assert_ne!(a.1, b.1);
             }
             assert_ne!(a.0, SELECTED.0);
+        }
+        // every solve a run or the own-data table can show differs from every other in shape or
+        // colour, and none falls back on LS's style
+        let all = ["LS", "TLS", "TLS+PF", "LS+PF", "2-step", "2-step+PF", "BC-LS", "Mixed", "W-TLS"];
+        for (i, a) in all.iter().enumerate() {
+            for b in &all[i + 1..] {
+                assert_ne!(solve_style(a), solve_style(b), "{a} and {b}");
+            }
+        }
+        for (a, b) in [("BC-LS", "BC-LS+PF"), ("Mixed", "Mixed+PF"), ("W-TLS", "W-TLS+PF")] {
+            assert_eq!(solve_style(a), solve_style(b));
         }
     }
 }

@@ -22,15 +22,16 @@ pub enum SweepAxis {
     NoiseScale,
 }
 
-/// The curves every sweep point reports, in order. For the prefilter sweep, TLS+PF and
-/// 2-step+PF at M = 1 are TLS and 2-step (no prefilter).
+/// The curves every sweep point reports, in order; an estimator beyond the paper (BC-LS, Mixed,
+/// W-TLS) selected in the configuration adds its own curve after them. For the prefilter
+/// sweep, TLS+PF and 2-step+PF at M = 1 are TLS and 2-step (no prefilter).
 pub const CURVES: [&str; 5] = ["LS", "TLS", "TLS+PF", "2-step", "2-step+PF"];
 
 /// One curve at one sweep point.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct CurvePoint {
-    /// One of [`CURVES`].
+    /// One of [`CURVES`], or the selected estimator's label.
     pub label: String,
     /// The solve it is at this point.
     pub id: SolveId,
@@ -68,6 +69,17 @@ pub struct SweepResult {
 }
 
 impl SweepResult {
+    /// The curves' labels, in order.
+    pub fn labels(&self) -> Vec<&str> {
+        let mut out: Vec<&str> = Vec::new();
+        for c in self.points.iter().flat_map(|p| &p.curves) {
+            if !out.contains(&c.label.as_str()) {
+                out.push(&c.label);
+            }
+        }
+        out
+    }
+
     /// Quantiles of metric `k` of subsystem `sub` of curve `label` at every point (`None` where
     /// it failed for every seed).
     pub fn curve(&self, label: &str, sub: usize, k: usize) -> Vec<Option<super::montecarlo::Quantiles>> {
@@ -78,14 +90,22 @@ impl SweepResult {
     }
 }
 
-/// The solve each curve is at a point of the sweep.
-fn curve_ids(axis: SweepAxis, value: f64, config: &Config) -> [SolveId; 5] {
-    let m = match axis {
-        SweepAxis::PrefilterOrder => value as usize,
-        SweepAxis::NoiseScale => config.solver.prefilter.order,
+/// The solve each curve is at a point of the sweep, with the curve's label.
+fn curve_ids(axis: SweepAxis, value: f64, config: &Config) -> Vec<(String, SolveId)> {
+    let (m, m_selected) = match axis {
+        SweepAxis::PrefilterOrder => (value as usize, value as usize),
+        SweepAxis::NoiseScale => (config.solver.prefilter.order, if config.solver.prefilter.enabled { config.solver.prefilter.order } else { 1 }),
     };
     let id = |method, prefilter_order| SolveId { method, prefilter_order };
-    [id(Method::Ls, 1), id(Method::Tls, 1), id(Method::Tls, m), id(Method::TwoStep, 1), id(Method::TwoStep, m)]
+    let ids = [id(Method::Ls, 1), id(Method::Tls, 1), id(Method::Tls, m), id(Method::TwoStep, 1), id(Method::TwoStep, m)];
+    let mut out: Vec<(String, SolveId)> = CURVES.iter().map(|l| (*l).to_string()).zip(ids).collect();
+    let method = config.solver.method;
+    if !matches!(method, Method::Ls | Method::Tls | Method::TwoStep) {
+        // the prefilter sweep turns the prefilter on at every M (M = 1: none), like TLS+PF
+        let pf = matches!(axis, SweepAxis::PrefilterOrder) || m_selected > 1;
+        out.push((if pf { format!("{}+PF", method.label()) } else { method.label().to_string() }, id(method, m_selected)));
+    }
+    out
 }
 
 fn with_value(config: &Config, axis: SweepAxis, value: f64) -> Config {
@@ -132,13 +152,12 @@ pub fn sweep_summary(config: &Config, axis: SweepAxis, values: &[f64], outcomes:
     let mut points = Vec::new();
     for (o, &x) in outcomes.iter().zip(values) {
         let summaries = summarize(o);
-        let curves = CURVES
-            .iter()
-            .zip(curve_ids(axis, x, config))
+        let curves = curve_ids(axis, x, config)
+            .into_iter()
             .filter_map(|(label, id)| {
                 let s = summaries.iter().find(|s| s.id == id)?;
                 let subsystems = s.subsystems.iter().map(|sub| SubsystemSummary { cloud: Vec::new(), ..sub.clone() }).collect();
-                Some(CurvePoint { label: (*label).to_string(), id, subsystems })
+                Some(CurvePoint { label, id, subsystems })
             })
             .collect();
         points.push(SweepPoint { value: x, curves, failed_runs: o.failed_runs.len() });
