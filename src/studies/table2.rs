@@ -153,6 +153,19 @@ pub fn table2(seeds: usize, target: TargetKind, threads: Option<usize>) -> Resul
     Ok(Table { seeds, rows })
 }
 
+/// Whether Table 2's printed values for LS (column b), TLS (c) and TLS+PF (d) are a fair mark
+/// for a study of `config`: the experiment, robot, target, window and prefilter order are the
+/// paper's noisy, randomly excited setting (the defaults); only the selected method, whether
+/// the prefilter is on (every run reports LS, TLS and TLS+PF anyway) and the seeds (the paper's
+/// are unknown) may differ.
+pub fn is_paper_setting(config: &Config) -> bool {
+    let mut paper = Config::default();
+    paper.experiment.seeds = config.experiment.seeds;
+    paper.solver.method = config.solver.method;
+    paper.solver.prefilter.enabled = config.solver.prefilter.enabled;
+    *config == paper
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -167,17 +180,4 @@ mod tests {
         assert!((percentile(&v, 0.9) - 4.6).abs() < 1e-15);
         assert!(percentile(&[], 0.5).is_nan());
     }
-}
-
-/// Whether Table 2's printed values for LS (column b), TLS (c) and TLS+PF (d) are a fair mark
-/// for a study of `config`: the experiment, robot, target, window and prefilter order are the
-/// paper's noisy, randomly excited setting (the defaults); only the selected method, whether
-/// the prefilter is on (every run reports LS, TLS and TLS+PF anyway) and the seeds (the paper's
-/// are unknown) may differ.
-pub fn is_paper_setting(config: &Config) -> bool {
-    let mut paper = Config::default();
-    paper.experiment.seeds = config.experiment.seeds;
-    paper.solver.method = config.solver.method;
-    paper.solver.prefilter.enabled = config.solver.prefilter.enabled;
-    *config == paper
 }
