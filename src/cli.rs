@@ -21,12 +21,15 @@ usage:
                                      {x0, u0, ad, bd | poles [, target: canonical|data], method, prefilterOrder}
   ddpp sweep --prefilter-order FROM..TO | --noise-scale LOW..HIGH[:STEPS]
              [CONFIG.json|-] [--preset ID] [--link URL#HASH] [--seeds K] [--threads N] [--json]
-                                     median and 10–90 % band over seeds as the setting moves
+             [--svg DIR]             median and 10–90 % band over seeds as the setting moves
+                                     (--svg: also sweep-prefilter.svg or sweep-noise.svg)
   ddpp montecarlo [CONFIG.json|-] [--preset ID] [--link URL#HASH] [--seeds K]
-             [--vary noise|excitation|both] [--threads N] [--json]
-                                     every solve's metrics over K seeds (default 200)
+             [--vary noise|excitation|both] [--threads N] [--json] [--svg DIR]
+                                     every solve's metrics over K seeds (default 200; --svg:
+                                     montecarlo.svg, montecarlo-poles.svg)
   ddpp validate [CONFIG.json|-] [--preset ID] [--tilt DEG] [--horizon S] [--bound DEG] [--json]
-                                     each identified gain on the nonlinear robot from a tilt
+             [--svg DIR]             each identified gain on the nonlinear robot from a tilt
+                                     (--svg: validation.svg)
   ddpp figures [CONFIG.json|-] [--preset ID] [--link URL#HASH] --out DIR
                                      Figs. 2–5 of the run as SVG: fig2-noise.svg … fig5-poles.svg
   ddpp run [CONFIG.json|-] [--preset ID] [--link URL#HASH] [--seed N|random]
@@ -81,10 +84,10 @@ pub fn main_with_files(
             let text = read_input(path, read)?;
             to_json(&crate::identify::identify_json(&text)?)
         }
-        "sweep" => cmd_sweep(rest, read, note),
-        "montecarlo" => cmd_montecarlo(rest, read, note),
+        "sweep" => cmd_sweep(rest, read, note, write),
+        "montecarlo" => cmd_montecarlo(rest, read, note, write),
         "figures" => cmd_figures(rest, read, note, write),
-        "validate" => cmd_validate(rest, read, note),
+        "validate" => cmd_validate(rest, read, note, write),
         "run" => {
             let (cfg, extra) = experiment_config(rest, read, note)?;
             no_extra(&extra)?;
@@ -420,9 +423,27 @@ fn parse_range(text: &str, flag: &str) -> Result<(String, String, Option<String>
     Ok((a.trim().to_string(), b.to_string(), steps))
 }
 
-fn cmd_sweep(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, note: &mut dyn FnMut(&str)) -> Result<String> {
+type Write<'a> = &'a mut dyn FnMut(&str, &str) -> std::io::Result<()>;
+
+/// Writes `files` (`(name, SVG)`) into the directory of `--svg DIR` if given, noting each.
+fn write_svgs(extra: &[String], flag: &str, files: impl FnOnce() -> std::result::Result<Vec<(&'static str, String)>, crate::figures::FigureError>, note: &mut dyn FnMut(&str), write: Write) -> Result<()> {
+    let Some(dir) = flag_value(extra, flag)? else {
+        return Ok(());
+    };
+    let files = files().map_err(|e| Error::Internal(format!("drawing the figures: {}", e.message)))?;
+    let mut written = Vec::new();
+    for (name, svg) in files {
+        let path = format!("{}/{name}", dir.trim_end_matches('/'));
+        write(&path, &svg).map_err(|e| Error::invalid(flag, format!("cannot write {path}: {e}")))?;
+        written.push(format!("{path} ({} KB)", svg.len().div_ceil(1024)));
+    }
+    note(&format!("wrote {}", written.join(", ")));
+    Ok(())
+}
+
+fn cmd_sweep(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, note: &mut dyn FnMut(&str), write: Write) -> Result<String> {
     let (cfg, extra) = experiment_config(args, read, note)?;
-    check_extra(&extra, &["--prefilter-order", "--noise-scale", "--seeds", "--threads"], &["--json"])?;
+    check_extra(&extra, &["--prefilter-order", "--noise-scale", "--seeds", "--threads", "--svg"], &["--json"])?;
     let seeds = parse_seeds(&extra, 100)?;
     let threads = parse_threads(&extra)?;
     let result = match (flag_value(&extra, "--prefilter-order")?, flag_value(&extra, "--noise-scale")?) {
@@ -448,6 +469,7 @@ fn cmd_sweep(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, no
         (Some(_), Some(_)) => return Err(Error::invalid("--noise-scale", "and --prefilter-order cannot be swept together")),
         (None, None) => return Err(Error::invalid("--prefilter-order", "or --noise-scale is required (e.g. --prefilter-order 1..20, --noise-scale 0.1..10:13)")),
     };
+    write_svgs(&extra, "--svg", || Ok(vec![(crate::figures::compose::sweep_file_name(result.axis), crate::figures::compose::sweep_figure(&result)?)]), note, write)?;
     if extra.iter().any(|a| a == "--json") {
         return to_json(&result);
     }
@@ -484,9 +506,9 @@ fn cmd_sweep(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, no
     Ok(out)
 }
 
-fn cmd_montecarlo(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, note: &mut dyn FnMut(&str)) -> Result<String> {
+fn cmd_montecarlo(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, note: &mut dyn FnMut(&str), write: Write) -> Result<String> {
     let (cfg, extra) = experiment_config(args, read, note)?;
-    check_extra(&extra, &["--seeds", "--vary", "--threads"], &["--json"])?;
+    check_extra(&extra, &["--seeds", "--vary", "--threads", "--svg"], &["--json"])?;
     let seeds = parse_seeds(&extra, 200)?;
     let threads = parse_threads(&extra)?;
     let vary = match flag_value(&extra, "--vary")? {
@@ -494,6 +516,17 @@ fn cmd_montecarlo(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String
         None => crate::studies::Vary::Noise,
     };
     let r = crate::studies::montecarlo(&cfg, seeds, vary, threads)?;
+    write_svgs(
+        &extra,
+        "--svg",
+        || {
+            // the configuration's own run is "this seed"
+            let run = crate::experiment::run(&cfg).ok();
+            crate::figures::compose::montecarlo_figures(&r, run.as_ref(), crate::studies::is_paper_setting(&cfg))
+        },
+        note,
+        write,
+    )?;
     if extra.iter().any(|a| a == "--json") {
         return to_json(&r);
     }
@@ -537,21 +570,18 @@ fn cmd_figures(
 ) -> Result<String> {
     let (cfg, extra) = experiment_config(args, read, note)?;
     check_extra(&extra, &["--out"], &[])?;
-    let dir = flag_value(&extra, "--out")?.ok_or_else(|| Error::invalid("--out", "is required: the directory to write fig2-noise.svg … fig5-poles.svg into"))?;
-    let run = crate::experiment::run(&cfg)?;
-    let figures = crate::figures::compose::paper_figures(&run, &cfg).map_err(|e| Error::Internal(format!("drawing the figures: {}", e.message)))?;
-    let mut written = Vec::new();
-    for (name, svg) in figures {
-        let path = format!("{}/{name}", dir.trim_end_matches('/'));
-        write(&path, &svg).map_err(|e| Error::invalid("--out", format!("cannot write {path}: {e}")))?;
-        written.push(format!("{path} ({} KB)", svg.len().div_ceil(1024)));
+    if flag_value(&extra, "--out")?.is_none() {
+        return Err(Error::invalid("--out", "is required: the directory to write fig2-noise.svg … fig5-poles.svg into"));
     }
-    Ok(format!("wrote {}", written.join(", ")))
+    let run = crate::experiment::run(&cfg)?;
+    let mut wrote = String::new();
+    write_svgs(&extra, "--out", || crate::figures::compose::paper_figures(&run, &cfg), &mut |t| wrote = t.to_string(), write)?;
+    Ok(wrote)
 }
 
-fn cmd_validate(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, note: &mut dyn FnMut(&str)) -> Result<String> {
+fn cmd_validate(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, note: &mut dyn FnMut(&str), write: Write) -> Result<String> {
     let (cfg, extra) = experiment_config(args, read, note)?;
-    check_extra(&extra, &["--tilt", "--horizon", "--bound"], &["--json"])?;
+    check_extra(&extra, &["--tilt", "--horizon", "--bound", "--svg"], &["--json"])?;
     let mut settings = crate::studies::ValidationSettings::default();
     for (flag, slot) in [("--tilt", &mut settings.tilt_deg), ("--horizon", &mut settings.horizon), ("--bound", &mut settings.bound_deg)] {
         if let Some(t) = flag_value(&extra, flag)? {
@@ -564,6 +594,8 @@ fn cmd_validate(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>,
     })?;
     let run = crate::experiment::run(&cfg)?;
     let v = crate::studies::validate_gains(&cfg, &run, &settings)?;
+    let selected = run.selected.clone();
+    write_svgs(&extra, "--svg", || Ok(vec![("validation.svg", crate::figures::compose::validation_figure(&v, &[selected.as_str()], Some(selected.as_str()), &cfg.robot)?)]), note, write)?;
     if extra.iter().any(|a| a == "--json") {
         return to_json(&v);
     }

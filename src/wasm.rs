@@ -225,6 +225,8 @@ pub struct MonteCarlo {
     config: crate::config::Config,
     vary: crate::studies::Vary,
     all: Option<crate::studies::Outcomes>,
+    /// The summary of `all`, kept for the drawings until more seeds arrive.
+    summary: Option<crate::studies::MonteCarloResult>,
 }
 
 #[wasm_bindgen]
@@ -234,7 +236,7 @@ impl MonteCarlo {
     pub fn new(config: JsValue, vary: &str) -> Result<MonteCarlo, JsError> {
         let c = config_from_js(config)?;
         c.validate().map_err(js_err)?;
-        Ok(MonteCarlo { config: c, vary: vary_of(vary)?, all: None })
+        Ok(MonteCarlo { config: c, vary: vary_of(vary)?, all: None, summary: None })
     }
 
     /// Adds a worker's record (`meta` as [`run_seeds`] returns it, its `data`); returns the
@@ -245,13 +247,67 @@ impl MonteCarlo {
             Some(all) => all.merge(o).map_err(js_err)?,
             None => self.all = Some(o),
         }
+        self.summary = None;
         Ok(self.all.as_ref().map(|a| a.indices.len() as u32).unwrap_or(0))
     }
 
     /// The summary of the seeds so far (the CLI's `montecarlo --json` shape).
-    pub fn summary(&self) -> Result<JsValue, JsError> {
-        let all = self.all.as_ref().ok_or_else(|| JsError::new("no seeds yet"))?;
-        to_js(&crate::studies::montecarlo_summary(&self.config, self.vary, all).map_err(js_err)?)
+    pub fn summary(&mut self) -> Result<JsValue, JsError> {
+        to_js(self.result()?)
+    }
+}
+
+impl MonteCarlo {
+    fn result(&mut self) -> Result<&crate::studies::MonteCarloResult, JsError> {
+        if self.summary.is_none() {
+            let all = self.all.as_ref().ok_or_else(|| JsError::new("no seeds yet"))?;
+            self.summary = Some(crate::studies::montecarlo_summary(&self.config, self.vary, all).map_err(js_err)?);
+        }
+        self.summary.as_ref().ok_or_else(|| internal("no summary"))
+    }
+
+    /// The lab's last run if it is of this study's configuration (its values are "this seed").
+    fn this_seed<'a>(&self, lab: &'a Lab) -> Option<&'a crate::experiment::RunResult> {
+        lab.last.as_ref().filter(|(c, _)| *c == self.config).map(|(_, r)| r)
+    }
+}
+
+#[wasm_bindgen]
+impl MonteCarlo {
+    /// Draws the distribution over the seeds of metric `k` (0 δλ(Ad), 1 ΔA, 2 ΔB, 3 δλ(A),
+    /// 4 ΔG) of subsystem `sub`, a row per solve; the current run's values marked when `lab`'s
+    /// last run is of this configuration, Table 2's when the setting is the paper's. Returns
+    /// the layout.
+    #[wasm_bindgen(js_name = drawDistribution)]
+    pub fn draw_distribution(&mut self, canvas: web_sys::HtmlCanvasElement, sub: u32, k: u32, lab: &Lab, dpr: f64) -> Result<JsValue, JsError> {
+        let paper = crate::studies::is_paper_setting(&self.config);
+        let seed = self.this_seed(lab).cloned();
+        let d = crate::figures::from_studies::distribution(self.result()?, sub as usize, k as usize, seed.as_ref(), paper);
+        let layout = crate::figures::distribution::draw(&canvas_area(canvas)?, &d, &crate::figures::Style::canvas(dpr)).map_err(figure_err)?;
+        to_js(&layout)
+    }
+
+    /// Draws the cloud of achieved poles eig(A + BF̂) of subsystem `sub` over the seeds against
+    /// the desired poles (`zoom` to the clouds). Returns the layout.
+    #[wasm_bindgen(js_name = drawCloud)]
+    pub fn draw_cloud(&mut self, canvas: web_sys::HtmlCanvasElement, sub: u32, zoom: bool, dpr: f64) -> Result<JsValue, JsError> {
+        let c = crate::figures::from_studies::pole_cloud(self.result()?, sub as usize, zoom);
+        let layout = crate::figures::cloud::draw(&canvas_area(canvas)?, &c, &crate::figures::Style::canvas(dpr)).map_err(figure_err)?;
+        to_js(&layout)
+    }
+
+    /// `montecarlo.svg` (the distributions) or `montecarlo-poles.svg` (the clouds), as the CLI's
+    /// `montecarlo --svg` writes them.
+    pub fn svg(&mut self, name: &str, lab: &Lab) -> Result<String, JsError> {
+        let paper = crate::studies::is_paper_setting(&self.config);
+        let seed = self.this_seed(lab).cloned();
+        let mc = self.result()?;
+        match name {
+            "montecarlo.svg" => crate::figures::compose::montecarlo_figure(mc, seed.as_ref(), paper),
+            "montecarlo-poles.svg" => crate::figures::compose::montecarlo_poles_figure(mc),
+            other => return Err(JsError::new(&format!("no figure {other}"))),
+        }
+        .map_err(figure_err)
     }
 }
 
@@ -262,6 +318,8 @@ pub struct Sweep {
     axis: crate::studies::SweepAxis,
     values: Vec<f64>,
     parts: Vec<Option<crate::studies::Outcomes>>,
+    /// The summary of `parts`, kept for the drawings until more seeds arrive.
+    summary: Option<crate::studies::SweepResult>,
 }
 
 #[wasm_bindgen]
@@ -271,7 +329,7 @@ impl Sweep {
     pub fn new(config: JsValue, axis: &str, values: Vec<f64>) -> Result<Sweep, JsError> {
         let c = config_from_js(config)?;
         let parts = vec![None; values.len()];
-        Ok(Sweep { config: c, axis: axis_of(axis)?, values, parts })
+        Ok(Sweep { config: c, axis: axis_of(axis)?, values, parts, summary: None })
     }
 
     /// Adds a worker's record for value number `index`.
@@ -282,13 +340,36 @@ impl Sweep {
             Some(acc) => acc.merge(o).map_err(js_err)?,
             None => *slot = Some(o),
         }
+        self.summary = None;
         Ok(())
     }
 
     /// The summary of the seeds so far (the CLI's `sweep --json` shape).
-    pub fn summary(&self) -> Result<JsValue, JsError> {
-        let parts: Vec<crate::studies::Outcomes> = self.parts.iter().map(|p| p.clone().ok_or_else(|| JsError::new("sweep: a value has no seeds yet"))).collect::<Result<_, _>>()?;
-        to_js(&crate::studies::sweep_summary(&self.config, self.axis, &self.values, &parts).map_err(js_err)?)
+    pub fn summary(&mut self) -> Result<JsValue, JsError> {
+        to_js(self.result()?)
+    }
+
+    /// Draws metric `k` (0 δλ(Ad), 1 ΔA, 4 ΔG, …) of subsystem `sub` along the sweep: median
+    /// and 10–90 % band per solve, the best and the current setting marked. Returns the layout.
+    pub fn draw(&mut self, canvas: web_sys::HtmlCanvasElement, sub: u32, k: u32, dpr: f64) -> Result<JsValue, JsError> {
+        let chart = crate::figures::from_studies::sweep_chart(self.result()?, sub as usize, k as usize);
+        let layout = crate::figures::sweep::draw(&canvas_area(canvas)?, &chart, &crate::figures::Style::canvas(dpr)).map_err(figure_err)?;
+        to_js(&layout)
+    }
+
+    /// The sweep figure as SVG (what the CLI's `sweep --svg` writes).
+    pub fn svg(&mut self) -> Result<String, JsError> {
+        crate::figures::compose::sweep_figure(self.result()?).map_err(figure_err)
+    }
+}
+
+impl Sweep {
+    fn result(&mut self) -> Result<&crate::studies::SweepResult, JsError> {
+        if self.summary.is_none() {
+            let parts: Vec<crate::studies::Outcomes> = self.parts.iter().map(|p| p.clone().ok_or_else(|| JsError::new("sweep: a value has no seeds yet"))).collect::<Result<_, _>>()?;
+            self.summary = Some(crate::studies::sweep_summary(&self.config, self.axis, &self.values, &parts).map_err(js_err)?);
+        }
+        self.summary.as_ref().ok_or_else(|| internal("no summary"))
     }
 }
 
@@ -298,6 +379,8 @@ impl Sweep {
 pub struct Lab {
     inner: crate::experiment::Lab,
     last: Option<(crate::config::Config, crate::experiment::RunResult)>,
+    /// The last validation on the plant, of `last`.
+    validation: Option<crate::studies::ValidationResult>,
 }
 
 #[wasm_bindgen]
@@ -305,7 +388,7 @@ impl Lab {
     /// A lab with empty caches.
     #[wasm_bindgen(constructor)]
     pub fn new() -> Lab {
-        Lab { inner: crate::experiment::Lab::new(), last: None }
+        Lab { inner: crate::experiment::Lab::new(), last: None, validation: None }
     }
 
     /// Runs the pipeline for a configuration object (missing fields take their defaults, unknown
@@ -325,6 +408,9 @@ impl Lab {
         let c = config_from_js(config)?;
         let r = self.inner.run(&c).map_err(js_err)?;
         let obj = run_to_js(&r)?;
+        if self.last.as_ref().is_none_or(|(c0, r0)| *c0 != c || r0.subsystems != r.subsystems) {
+            self.validation = None;
+        }
         self.last = Some((c, r));
         Ok(obj)
     }
@@ -349,10 +435,64 @@ impl Lab {
 
     /// Every gain of the last result on the nonlinear robot (see
     /// [`crate::studies::validate_gains`]); `settings` as `{tiltDeg, horizon, boundDeg}`.
-    pub fn validate(&self, settings: JsValue) -> Result<JsValue, JsError> {
+    pub fn validate(&mut self, settings: JsValue) -> Result<JsValue, JsError> {
         let (c, r) = self.last()?;
         let s: crate::studies::ValidationSettings = crate::config::from_value_with_path(value_from_js(settings, "validation")?, "validation").map_err(js_err)?;
-        to_js(&crate::studies::validate_gains(c, r, &s).map_err(js_err)?)
+        let v = crate::studies::validate_gains(c, r, &s).map_err(js_err)?;
+        let obj = to_js(&v)?;
+        self.validation = Some(v);
+        Ok(obj)
+    }
+
+    fn validation(&self) -> Result<&crate::studies::ValidationResult, JsError> {
+        self.validation.as_ref().ok_or_else(|| JsError::new("no validation yet: run validate first"))
+    }
+
+    /// Draws θb(t) of every gain of the last validation on the nonlinear robot; the linear
+    /// model's response dashed for the labels in `dashed` (comma-separated). Returns the layout.
+    #[wasm_bindgen(js_name = drawResponses)]
+    pub fn draw_responses(&self, canvas: web_sys::HtmlCanvasElement, dashed: &str, dpr: f64) -> Result<JsValue, JsError> {
+        let labels: Vec<&str> = dashed.split(',').map(str::trim).filter(|l| !l.is_empty()).collect();
+        let figure = crate::figures::from_studies::responses(self.validation()?, &labels);
+        let layout = crate::figures::responses::draw(&canvas_area(canvas)?, &figure, &crate::figures::Style::canvas(dpr)).map_err(figure_err)?;
+        to_js(&layout)
+    }
+
+    /// The frames of an animation source: `experiment` (the samples of the last run's record)
+    /// or `validation` (the samples of the horizon; a robot that fell shows its last state
+    /// from then on).
+    #[wasm_bindgen(js_name = frameCount)]
+    pub fn frame_count(&self, source: &str) -> Result<u32, JsError> {
+        match source {
+            "experiment" => Ok(self.last()?.1.time.len() as u32),
+            "validation" => Ok(self.validation()?.time.len() as u32),
+            other => Err(JsError::new(&format!("source must be experiment or validation (got \"{other}\")"))),
+        }
+    }
+
+    /// Draws frame `row` of the robot animation (side view and top view) from `source`
+    /// (`experiment`: the true states of the last run; `validation`: run `run` of the last
+    /// validation). A row past the end shows the last sample.
+    #[wasm_bindgen(js_name = drawRobot)]
+    pub fn draw_robot(&self, canvas: web_sys::HtmlCanvasElement, source: &str, run: u32, row: u32, dpr: f64) -> Result<JsValue, JsError> {
+        let (c, r) = self.last()?;
+        let frame = match source {
+            "experiment" => crate::figures::from_studies::robot_frame(&r.states, &r.time, row as usize, &c.robot),
+            "validation" => crate::figures::from_studies::validation_frame(self.validation()?, run as usize, row as usize, &c.robot).ok_or_else(|| JsError::new(&format!("the validation has no run {run}")))?,
+            other => return Err(JsError::new(&format!("source must be experiment or validation (got \"{other}\")"))),
+        };
+        let layout = crate::figures::robot_frame::draw(&canvas_area(canvas)?, &frame, &crate::figures::Style::canvas(dpr)).map_err(figure_err)?;
+        to_js(&layout)
+    }
+
+    /// The validation figure as SVG (`validation.svg`, what the CLI's `validate --svg` writes):
+    /// the responses, the linear ones dashed for `dashed`, and frames of the robot under `focus`
+    /// (empty: the first that fell, or the first identified gain).
+    #[wasm_bindgen(js_name = validationSvg)]
+    pub fn validation_svg(&self, dashed: &str, focus: &str) -> Result<String, JsError> {
+        let (c, _) = self.last()?;
+        let labels: Vec<&str> = dashed.split(',').map(str::trim).filter(|l| !l.is_empty()).collect();
+        crate::figures::compose::validation_figure(self.validation()?, &labels, Some(focus).filter(|f| !f.is_empty()), &c.robot).map_err(figure_err)
     }
 }
 

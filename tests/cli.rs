@@ -252,3 +252,28 @@ fn a_reader_that_closes_the_pipe_early_is_not_a_panic() {
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(out.status.code(), Some(0), "{err}");
 }
+
+#[test]
+fn the_studies_write_their_figures_with_svg_and_keep_json_on_stdout() {
+    let dir = std::env::temp_dir().join(format!("ddpp-cli-svg-{}", std::process::id()));
+    let d = dir.to_str().unwrap();
+    let (code, out, err) = ddpp(&["montecarlo", "--seeds", "3", "--json", "--svg", d], None);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).expect("stdout stays pure JSON");
+    assert_eq!(v["seeds"], 3);
+    assert!(err.contains("montecarlo.svg") && err.contains("montecarlo-poles.svg"), "{err}");
+    let (code, _, err) = ddpp(&["sweep", "--prefilter-order", "4..6", "--seeds", "2", "--svg", d], None);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = ddpp(&["validate", "--svg", d], None);
+    assert_eq!(code, 0, "{err}");
+    for name in ["montecarlo.svg", "montecarlo-poles.svg", "sweep-prefilter.svg", "validation.svg"] {
+        let svg = std::fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "{name} is not an SVG document");
+    }
+    // the default setting is the paper's: the Monte Carlo marks Table 2's values
+    assert!(std::fs::read_to_string(dir.join("montecarlo.svg")).unwrap().contains("paper (Table 2)"));
+    let (code, _, err) = ddpp(&["montecarlo", "--seeds", "2", "--svg"], None);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: --svg"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
