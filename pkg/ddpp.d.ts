@@ -26,10 +26,27 @@ export class Lab {
      */
     drawPoleMap(canvas: HTMLCanvasElement, sub: number, zoom: boolean, highlight: number, dpr: number): any;
     /**
+     * Draws θb(t) of every gain of the last validation on the nonlinear robot; the linear
+     * model's response dashed for the labels in `dashed` (comma-separated). Returns the layout.
+     */
+    drawResponses(canvas: HTMLCanvasElement, dashed: string, dpr: number): any;
+    /**
+     * Draws frame `row` of the robot animation (side view and top view) from `source`
+     * (`experiment`: the true states of the last run; `validation`: run `run` of the last
+     * validation). A row past the end shows the last sample.
+     */
+    drawRobot(canvas: HTMLCanvasElement, source: string, run: number, row: number, dpr: number): any;
+    /**
      * One of the paper's figures of the last result as SVG (`fig2-noise.svg` …
      * `fig5-poles.svg`; what `ddpp figures` writes).
      */
     figureSvg(name: string): string;
+    /**
+     * The frames of an animation source: `experiment` (the samples of the last run's record)
+     * or `validation` (the samples of the horizon; a robot that fell shows its last state
+     * from then on).
+     */
+    frameCount(source: string): number;
     /**
      * A lab with empty caches.
      */
@@ -65,6 +82,12 @@ export class Lab {
      * [`crate::studies::validate_gains`]); `settings` as `{tiltDeg, horizon, boundDeg}`.
      */
     validate(settings: any): any;
+    /**
+     * The validation figure as SVG (`validation.svg`, what the CLI's `validate --svg` writes):
+     * the responses, the linear ones dashed for `dashed`, and frames of the robot under `focus`
+     * (empty: the first that fell, or the first identified gain).
+     */
+    validationSvg(dashed: string, focus: string): string;
 }
 
 /**
@@ -79,6 +102,18 @@ export class MonteCarlo {
      */
     add(meta: any, data: Float64Array | number[]): number;
     /**
+     * Draws the cloud of achieved poles eig(A + BF̂) of subsystem `sub` over the seeds against
+     * the desired poles (`zoom` to the clouds). Returns the layout.
+     */
+    drawCloud(canvas: HTMLCanvasElement, sub: number, zoom: boolean, dpr: number): any;
+    /**
+     * Draws the distribution over the seeds of metric `k` (0 δλ(Ad), 1 ΔA, 2 ΔB, 3 δλ(A),
+     * 4 ΔG) of subsystem `sub`, a row per solve; the current run's values marked when `lab`'s
+     * last run is of this configuration, Table 2's when the setting is the paper's. Returns
+     * the layout.
+     */
+    drawDistribution(canvas: HTMLCanvasElement, sub: number, k: number, lab: Lab, dpr: number): any;
+    /**
      * A study of `config` varying `vary`.
      */
     constructor(config: any, vary: string);
@@ -86,6 +121,11 @@ export class MonteCarlo {
      * The summary of the seeds so far (the CLI's `montecarlo --json` shape).
      */
     summary(): any;
+    /**
+     * `montecarlo.svg` (the distributions) or `montecarlo-poles.svg` (the clouds), as the CLI's
+     * `montecarlo --svg` writes them.
+     */
+    svg(name: string, lab: Lab): string;
 }
 
 /**
@@ -99,6 +139,11 @@ export class Sweep {
      */
     add(index: number, meta: any, data: Float64Array | number[]): void;
     /**
+     * Draws metric `k` (0 δλ(Ad), 1 ΔA, 4 ΔG, …) of subsystem `sub` along the sweep: median
+     * and 10–90 % band per solve, the best and the current setting marked. Returns the layout.
+     */
+    draw(canvas: HTMLCanvasElement, sub: number, k: number, dpr: number): any;
+    /**
      * A sweep of `config` along `axis` over `values`.
      */
     constructor(config: any, axis: string, values: Float64Array | number[]);
@@ -106,6 +151,10 @@ export class Sweep {
      * The summary of the seeds so far (the CLI's `sweep --json` shape).
      */
     summary(): any;
+    /**
+     * The sweep figure as SVG (what the CLI's `sweep --svg` writes).
+     */
+    svg(): string;
 }
 
 /**
@@ -208,7 +257,10 @@ export interface InitOutput {
     readonly lab_csv: (a: number) => [number, number, number, number];
     readonly lab_drawPanel: (a: number, b: any, c: number, d: number, e: number, f: number) => [number, number, number];
     readonly lab_drawPoleMap: (a: number, b: any, c: number, d: number, e: number, f: number) => [number, number, number];
+    readonly lab_drawResponses: (a: number, b: any, c: number, d: number, e: number) => [number, number, number];
+    readonly lab_drawRobot: (a: number, b: any, c: number, d: number, e: number, f: number, g: number) => [number, number, number];
     readonly lab_figureSvg: (a: number, b: number, c: number) => [number, number, number, number];
+    readonly lab_frameCount: (a: number, b: number, c: number) => [number, number, number];
     readonly lab_new: () => number;
     readonly lab_panelSvg: (a: number, b: number, c: number, d: number, e: number, f: number, g: number) => [number, number, number, number];
     readonly lab_resultJson: (a: number) => [number, number, number, number];
@@ -216,9 +268,13 @@ export interface InitOutput {
     readonly lab_runFast: (a: number, b: any) => [number, number, number];
     readonly lab_simulations: (a: number) => number;
     readonly lab_validate: (a: number, b: any) => [number, number, number];
+    readonly lab_validationSvg: (a: number, b: number, c: number, d: number, e: number) => [number, number, number, number];
     readonly montecarlo_add: (a: number, b: any, c: number, d: number) => [number, number, number];
+    readonly montecarlo_drawCloud: (a: number, b: any, c: number, d: number, e: number) => [number, number, number];
+    readonly montecarlo_drawDistribution: (a: number, b: any, c: number, d: number, e: number, f: number) => [number, number, number];
     readonly montecarlo_new: (a: any, b: number, c: number) => [number, number, number];
     readonly montecarlo_summary: (a: number) => [number, number, number];
+    readonly montecarlo_svg: (a: number, b: number, c: number, d: number) => [number, number, number, number];
     readonly noiseValues: (a: number, b: number, c: number) => [number, number, number, number];
     readonly paperTable: () => [number, number, number];
     readonly parsePoles: (a: number, b: number, c: number, d: number, e: number) => [number, number, number];
@@ -227,8 +283,10 @@ export interface InitOutput {
     readonly start: () => void;
     readonly sweepChunk: (a: any, b: number, c: number, d: number, e: number, f: number, g: number) => [number, number, number];
     readonly sweep_add: (a: number, b: number, c: any, d: number, e: number) => [number, number];
+    readonly sweep_draw: (a: number, b: any, c: number, d: number, e: number) => [number, number, number];
     readonly sweep_new: (a: any, b: number, c: number, d: number, e: number) => [number, number, number];
     readonly sweep_summary: (a: number) => [number, number, number];
+    readonly sweep_svg: (a: number) => [number, number, number, number];
     readonly trapForTesting: () => void;
     readonly validateConfig: (a: any) => [number, number];
     readonly version: () => [number, number];

@@ -78,6 +78,47 @@ export class Lab {
         return takeFromExternrefTable0(ret[0]);
     }
     /**
+     * Draws θb(t) of every gain of the last validation on the nonlinear robot; the linear
+     * model's response dashed for the labels in `dashed` (comma-separated). Returns the layout.
+     * @param {HTMLCanvasElement} canvas
+     * @param {string} dashed
+     * @param {number} dpr
+     * @returns {any}
+     */
+    drawResponses(canvas, dashed, dpr) {
+        const val2 = +dpr;
+        const ptr0 = passStringToWasm0(dashed, wasm.__wbindgen_malloc, wasm.__wbindgen_realloc);
+        const len0 = WASM_VECTOR_LEN;
+        const ret = wasm.lab_drawResponses(this.__wbg_ptr, canvas, ptr0, len0, val2);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        return takeFromExternrefTable0(ret[0]);
+    }
+    /**
+     * Draws frame `row` of the robot animation (side view and top view) from `source`
+     * (`experiment`: the true states of the last run; `validation`: run `run` of the last
+     * validation). A row past the end shows the last sample.
+     * @param {HTMLCanvasElement} canvas
+     * @param {string} source
+     * @param {number} run
+     * @param {number} row
+     * @param {number} dpr
+     * @returns {any}
+     */
+    drawRobot(canvas, source, run, row, dpr) {
+        const val2 = +run;
+        const val3 = +row;
+        const val4 = +dpr;
+        const ptr0 = passStringToWasm0(source, wasm.__wbindgen_malloc, wasm.__wbindgen_realloc);
+        const len0 = WASM_VECTOR_LEN;
+        const ret = wasm.lab_drawRobot(this.__wbg_ptr, canvas, ptr0, len0, val2, val3, val4);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        return takeFromExternrefTable0(ret[0]);
+    }
+    /**
      * One of the paper's figures of the last result as SVG (`fig2-noise.svg` …
      * `fig5-poles.svg`; what `ddpp figures` writes).
      * @param {string} name
@@ -102,6 +143,22 @@ export class Lab {
         } finally {
             wasm.__wbindgen_free(deferred3_0, deferred3_1, 1);
         }
+    }
+    /**
+     * The frames of an animation source: `experiment` (the samples of the last run's record)
+     * or `validation` (the samples of the horizon; a robot that fell shows its last state
+     * from then on).
+     * @param {string} source
+     * @returns {number}
+     */
+    frameCount(source) {
+        const ptr0 = passStringToWasm0(source, wasm.__wbindgen_malloc, wasm.__wbindgen_realloc);
+        const len0 = WASM_VECTOR_LEN;
+        const ret = wasm.lab_frameCount(this.__wbg_ptr, ptr0, len0);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        return ret[0] >>> 0;
     }
     /**
      * A lab with empty caches.
@@ -218,6 +275,43 @@ export class Lab {
         }
         return takeFromExternrefTable0(ret[0]);
     }
+    /**
+     * The validation figure as SVG (`validation.svg`, what the CLI's `validate --svg` writes):
+     * the responses, the linear ones dashed for `dashed`, and frames of the robot under `focus`
+     * (empty: the first that fell, or the first identified gain).
+     * @param {string} dashed
+     * @param {string} focus
+     * @returns {string}
+     */
+    validationSvg(dashed, focus) {
+        let deferred4_0;
+        let deferred4_1;
+        try {
+            let ptr0, len0, ptr1, len1;
+            try {
+                ptr0 = passStringToWasm0(dashed, wasm.__wbindgen_malloc, wasm.__wbindgen_realloc);
+                len0 = WASM_VECTOR_LEN;
+                ptr1 = passStringToWasm0(focus, wasm.__wbindgen_malloc, wasm.__wbindgen_realloc);
+                len1 = WASM_VECTOR_LEN;
+            } catch (e) {
+                if (ptr1) { wasm.__wbindgen_free(ptr1, len1 * 1, 1); }
+                if (ptr0) { wasm.__wbindgen_free(ptr0, len0 * 1, 1); }
+                throw e;
+            }
+            const ret = wasm.lab_validationSvg(this.__wbg_ptr, ptr0, len0, ptr1, len1);
+            var ptr3 = ret[0];
+            var len3 = ret[1];
+            if (ret[3]) {
+                ptr3 = 0; len3 = 0;
+                throw takeFromExternrefTable0(ret[2]);
+            }
+            deferred4_0 = ptr3;
+            deferred4_1 = len3;
+            return getStringFromWasm0(ptr3, len3);
+        } finally {
+            wasm.__wbindgen_free(deferred4_0, deferred4_1, 1);
+        }
+    }
 }
 if (Symbol.dispose) Lab.prototype[Symbol.dispose] = Lab.prototype.free;
 
@@ -252,6 +346,42 @@ export class MonteCarlo {
         return ret[0] >>> 0;
     }
     /**
+     * Draws the cloud of achieved poles eig(A + BF̂) of subsystem `sub` over the seeds against
+     * the desired poles (`zoom` to the clouds). Returns the layout.
+     * @param {HTMLCanvasElement} canvas
+     * @param {number} sub
+     * @param {boolean} zoom
+     * @param {number} dpr
+     * @returns {any}
+     */
+    drawCloud(canvas, sub, zoom, dpr) {
+        const ret = wasm.montecarlo_drawCloud(this.__wbg_ptr, canvas, sub, zoom, dpr);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        return takeFromExternrefTable0(ret[0]);
+    }
+    /**
+     * Draws the distribution over the seeds of metric `k` (0 δλ(Ad), 1 ΔA, 2 ΔB, 3 δλ(A),
+     * 4 ΔG) of subsystem `sub`, a row per solve; the current run's values marked when `lab`'s
+     * last run is of this configuration, Table 2's when the setting is the paper's. Returns
+     * the layout.
+     * @param {HTMLCanvasElement} canvas
+     * @param {number} sub
+     * @param {number} k
+     * @param {Lab} lab
+     * @param {number} dpr
+     * @returns {any}
+     */
+    drawDistribution(canvas, sub, k, lab, dpr) {
+        _assertClass(lab, Lab);
+        const ret = wasm.montecarlo_drawDistribution(this.__wbg_ptr, canvas, sub, k, lab.__wbg_ptr, dpr);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        return takeFromExternrefTable0(ret[0]);
+    }
+    /**
      * A study of `config` varying `vary`.
      * @param {any} config
      * @param {string} vary
@@ -277,6 +407,34 @@ export class MonteCarlo {
             throw takeFromExternrefTable0(ret[1]);
         }
         return takeFromExternrefTable0(ret[0]);
+    }
+    /**
+     * `montecarlo.svg` (the distributions) or `montecarlo-poles.svg` (the clouds), as the CLI's
+     * `montecarlo --svg` writes them.
+     * @param {string} name
+     * @param {Lab} lab
+     * @returns {string}
+     */
+    svg(name, lab) {
+        let deferred3_0;
+        let deferred3_1;
+        try {
+            _assertClass(lab, Lab);
+            const ptr0 = passStringToWasm0(name, wasm.__wbindgen_malloc, wasm.__wbindgen_realloc);
+            const len0 = WASM_VECTOR_LEN;
+            const ret = wasm.montecarlo_svg(this.__wbg_ptr, ptr0, len0, lab.__wbg_ptr);
+            var ptr2 = ret[0];
+            var len2 = ret[1];
+            if (ret[3]) {
+                ptr2 = 0; len2 = 0;
+                throw takeFromExternrefTable0(ret[2]);
+            }
+            deferred3_0 = ptr2;
+            deferred3_1 = len2;
+            return getStringFromWasm0(ptr2, len2);
+        } finally {
+            wasm.__wbindgen_free(deferred3_0, deferred3_1, 1);
+        }
     }
 }
 if (Symbol.dispose) MonteCarlo.prototype[Symbol.dispose] = MonteCarlo.prototype.free;
@@ -309,6 +467,22 @@ export class Sweep {
         if (ret[1]) {
             throw takeFromExternrefTable0(ret[0]);
         }
+    }
+    /**
+     * Draws metric `k` (0 δλ(Ad), 1 ΔA, 4 ΔG, …) of subsystem `sub` along the sweep: median
+     * and 10–90 % band per solve, the best and the current setting marked. Returns the layout.
+     * @param {HTMLCanvasElement} canvas
+     * @param {number} sub
+     * @param {number} k
+     * @param {number} dpr
+     * @returns {any}
+     */
+    draw(canvas, sub, k, dpr) {
+        const ret = wasm.sweep_draw(this.__wbg_ptr, canvas, sub, k, dpr);
+        if (ret[2]) {
+            throw takeFromExternrefTable0(ret[1]);
+        }
+        return takeFromExternrefTable0(ret[0]);
     }
     /**
      * A sweep of `config` along `axis` over `values`.
@@ -346,6 +520,28 @@ export class Sweep {
             throw takeFromExternrefTable0(ret[1]);
         }
         return takeFromExternrefTable0(ret[0]);
+    }
+    /**
+     * The sweep figure as SVG (what the CLI's `sweep --svg` writes).
+     * @returns {string}
+     */
+    svg() {
+        let deferred2_0;
+        let deferred2_1;
+        try {
+            const ret = wasm.sweep_svg(this.__wbg_ptr);
+            var ptr1 = ret[0];
+            var len1 = ret[1];
+            if (ret[3]) {
+                ptr1 = 0; len1 = 0;
+                throw takeFromExternrefTable0(ret[2]);
+            }
+            deferred2_0 = ptr1;
+            deferred2_1 = len1;
+            return getStringFromWasm0(ptr1, len1);
+        } finally {
+            wasm.__wbindgen_free(deferred2_0, deferred2_1, 1);
+        }
     }
 }
 if (Symbol.dispose) Sweep.prototype[Symbol.dispose] = Sweep.prototype.free;
@@ -682,6 +878,9 @@ function __wbg_get_imports() {
             const ret = arg0.call(arg1);
             return ret;
         }, arguments); },
+        __wbg_closePath_e9e11e034c5d75a3: function(arg0) {
+            arg0.closePath();
+        },
         __wbg_deleteProperty_3ad7a085da623822: function() { return handleError(function (arg0, arg1) {
             const ret = Reflect.deleteProperty(arg0, arg1);
             return ret;
@@ -952,6 +1151,12 @@ function addToExternrefTable0(obj) {
     const idx = wasm.__externref_table_alloc();
     wasm.__wbindgen_externrefs.set(idx, obj);
     return idx;
+}
+
+function _assertClass(instance, klass) {
+    if (!(instance instanceof klass)) {
+        throw new Error(`expected instance of ${klass.name}`);
+    }
 }
 
 function debugString(val) {

@@ -283,7 +283,7 @@ impl MonteCarlo {
         let paper = crate::studies::is_paper_setting(&self.config);
         let seed = self.this_seed(lab).cloned();
         let d = crate::figures::from_studies::distribution(self.result()?, sub as usize, k as usize, seed.as_ref(), paper);
-        let layout = crate::figures::distribution::draw(&canvas_area(canvas)?, &d, &crate::figures::Style::canvas(dpr)).map_err(figure_err)?;
+        let layout = on_canvas(canvas, |area| crate::figures::distribution::draw(area, &d, &crate::figures::Style::canvas(dpr)))?;
         to_js(&layout)
     }
 
@@ -292,7 +292,7 @@ impl MonteCarlo {
     #[wasm_bindgen(js_name = drawCloud)]
     pub fn draw_cloud(&mut self, canvas: web_sys::HtmlCanvasElement, sub: u32, zoom: bool, dpr: f64) -> Result<JsValue, JsError> {
         let c = crate::figures::from_studies::pole_cloud(self.result()?, sub as usize, zoom);
-        let layout = crate::figures::cloud::draw(&canvas_area(canvas)?, &c, &crate::figures::Style::canvas(dpr)).map_err(figure_err)?;
+        let layout = on_canvas(canvas, |area| crate::figures::cloud::draw(area, &c, &crate::figures::Style::canvas(dpr)))?;
         to_js(&layout)
     }
 
@@ -353,7 +353,7 @@ impl Sweep {
     /// and 10–90 % band per solve, the best and the current setting marked. Returns the layout.
     pub fn draw(&mut self, canvas: web_sys::HtmlCanvasElement, sub: u32, k: u32, dpr: f64) -> Result<JsValue, JsError> {
         let chart = crate::figures::from_studies::sweep_chart(self.result()?, sub as usize, k as usize);
-        let layout = crate::figures::sweep::draw(&canvas_area(canvas)?, &chart, &crate::figures::Style::canvas(dpr)).map_err(figure_err)?;
+        let layout = on_canvas(canvas, |area| crate::figures::sweep::draw(area, &chart, &crate::figures::Style::canvas(dpr)))?;
         to_js(&layout)
     }
 
@@ -454,7 +454,7 @@ impl Lab {
     pub fn draw_responses(&self, canvas: web_sys::HtmlCanvasElement, dashed: &str, dpr: f64) -> Result<JsValue, JsError> {
         let labels: Vec<&str> = dashed.split(',').map(str::trim).filter(|l| !l.is_empty()).collect();
         let figure = crate::figures::from_studies::responses(self.validation()?, &labels);
-        let layout = crate::figures::responses::draw(&canvas_area(canvas)?, &figure, &crate::figures::Style::canvas(dpr)).map_err(figure_err)?;
+        let layout = on_canvas(canvas, |area| crate::figures::responses::draw(area, &figure, &crate::figures::Style::canvas(dpr)))?;
         to_js(&layout)
     }
 
@@ -481,7 +481,7 @@ impl Lab {
             "validation" => crate::figures::from_studies::validation_frame(self.validation()?, run as usize, row as usize, &c.robot).ok_or_else(|| JsError::new(&format!("the validation has no run {run}")))?,
             other => return Err(JsError::new(&format!("source must be experiment or validation (got \"{other}\")"))),
         };
-        let layout = crate::figures::robot_frame::draw(&canvas_area(canvas)?, &frame, &crate::figures::Style::canvas(dpr)).map_err(figure_err)?;
+        let layout = on_canvas(canvas, |area| crate::figures::robot_frame::draw(area, &frame, &crate::figures::Style::canvas(dpr)))?;
         to_js(&layout)
     }
 
@@ -508,13 +508,16 @@ fn panel<'a>(config: &crate::config::Config, run: &'a crate::experiment::RunResu
     }
 }
 
-fn canvas_area(canvas: web_sys::HtmlCanvasElement) -> Result<plotters::drawing::DrawingArea<plotters_canvas::CanvasBackend, plotters::coord::Shift>, JsError> {
-    use plotters::prelude::IntoDrawingArea;
-    let backend = plotters_canvas::CanvasBackend::with_canvas_object(canvas).ok_or_else(|| internal("the canvas has no 2D context"))?;
-    let area = backend.into_drawing_area();
+/// Draws on `canvas` through the one type-erased backend (see [`crate::figures::surface`]), on a
+/// cleared background.
+fn on_canvas<T>(canvas: web_sys::HtmlCanvasElement, draw: impl FnOnce(&Area<'_>) -> Result<T, crate::figures::FigureError>) -> Result<T, JsError> {
+    let mut backend = plotters_canvas::CanvasBackend::with_canvas_object(canvas).ok_or_else(|| internal("the canvas has no 2D context"))?;
+    let area = crate::figures::surface::area_over(&mut backend);
     area.fill(&crate::figures::palette::BACKGROUND).map_err(|e| internal(e.to_string()))?;
-    Ok(area)
+    draw(&area).map_err(figure_err)
 }
+
+type Area<'a> = plotters::drawing::DrawingArea<crate::figures::surface::DynBackend<'a>, plotters::coord::Shift>;
 
 fn figure_err(e: crate::figures::FigureError) -> JsError {
     internal(format!("drawing: {}", e.message))
@@ -532,7 +535,7 @@ impl Lab {
         let mut map = crate::figures::from_run::pole_map(r, sub as usize);
         map.zoom = zoom;
         map.highlight = usize::try_from(highlight).ok();
-        let layout = crate::figures::polemap::draw(&canvas_area(canvas)?, &map, &crate::figures::Style::canvas(dpr)).map_err(figure_err)?;
+        let layout = on_canvas(canvas, |area| crate::figures::polemap::draw(area, &map, &crate::figures::Style::canvas(dpr)))?;
         to_js(&layout)
     }
 
@@ -542,7 +545,7 @@ impl Lab {
     pub fn draw_panel(&self, canvas: web_sys::HtmlCanvasElement, kind: &str, index: u32, dpr: f64) -> Result<JsValue, JsError> {
         let (c, r) = self.last()?;
         let figure = panel(c, r, kind, index)?;
-        let layout = crate::figures::timeseries::draw(&canvas_area(canvas)?, &figure, &crate::figures::Style::canvas(dpr)).map_err(figure_err)?;
+        let layout = on_canvas(canvas, |area| crate::figures::timeseries::draw(area, &figure, &crate::figures::Style::canvas(dpr)))?;
         to_js(&layout)
     }
 
@@ -550,12 +553,12 @@ impl Lab {
     /// `width` × `height` CSS pixels, from the same drawing code (the page's "SVG" export).
     #[wasm_bindgen(js_name = panelSvg)]
     pub fn panel_svg(&self, kind: &str, index: u32, width: u32, height: u32, zoom: bool) -> Result<String, JsError> {
-        use plotters::prelude::IntoDrawingArea;
         let (c, r) = self.last()?;
         let (w, h) = (width.clamp(100, 4000), height.clamp(100, 4000));
         let mut out = String::new();
         {
-            let area = plotters::prelude::SVGBackend::with_string(&mut out, (w, h)).into_drawing_area();
+            let mut backend = plotters::prelude::SVGBackend::with_string(&mut out, (w, h));
+            let area = crate::figures::surface::area_over(&mut backend);
             area.fill(&crate::figures::palette::BACKGROUND).map_err(|e| internal(e.to_string()))?;
             let style = crate::figures::Style::svg();
             if kind == "poles" {

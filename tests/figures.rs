@@ -690,3 +690,37 @@ fn tick_labels_and_the_frame_sit_where_to_pixel_puts_their_values() {
     let (ph, _) = layout.to_pixel(0.5, 0.0);
     assert!((ph - (p0 + p1) / 2.0).abs() < 1e-9);
 }
+
+#[test]
+fn the_type_erased_backend_draws_exactly_what_the_backend_itself_draws() {
+    // The module draws every chart through figures::surface::DynBackend (one compiled copy per
+    // chart); the SVG must be byte for byte what drawing on SVGBackend directly gives.
+    let (run, config) = default_run();
+    let style = Style::svg();
+    let via_dyn = |draw: &dyn Fn(&DrawingArea<ddpp::figures::surface::DynBackend<'_>, Shift>) -> Layout| {
+        let mut svg = String::new();
+        let layout = {
+            let mut backend = SVGBackend::with_string(&mut svg, (640, 480));
+            let root = ddpp::figures::surface::area_over(&mut backend);
+            let layout = draw(&root);
+            root.present().expect("present");
+            layout
+        };
+        (svg, layout)
+    };
+    let map = from_run::pole_map(run, 0);
+    let direct = render_poles(&map, (640, 480), &style);
+    let erased = via_dyn(&|a| polemap::draw(a, &map, &style).expect("pole map draws"));
+    assert!(direct.0.len() > 1000 && direct.0.contains("<text"), "the pole map draws text and shapes");
+    assert_eq!(direct.0, erased.0, "pole map");
+    assert_eq!(direct.1, erased.1);
+    let fig = from_run::response(run, config, 1);
+    let direct = render_series(&fig, (640, 480), &style);
+    let erased = via_dyn(&|a| timeseries::draw(a, &fig, &style).expect("time series draws"));
+    assert_eq!(direct.0, erased.0, "time series");
+    let frame = ddpp::figures::from_studies::robot_frame(&run.states, &run.time, 100, &config.robot);
+    let direct = render_with((640, 480), |a| ddpp::figures::robot_frame::draw(a, &frame, &style).expect("robot frame draws"));
+    let erased = via_dyn(&|a| ddpp::figures::robot_frame::draw(a, &frame, &style).expect("robot frame draws"));
+    assert!(direct.0.contains("<circle") && direct.0.contains("<polygon"), "the robot frame fills shapes");
+    assert_eq!(direct.0, erased.0, "robot frame");
+}

@@ -24,7 +24,7 @@
 //! [`montecarlo_figures`] returns the two Monte Carlo figures as `(file name, SVG)`.
 
 use plotters::coord::Shift;
-use plotters::prelude::{DrawingArea, DrawingAreaErrorKind, DrawingBackend, IntoDrawingArea, SVGBackend};
+use plotters::prelude::{DrawingArea, DrawingAreaErrorKind, DrawingBackend, SVGBackend};
 use plotters::style::text_anchor::{HPos, VPos};
 
 use crate::config::{Config, ExcitationKind};
@@ -34,6 +34,7 @@ use crate::studies::{MonteCarloResult, SweepAxis, SweepResult, ValidationResult}
 
 use super::marks::fill_rect;
 use super::text::{self, Label};
+use super::surface::{area_over, DynBackend};
 use super::{cloud, distribution, from_run, from_studies, palette, polemap, responses, robot_frame, sweep, timeseries, FigureError, PixelRect, Style};
 
 /// Width of every figure (SVG user units = CSS px).
@@ -80,14 +81,15 @@ fn draw_header<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, sheet: &Sheet,
 /// Renders `sheet`, calling `panel(i, area, style)` for panel i (row-major).
 fn render<F>(sheet: &Sheet, mut panel: F) -> Result<String, FigureError>
 where
-    F: FnMut(usize, &DrawingArea<SVGBackend<'_>, Shift>, &Style) -> Result<(), FigureError>,
+    F: FnMut(usize, &DrawingArea<DynBackend<'_>, Shift>, &Style) -> Result<(), FigureError>,
 {
     let style = Style::svg();
     let header = sheet.header_height().ceil() as u32;
     let height = header + sheet.rows as u32 * sheet.panel_height + MARGIN as u32;
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
+        let mut backend = SVGBackend::with_string(&mut svg, (WIDTH, height));
+        let root = area_over(&mut backend);
         draw_header(&root, sheet, &style, height).map_err(FigureError::from_drawing)?;
         let body = root.margin(header, MARGIN as u32, 0, 0);
         for (i, area) in body.split_evenly((sheet.rows, sheet.cols)).iter().enumerate() {
@@ -102,14 +104,15 @@ where
 /// `panel(i, area, style)` for panel i (row-major over all rows).
 fn render_rows<F>(sheet: &Sheet, rows: &[(u32, usize)], mut panel: F) -> Result<String, FigureError>
 where
-    F: FnMut(usize, &DrawingArea<SVGBackend<'_>, Shift>, &Style) -> Result<(), FigureError>,
+    F: FnMut(usize, &DrawingArea<DynBackend<'_>, Shift>, &Style) -> Result<(), FigureError>,
 {
     let style = Style::svg();
     let header = sheet.header_height().ceil() as u32;
     let height = header + rows.iter().map(|r| r.0).sum::<u32>() + MARGIN as u32;
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
+        let mut backend = SVGBackend::with_string(&mut svg, (WIDTH, height));
+        let root = area_over(&mut backend);
         draw_header(&root, sheet, &style, height).map_err(FigureError::from_drawing)?;
         let mut rest = root.margin(header, MARGIN as u32, 0, 0);
         let mut i = 0;

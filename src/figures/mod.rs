@@ -50,6 +50,7 @@ pub mod palette;
 pub mod polemap;
 pub mod responses;
 pub mod robot_frame;
+pub mod surface;
 pub mod sweep;
 pub mod timeseries;
 
