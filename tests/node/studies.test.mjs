@@ -1,0 +1,295 @@
+// The page side of the studies (www/studies.js) in node, with in-process fake workers that run
+// protocol.js's handler on the real module: dynamic hand-out, merging in seed order, progress
+// and partial summaries, cancellation, a trap replaced once and failing twice, and the
+// main-thread fallback.   node --test tests/node/
+
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { handleMessage, transferList } from '../../www/protocol.js';
+import { StudyRunner, poolSize } from '../../www/studies.js';
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
+const api = await import(path.join(ROOT, 'pkg', 'ddpp.js'));
+api.initSync({ module: fs.readFileSync(path.join(ROOT, 'pkg', 'ddpp_bg.wasm')) });
+const config = api.defaults();
+
+/**
+ * A factory of fake workers: each answers with protocol.js's handler on `api` after `delay(n)`
+ * ms (n: its request count), its replies structured-cloned with their transfer lists as
+ * postMessage does. `wrap(api, workerNumber, requestNumber)` may replace the api for one request.
+ */
+function fakeWorkers({ delay = () => 0, wrap = (a) => a, ready = true } = {}) {
+  const made = [];
+  const create = () => {
+    const number = made.length;
+    const listeners = { message: [], error: [], messageerror: [] };
+    let requests = 0;
+    const emit = (type, event) => setTimeout(() => {
+      if (!worker.terminated) for (const f of listeners[type]) f(event);
+    }, 0);
+    const worker = {
+      terminated: false,
+      requests: 0,
+      addEventListener(type, f) { listeners[type].push(f); },
+      postMessage(message) {
+        const copy = structuredClone(message);
+        const n = requests++;
+        worker.requests = requests;
+        setTimeout(() => {
+          if (worker.terminated) return;
+          handleMessage(wrap(api, number, n), copy, (reply, transfer) => emit('message', { data: structuredClone(reply, { transfer }) }));
+        }, delay(n));
+      },
+      terminate() { worker.terminated = true; },
+    };
+    if (ready === true) emit('message', { data: { type: 'ready' } });
+    else if (ready === 'unavailable') emit('message', { data: { type: 'unavailable', message: 'no module here' } });
+    else if (ready === 'error') emit('error', { message: 'SyntaxError: Cannot use import statement outside a module', preventDefault() {} });
+    made.push(worker);
+    return worker;
+  };
+  return { create, made };
+}
+
+/** Schedules main-thread slices on the next macrotask (node has no animation frames). */
+const frame = (f) => setImmediate(f);
+
+/** Collects every callback of a study. */
+function recorder() {
+  const log = { progress: [], summaries: [], ends: [] };
+  log.callbacks = {
+    onProgress: (p) => log.progress.push(p),
+    onSummary: (s, info) => log.summaries.push({ s, info }),
+    onEnd: (o) => log.ends.push(o),
+  };
+  return log;
+}
+
+/** The summary of one runSeeds call over every seed. */
+function singleMonteCarlo(vary, seeds) {
+  const record = api.runSeeds(config, vary, 0, seeds);
+  const acc = new api.MonteCarlo(config, vary);
+  acc.add(record, record.data);
+  const s = acc.summary();
+  acc.free();
+  return s;
+}
+
+/** The summary of one sweepChunk call over every seed. */
+function singleSweep(axis, values, seeds) {
+  const records = api.sweepChunk(config, axis, values, 0, seeds);
+  const acc = new api.Sweep(config, axis, values);
+  records.forEach((r, i) => acc.add(i, r, r.data));
+  const s = acc.summary();
+  acc.free();
+  return s;
+}
+
+/** Asserts the progress reports only grow and end at the total. */
+function assertProgress(log, total) {
+  const done = log.progress.map((p) => p.done);
+  assert.equal(done[0], 0);
+  for (let i = 1; i < done.length; i++) assert.ok(done[i] >= done[i - 1], `progress went back: ${done}`);
+  assert.equal(done.at(-1), total);
+  assert.ok(log.progress.every((p) => p.total === total && p.merged <= p.done));
+}
+
+test('poolSize follows the cores, 1 … 8', () => {
+  assert.deepEqual([undefined, 0, 1, 2, 8, 64, 2.5, '4'].map((n) => poolSize(n)), [1, 1, 1, 2, 8, 8, 1, 1]);
+});
+
+test('a Monte Carlo study on 3 workers with uneven delays gives exactly the single call\'s summary', async () => {
+  const fakes = fakeWorkers({ delay: (n) => (n * 7) % 5 });
+  const runner = new StudyRunner(api, { workers: 3, createWorker: fakes.create, summaryIntervalMs: 0, frame });
+  const log = recorder();
+  const outcome = await runner.runMonteCarlo({ config, seeds: 60, vary: 'noise' }, log.callbacks);
+  assert.equal(outcome.status, 'done', outcome.error?.message);
+  assert.equal(outcome.mode, 'workers');
+  assert.deepEqual(outcome.summary, singleMonteCarlo('noise', 60));
+  assert.equal(outcome.seeds, 60);
+  assertProgress(log, 60);
+  assert.equal(fakes.made.length, 3);
+  assert.ok(fakes.made.every((w) => w.requests >= 2), 'every worker asked for more chunks');
+  const partial = log.summaries.filter((x) => !x.info.final);
+  assert.ok(partial.length >= 2, 'partial summaries arrived');
+  assert.ok(partial.every((x, i) => i === 0 || x.s.seeds >= partial[i - 1].s.seeds));
+  assert.deepEqual(log.summaries.filter((x) => x.info.final).length, 1);
+  assert.equal(log.summaries.at(-1).info.final, true);
+  assert.deepEqual(log.ends, [outcome]);
+  // The pool stays for the next study.
+  assert.equal(runner.workerCount, 3);
+  const again = await runner.runMonteCarlo({ config, seeds: 6, vary: 'both' });
+  assert.equal(again.status, 'done');
+  assert.deepEqual(again.summary, singleMonteCarlo('both', 6));
+  assert.equal(fakes.made.length, 3, 'no new workers for the second study');
+});
+
+test('a sweep on 2 workers gives the single call\'s summary and best value', async () => {
+  const values = [1, 2, 3, 4, 5, 6, 7, 8];
+  const fakes = fakeWorkers({ delay: (n) => (n % 2) * 3 });
+  const runner = new StudyRunner(api, { workers: 2, createWorker: fakes.create, frame });
+  const log = recorder();
+  const outcome = await runner.runSweep({ config, axis: 'prefilterOrder', values, seeds: 10 }, log.callbacks);
+  assert.equal(outcome.status, 'done', outcome.error?.message);
+  const whole = singleSweep('prefilterOrder', values, 10);
+  assert.deepEqual(outcome.summary, whole);
+  assert.equal(outcome.summary.best, whole.best);
+  assertProgress(log, 10);
+});
+
+test('partial summaries are throttled to the interval', async () => {
+  const fakes = fakeWorkers({ delay: () => 1 });
+  const runner = new StudyRunner(api, { workers: 2, createWorker: fakes.create, summaryIntervalMs: 60, frame });
+  const log = recorder();
+  const stamps = [];
+  log.callbacks.onSummary = (s, info) => stamps.push({ t: performance.now(), final: info.final });
+  const outcome = await runner.runMonteCarlo({ config, seeds: 200, vary: 'noise' }, log.callbacks);
+  assert.equal(outcome.status, 'done');
+  const partial = stamps.filter((x) => !x.final);
+  for (let i = 1; i < partial.length; i++) assert.ok(partial[i].t - partial[i - 1].t >= 59, `summaries ${partial[i].t - partial[i - 1].t} ms apart`);
+  assert.equal(stamps.filter((x) => x.final).length, 1);
+});
+
+test('cancel stops the study at once: no more progress, workers terminated', async () => {
+  const fakes = fakeWorkers({ delay: () => 5 });
+  const runner = new StudyRunner(api, { workers: 2, createWorker: fakes.create, frame });
+  const log = recorder();
+  let cancelled = false;
+  log.callbacks.onProgress = (p) => {
+    log.progress.push(p);
+    if (p.done >= 20 && !cancelled) {
+      cancelled = true;
+      assert.equal(runner.cancel(), true);
+    }
+  };
+  const outcome = await runner.runMonteCarlo({ config, seeds: 400, vary: 'noise' }, log.callbacks);
+  assert.equal(outcome.status, 'cancelled');
+  assert.ok(outcome.done < 400);
+  const count = log.progress.length;
+  await new Promise((r) => setTimeout(r, 100));
+  assert.equal(log.progress.length, count, 'no progress after cancel');
+  assert.ok(fakes.made.every((w) => w.terminated));
+  assert.equal(runner.workerCount, 0);
+  assert.equal(runner.busy, false);
+  assert.equal(runner.cancel(), false);
+  // The next study creates fresh workers.
+  const next = await runner.runMonteCarlo({ config, seeds: 5 });
+  assert.equal(next.status, 'done');
+  assert.ok(fakes.made.length > 2);
+  assert.ok(fakes.made.slice(2).every((w) => !w.terminated));
+});
+
+test('starting a study cancels the running one', async () => {
+  const fakes = fakeWorkers({ delay: () => 5 });
+  const runner = new StudyRunner(api, { workers: 2, createWorker: fakes.create, frame });
+  const first = runner.runMonteCarlo({ config, seeds: 300 });
+  const second = runner.runMonteCarlo({ config, seeds: 4 });
+  assert.equal((await first).status, 'cancelled');
+  const s = await second;
+  assert.equal(s.status, 'done');
+  assert.deepEqual(s.summary, singleMonteCarlo('noise', 4));
+});
+
+test('a worker whose module traps is replaced and its chunk re-run: the numbers are unchanged', async () => {
+  const trapOnce = (a, worker, request) => (worker === 0 && request === 1 ? { runSeeds() { throw new WebAssembly.RuntimeError('unreachable'); } } : a);
+  const fakes = fakeWorkers({ wrap: trapOnce });
+  const runner = new StudyRunner(api, { workers: 2, createWorker: fakes.create, frame });
+  const outcome = await runner.runMonteCarlo({ config, seeds: 40, vary: 'noise' });
+  assert.equal(outcome.status, 'done', outcome.error?.message);
+  assert.equal(outcome.restarts, 1);
+  assert.equal(fakes.made.length, 3);
+  assert.equal(fakes.made[0].terminated, true);
+  assert.deepEqual(outcome.summary, singleMonteCarlo('noise', 40));
+});
+
+test('a second trap on the same chunk fails the study with a message', async () => {
+  let trapped = 0;
+  const alwaysOnChunk3 = (a) => ({
+    runSeeds(c, vary, from, to) {
+      if (from <= 30 && to > 30) {
+        trapped += 1;
+        throw new WebAssembly.RuntimeError('unreachable');
+      }
+      return a.runSeeds(c, vary, from, to);
+    },
+  });
+  const fakes = fakeWorkers({ wrap: alwaysOnChunk3 });
+  const runner = new StudyRunner(api, { workers: 2, createWorker: fakes.create, frame });
+  const log = recorder();
+  const outcome = await runner.runMonteCarlo({ config, seeds: 60, vary: 'noise' }, log.callbacks);
+  assert.equal(outcome.status, 'failed');
+  assert.equal(outcome.error.trap, true);
+  assert.match(outcome.error.message, /crashed twice on seeds \d+–\d+/);
+  assert.equal(trapped, 2);
+  assert.equal(runner.workerCount, 0);
+  assert.ok(fakes.made.every((w) => w.terminated));
+});
+
+test('a setting the module refuses fails the study with its message', async () => {
+  const fakes = fakeWorkers();
+  const runner = new StudyRunner(api, { workers: 2, createWorker: fakes.create, frame });
+  const bad = await runner.runSweep({ config, axis: 'prefilterOrder', values: [1, 100000], seeds: 4 });
+  assert.equal(bad.status, 'failed');
+  assert.equal(bad.error.trap, false);
+  assert.match(bad.error.message, /prefilter/);
+  const badConfig = await runner.runMonteCarlo({ config: { ...config, experiment: { ...config.experiment, noiseScale: -1 } } });
+  assert.equal(badConfig.status, 'failed');
+  assert.match(badConfig.error.message, /experiment\.noiseScale/);
+  const badSeeds = await runner.runMonteCarlo({ config, seeds: 10001 });
+  assert.match(badSeeds.error.message, /seeds must be a whole number from 1 to 10000/);
+});
+
+test('without workers the study runs on the main thread in slices, with the same numbers', async () => {
+  const runner = new StudyRunner(api, { workers: 2, createWorker: () => { throw new Error('no Worker here'); }, frame, sliceBudgetMs: 4 });
+  const log = recorder();
+  const outcome = await runner.runMonteCarlo({ config, seeds: 30, vary: 'both' }, log.callbacks);
+  assert.equal(outcome.status, 'done', outcome.error?.message);
+  assert.equal(outcome.mode, 'main-thread');
+  assert.deepEqual(outcome.summary, singleMonteCarlo('both', 30));
+  assertProgress(log, 30);
+  assert.ok(log.progress.length > 4, 'progress in slices');
+  const values = [1, 3, 6];
+  const sweep = await runner.runSweep({ config, axis: 'prefilterOrder', values, seeds: 5 });
+  assert.deepEqual(sweep.summary, singleSweep('prefilterOrder', values, 5));
+  const noise = api.noiseValues(0.5, 2, 4);
+  const sweepNoise = await runner.runSweep({ config, axis: 'noiseScale', values: noise, seeds: 3 });
+  assert.deepEqual(sweepNoise.summary, singleSweep('noiseScale', Array.from(noise), 3));
+});
+
+test('the main-thread fallback can be cancelled', async () => {
+  const runner = new StudyRunner(api, { workers: 1, createWorker: () => { throw new Error('no Worker here'); }, frame, sliceBudgetMs: 2 });
+  const log = recorder();
+  log.callbacks.onProgress = (p) => {
+    log.progress.push(p);
+    if (p.done >= 3) runner.cancel();
+  };
+  const outcome = await runner.runMonteCarlo({ config, seeds: 200, vary: 'both' }, log.callbacks);
+  assert.equal(outcome.status, 'cancelled');
+  const count = log.progress.length;
+  await new Promise((r) => setTimeout(r, 50));
+  assert.equal(log.progress.length, count);
+});
+
+test('workers that cannot load the module hand the study to the main thread', async () => {
+  for (const ready of ['unavailable', 'error']) {
+    const fakes = fakeWorkers({ ready, delay: () => 50 });
+    const runner = new StudyRunner(api, { workers: 2, createWorker: fakes.create, frame });
+    const outcome = await runner.runMonteCarlo({ config, seeds: 12 });
+    assert.equal(outcome.status, 'done', outcome.error?.message);
+    assert.equal(outcome.mode, 'main-thread', ready);
+    assert.deepEqual(outcome.summary, singleMonteCarlo('noise', 12));
+    assert.ok(fakes.made.every((w) => w.terminated));
+    // The runner remembers: the next study does not try workers again.
+    const before = fakes.made.length;
+    assert.equal((await runner.runMonteCarlo({ config, seeds: 2 })).mode, 'main-thread');
+    assert.equal(fakes.made.length, before);
+  }
+});
+
+test('transferList is what the fake workers move', () => {
+  const r = api.runSeeds(config, 'noise', 0, 1);
+  assert.deepEqual(transferList([r]), [r.data.buffer]);
+});
