@@ -287,8 +287,8 @@ export class InOrder {
 }
 
 /**
- * The study exports of the module instance that `engine` (what engine.js's loadEngine() resolved
- * to) belongs to. engine.js passes on only the names the page used before the studies existed,
+ * `engine` (what engine.js's loadEngine() resolved to) with the study exports of the same module
+ * instance added. engine.js passes on only the names the page used before the studies existed,
  * so the rest are taken from the same glue module record: the URL loadEngine imported for that
  * generation, already initialised (importing it again gives the same instance, not a new one).
  */
@@ -299,7 +299,7 @@ export async function studyApi(engine) {
   const url = new URL('../pkg/ddpp.js', import.meta.url);
   if (generation > 1) url.search = `?instance=${generation}`;
   const mod = await import(url.href);
-  const api = { generation };
+  const api = { ...engine };
   for (const name of STUDY_EXPORTS) {
     const value = own(engine, name) ?? (Object.hasOwn(mod, name) ? mod[name] : undefined);
     if (typeof value !== 'function') throw new Error(`the module has no ${name} export: pkg/ is older than the studies`);

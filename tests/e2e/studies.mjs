@@ -1,0 +1,217 @@
+// Browser checks of the studies (www/studies.js, www/worker.js, www/protocol.js) on the test page
+// tests/e2e/studies.html: progress and partial summaries of a Monte Carlo run on Web Workers,
+// cancelling it midway, a 60-seed run against `ddpp montecarlo --seeds 60 --json`, an M sweep
+// against `ddpp sweep --prefilter-order 1..8 --seeds 20 --json`, a worker whose module traps,
+// and the main-thread fallback. e2e.mjs calls runStudies(browser, url) with its server's URL of
+// www/; `node run-studies.mjs` runs these checks alone.
+
+import fs from 'node:fs';
+import path from 'node:path';
+import { spawnSync } from 'node:child_process';
+import { ROOT, check, assert, openPage } from './lib.mjs';
+
+/** Native and wasm32 builds may round a few operations differently (libm); medians agree to this relative difference. */
+const NATIVE_TOLERANCE = 1e-8;
+
+/** Runs the CLI (`cargo run --release --bin ddpp -- ARGS`) from the repository root; resolves to its parsed JSON output. */
+function cli(args) {
+  const r = spawnSync('cargo', ['run', '--quiet', '--release', '--bin', 'ddpp', '--', ...args], { cwd: ROOT, encoding: 'utf8', maxBuffer: 64 << 20, timeout: 30 * 60 * 1000 });
+  if (r.error) throw new Error(`cargo could not run: ${r.error.message}`);
+  if (r.status !== 0) throw new Error(`ddpp ${args.join(' ')} exited with ${r.status}: ${r.stderr.trim().split('\n').slice(-3).join(' / ')}`);
+  return JSON.parse(r.stdout);
+}
+
+/** The CSP of an HTML file's meta tag. */
+function cspOf(file) {
+  const m = /http-equiv="Content-Security-Policy" content="([^"]*)"/.exec(fs.readFileSync(file, 'utf8'));
+  return m ? m[1] : null;
+}
+
+/** Every [path, median] of a Monte Carlo or sweep summary, in a fixed order. */
+function medians(summary) {
+  const out = [];
+  const walk = (x, at) => {
+    if (x === null || typeof x !== 'object') return;
+    if (Object.hasOwn(x, 'median')) return void out.push([at, x.median]);
+    for (const [k, v] of Object.entries(x)) if (k !== 'cloud') walk(v, `${at}.${k}`);
+  };
+  walk(summary.solves ?? summary.points, '');
+  return out;
+}
+
+/** Compares the medians of two summaries; returns the largest relative difference, throwing when the structure differs or one exceeds `tolerance`. */
+function compareMedians(got, want, tolerance) {
+  const a = medians(got);
+  const b = medians(want);
+  assert(a.length === b.length && a.length > 0, `${a.length} medians in the page, ${b.length} from the CLI`);
+  let worst = 0;
+  a.forEach(([at, x], i) => {
+    assert(at === b[i][0], `median ${i} is ${at} in the page, ${b[i][0]} from the CLI`);
+    const y = b[i][1];
+    const rel = x === y ? 0 : Math.abs(x - y) / Math.max(Math.abs(x), Math.abs(y));
+    assert(rel <= tolerance, `${at}: page ${x}, CLI ${y} (relative difference ${rel.toExponential(2)})`);
+    worst = Math.max(worst, rel);
+  });
+  return worst;
+}
+
+/** Waits until `fn` (evaluated in the page) is truthy. */
+function until(page, fn, arg, timeout = 60000) {
+  return page.waitForFunction(fn, arg, { timeout, polling: 20 });
+}
+
+/** Runs a study on the page and returns its outcome (the page's log included). */
+async function runOnPage(page, runner, kind, options) {
+  const outcome = await page.evaluate(([r, k, o]) => window.studiesTest.run(r, k, o), [runner, kind, options]);
+  const log = await page.evaluate((r) => window.studiesTest.log(r), runner);
+  return { outcome, log };
+}
+
+/** All checks of the studies on one browser; `url` is the server's URL of www/. */
+export async function runStudies(browser, url) {
+  const pageUrl = new URL('../tests/e2e/studies.html', url).href;
+  const problems = [];
+  let page;
+  let cliMonteCarlo = null;
+  let cliSweep = null;
+  let cliError = null;
+  try {
+    cliMonteCarlo = cli(['montecarlo', '--seeds', '60', '--json']);
+    cliSweep = cli(['sweep', '--prefilter-order', '1..8', '--seeds', '20', '--json']);
+  } catch (e) {
+    cliError = e;
+  }
+
+  await check('studies: the test page loads with the CSP of www/index.html (workers from worker-src \'self\')', async () => {
+    const csp = cspOf(path.join(ROOT, 'tests', 'e2e', 'studies.html'));
+    assert(csp !== null && csp === cspOf(path.join(ROOT, 'www', 'index.html')), `the test page's CSP "${csp}" differs from www/index.html's`);
+    assert(csp.includes("worker-src 'self'"), 'no worker-src in the CSP');
+    page = await openPage(browser, pageUrl, problems);
+  });
+  if (!page) return;
+
+  await check('studies: a 1000-seed Monte Carlo run on workers shows growing progress and partial summaries before the end', async () => {
+    const config = await page.evaluate(() => window.studiesTest.defaults());
+    const { outcome, log } = await runOnPage(page, 'default', 'montecarlo', { config, seeds: 1000, vary: 'noise' });
+    assert(outcome.status === 'done', `status ${outcome.status}: ${outcome.error?.message}`);
+    assert(outcome.mode === 'workers', `mode ${outcome.mode}`);
+    const done = log.progress.map((p) => p.done);
+    assert(done[0] === 0 && done.at(-1) === 1000, `progress from ${done[0]} to ${done.at(-1)}`);
+    assert(done.every((d, i) => i === 0 || d > done[i - 1]), `progress did not increase at every step: ${done.join(',')}`);
+    assert(done.length >= 10, `only ${done.length} progress reports`);
+    const partial = log.summaries.filter((s) => !s.final);
+    assert(partial.length >= 1, 'no partial summary');
+    assert(partial.every((s) => s.seeds < 1000 && s.t < log.endedAt), 'a partial summary came with every seed, or after the end');
+    assert(log.summaries.filter((s) => s.final).length === 1 && log.summaries.at(-1).final, 'not exactly one final summary, last');
+    assert(outcome.summary.seeds === 1000, `final summary of ${outcome.summary.seeds} seeds`);
+    const cores = await page.evaluate(() => window.studiesTest.hardwareConcurrency());
+    const state = await page.evaluate(() => window.studiesTest.state('default'));
+    assert(state.created === Math.min(8, Math.max(1, cores)) && state.workerCount === state.created, `${state.created} workers created, ${state.workerCount} alive, ${cores} cores`);
+  });
+
+  await check('studies: a run can be cancelled midway: the runner stops, no more progress, workers terminated', async () => {
+    const config = await page.evaluate(() => window.studiesTest.defaults());
+    await page.evaluate((c) => window.studiesTest.start('default', 'montecarlo', { config: c, seeds: 4000, vary: 'both' }), config);
+    await until(page, () => (window.studiesTest.log('default').progress.at(-1)?.done ?? 0) >= 100);
+    const cancelled = await page.evaluate(() => window.studiesTest.cancel('default'));
+    assert(cancelled === true, 'cancel() found no running study');
+    const at = await page.evaluate(() => window.studiesTest.log('default'));
+    assert(at.outcome?.status === 'cancelled', `outcome ${at.outcome?.status}`);
+    assert(at.outcome.done < 4000, `${at.outcome.done} seeds done`);
+    await page.waitForTimeout(600);
+    const later = await page.evaluate(() => window.studiesTest.log('default'));
+    assert(later.progress.length === at.progress.length, `${later.progress.length - at.progress.length} progress reports after cancel`);
+    assert(later.summaries.length === at.summaries.length, 'a summary after cancel');
+    const state = await page.evaluate(() => window.studiesTest.state('default'));
+    assert(!state.busy && state.workerCount === 0, `runner busy ${state.busy}, ${state.workerCount} workers alive`);
+    assert(state.terminated === state.created, `${state.created} workers created, ${state.terminated} terminated`);
+    assert(page.workers().length === 0, `${page.workers().length} workers still alive in the page`);
+  });
+
+  await check('studies: 60 seeds on workers equal one call over every seed to the last bit, and ddpp montecarlo --seeds 60 --json', async () => {
+    if (cliError) throw cliError;
+    const config = await page.evaluate(() => window.studiesTest.defaults());
+    const { outcome } = await runOnPage(page, 'default', 'montecarlo', { config, seeds: 60, vary: 'noise' });
+    assert(outcome.status === 'done', `status ${outcome.status}: ${outcome.error?.message}`);
+    const state = await page.evaluate(() => window.studiesTest.state('default'));
+    assert(state.workerCount > 0 && state.created > state.terminated, 'the cancelled study\'s workers were not replaced by fresh ones');
+    const single = await page.evaluate((c) => window.studiesTest.singleMonteCarlo(c, 'noise', 60), config);
+    assert(JSON.stringify(outcome.summary) === JSON.stringify(single), 'the chunked summary differs from one runSeeds call over seeds 0…59');
+    const worst = compareMedians(outcome.summary, cliMonteCarlo, NATIVE_TOLERANCE);
+    assert(outcome.summary.seeds === cliMonteCarlo.seeds && outcome.summary.vary === cliMonteCarlo.vary, 'seeds or vary differ from the CLI');
+    console.log(`       (50 medians; largest relative difference from the native CLI ${worst.toExponential(2)})`);
+  });
+
+  await check('studies: a sweep over M = 1…8 with 20 seeds marks the same best M as ddpp sweep --prefilter-order 1..8 --seeds 20 --json', async () => {
+    if (cliError) throw cliError;
+    const config = await page.evaluate(() => window.studiesTest.defaults());
+    const values = [1, 2, 3, 4, 5, 6, 7, 8];
+    const { outcome, log } = await runOnPage(page, 'default', 'sweep', { config, axis: 'prefilterOrder', values, seeds: 20 });
+    assert(outcome.status === 'done', `status ${outcome.status}: ${outcome.error?.message}`);
+    assert(outcome.summary.best === cliSweep.best, `best M ${outcome.summary.best} in the page, ${cliSweep.best} from the CLI`);
+    assert(outcome.summary.points.map((p) => p.value).join() === values.join(), 'sweep values differ');
+    compareMedians(outcome.summary, cliSweep, NATIVE_TOLERANCE);
+    assert(log.progress.at(-1).done === 20, 'progress did not reach 20 seeds');
+  });
+
+  await check('studies: no console errors or page errors on the studies page', async () => {
+    assert(problems.length === 0, problems.join('; '));
+  });
+
+  const trapProblems = [];
+  let trapPage;
+  await check('studies: a worker whose module traps is replaced and its chunk re-run; the numbers are unchanged', async () => {
+    trapPage = await openPage(browser, pageUrl, trapProblems);
+    const config = await trapPage.evaluate(() => window.studiesTest.defaults());
+    const { outcome } = await runOnPage(trapPage, 'trapOnce', 'montecarlo', { config, seeds: 60, vary: 'noise' });
+    assert(outcome.status === 'done', `status ${outcome.status}: ${outcome.error?.message}`);
+    assert(outcome.restarts === 1, `${outcome.restarts} restarts`);
+    const single = await trapPage.evaluate((c) => window.studiesTest.singleMonteCarlo(c, 'noise', 60), config);
+    assert(JSON.stringify(outcome.summary) === JSON.stringify(single), 'the summary after the restart differs from one call over every seed');
+    const state = await trapPage.evaluate(() => window.studiesTest.state('trapOnce'));
+    assert(state.terminated === 1 && state.created === state.workerCount + 1, `${state.created} created, ${state.terminated} terminated, ${state.workerCount} alive`);
+  });
+
+  await check('studies: a second trap on the same chunk fails the study with a message', async () => {
+    const config = await trapPage.evaluate(() => window.studiesTest.defaults());
+    const { outcome } = await runOnPage(trapPage, 'trapAlways', 'montecarlo', { config, seeds: 60, vary: 'noise' });
+    assert(outcome.status === 'failed', `status ${outcome.status}`);
+    assert(outcome.error?.trap === true && /crashed twice on seeds \d+–\d+/.test(outcome.error.message), `error ${JSON.stringify(outcome.error)}`);
+    const state = await trapPage.evaluate(() => window.studiesTest.state('trapAlways'));
+    assert(state.workerCount === 0 && state.terminated === state.created, `${state.workerCount} workers alive after the failure`);
+    // The only console errors are the panics' own messages in the trapping workers.
+    const unexpected = trapProblems.filter((p) => !/trapForTesting was called|panicked at/.test(p));
+    assert(unexpected.length === 0, unexpected.join('; '));
+  });
+
+  await check('studies: without workers the study runs on the main thread between frames: same numbers, progress, cancellable', async () => {
+    const config = await trapPage.evaluate(() => window.studiesTest.defaults());
+    const { outcome, log } = await runOnPage(trapPage, 'noWorkers', 'montecarlo', { config, seeds: 30, vary: 'noise' });
+    assert(outcome.status === 'done' && outcome.mode === 'main-thread', `status ${outcome.status}, mode ${outcome.mode}`);
+    const single = await trapPage.evaluate((c) => window.studiesTest.singleMonteCarlo(c, 'noise', 30), config);
+    assert(JSON.stringify(outcome.summary) === JSON.stringify(single), 'the main-thread summary differs from one call over every seed');
+    assert(log.progress.length > 3, `${log.progress.length} progress reports`);
+    // Frames keep coming while it computes, and cancel stops it.
+    await trapPage.evaluate((c) => window.studiesTest.start('noWorkers', 'montecarlo', { config: c, seeds: 2000, vary: 'both' }), config);
+    const gaps = await trapPage.evaluate(() => new Promise((resolve) => {
+      const stamps = [];
+      const tick = (t) => {
+        stamps.push(t);
+        if (stamps.length < 30) requestAnimationFrame(tick);
+        else resolve(stamps.slice(1).map((s, i) => s - stamps[i]));
+      };
+      requestAnimationFrame(tick);
+    }));
+    const sorted = [...gaps].sort((a, b) => a - b);
+    const medianGap = sorted[sorted.length >> 1];
+    assert(medianGap < 50, `animation frames ${medianGap.toFixed(0)} ms apart (median) while computing on the main thread`);
+    await trapPage.evaluate(() => window.studiesTest.cancel('noWorkers'));
+    const at = await trapPage.evaluate(() => window.studiesTest.log('noWorkers'));
+    await trapPage.waitForTimeout(300);
+    const later = await trapPage.evaluate(() => window.studiesTest.log('noWorkers'));
+    assert(at.outcome?.status === 'cancelled' && later.progress.length === at.progress.length, 'the main-thread study went on after cancel');
+    assert(at.progress.at(-1).done < 2000, 'it had finished before the cancel');
+  });
+  await trapPage?.close();
+  await page.close();
+}
