@@ -41,8 +41,12 @@ export const REASONS = Object.freeze(['malformed', 'failed', 'trap', 'unavailabl
 /** The module exports the studies use. */
 export const STUDY_EXPORTS = Object.freeze(['runSeeds', 'sweepChunk', 'noiseValues', 'MonteCarlo', 'Sweep', 'validateConfig', 'trapForTesting']);
 
-/** Target runs of the pipeline per chunk, by what a run costs (noise-only runs reuse the simulation). */
-const RUNS_PER_CHUNK = { noise: 25, simulate: 10, sweep: 100 };
+/**
+ * Target runs of the pipeline per chunk, by what a run costs: a noise-only run reuses the chunk's
+ * simulation (~1 ms per seed after ~6 ms for the simulation, so 50 seeds keep that overhead near
+ * 10 %), every other run re-simulates (~3–4 ms), and a sweep runs every value at each seed.
+ */
+const RUNS_PER_CHUNK = { noise: 50, simulate: 10, sweep: 100 };
 /** Chunks per worker at least, so that uneven chunks balance out at the end. */
 const CHUNKS_PER_WORKER = 4;
 

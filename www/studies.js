@@ -76,7 +76,8 @@ export class StudyRunner {
   /**
    * `api`: the main thread's study exports ({MonteCarlo, Sweep, runSeeds, sweepChunk, …}, see
    * protocol.studyApi). `options`: {workers (pool size, default poolSize()), createWorker (a
-   * function returning a Worker-like object, default createStudyWorker), summaryIntervalMs,
+   * function returning a Worker-like object, default createStudyWorker), chunkSeeds (seeds per
+   * chunk, default protocol.chunkSize), summaryIntervalMs,
    * sliceBudgetMs, frame (schedules a callback after the next animation frame), now (ms)}.
    */
   constructor(api, options = {}) {
@@ -86,6 +87,7 @@ export class StudyRunner {
     this.summaryIntervalMs = options.summaryIntervalMs ?? SUMMARY_INTERVAL_MS;
     this.sliceBudgetMs = options.sliceBudgetMs ?? SLICE_BUDGET_MS;
     this.frame = options.frame ?? defaultFrame;
+    this.chunkSeeds = options.chunkSeeds ?? null;
     this.now = options.now ?? (() => performance.now());
     this.pool = [];
     this.current = null;
@@ -159,7 +161,7 @@ export class StudyRunner {
         return;
       }
       const workers = this.workersBroken ? 1 : this.size;
-      run.queue = planChunks(run.total, chunkSize(run.study, workers));
+      run.queue = planChunks(run.total, this.chunkSeeds ?? chunkSize(run.study, workers));
       notify(run.callbacks.onProgress, { done: 0, total: run.total, merged: 0 });
       if (this.workersBroken || !this.fillPool(run)) this.runOnMainThread(run);
       else for (const slot of this.pool) this.dispatch(run, slot);

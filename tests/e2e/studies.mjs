@@ -7,18 +7,22 @@
 
 import fs from 'node:fs';
 import path from 'node:path';
-import { spawnSync } from 'node:child_process';
+import { execFile } from 'node:child_process';
+import { promisify } from 'node:util';
 import { ROOT, check, assert, openPage } from './lib.mjs';
 
 /** Native and wasm32 builds may round a few operations differently (libm); medians agree to this relative difference. */
 const NATIVE_TOLERANCE = 1e-8;
 
-/** Runs the CLI (`cargo run --release --bin ddpp -- ARGS`) from the repository root; resolves to its parsed JSON output. */
-function cli(args) {
-  const r = spawnSync('cargo', ['run', '--quiet', '--release', '--bin', 'ddpp', '--', ...args], { cwd: ROOT, encoding: 'utf8', maxBuffer: 64 << 20, timeout: 30 * 60 * 1000 });
-  if (r.error) throw new Error(`cargo could not run: ${r.error.message}`);
-  if (r.status !== 0) throw new Error(`ddpp ${args.join(' ')} exited with ${r.status}: ${r.stderr.trim().split('\n').slice(-3).join(' / ')}`);
-  return JSON.parse(r.stdout);
+/** Runs the CLI (`cargo run --release --bin ddpp -- ARGS`, built first if need be) from the repository root; resolves to its parsed JSON output. */
+async function cli(args) {
+  try {
+    const { stdout } = await promisify(execFile)('cargo', ['run', '--quiet', '--release', '--bin', 'ddpp', '--', ...args], { cwd: ROOT, encoding: 'utf8', maxBuffer: 64 << 20, timeout: 30 * 60 * 1000 });
+    return JSON.parse(stdout);
+  } catch (e) {
+    const detail = typeof e.stderr === 'string' && e.stderr.trim() ? e.stderr.trim().split('\n').slice(-3).join(' / ') : e.message;
+    throw new Error(`ddpp ${args.join(' ')} failed: ${detail}`);
+  }
 }
 
 /** The CSP of an HTML file's meta tag. */
@@ -76,8 +80,8 @@ export async function runStudies(browser, url) {
   let cliSweep = null;
   let cliError = null;
   try {
-    cliMonteCarlo = cli(['montecarlo', '--seeds', '60', '--json']);
-    cliSweep = cli(['sweep', '--prefilter-order', '1..8', '--seeds', '20', '--json']);
+    cliMonteCarlo = await cli(['montecarlo', '--seeds', '60', '--json']);
+    cliSweep = await cli(['sweep', '--prefilter-order', '1..8', '--seeds', '20', '--json']);
   } catch (e) {
     cliError = e;
   }

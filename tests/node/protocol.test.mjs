@@ -125,7 +125,7 @@ test('chunkSize gives a few seeds per chunk and at least a few chunks per worker
     for (const seeds of [1, 5, 60, 200, 1000, 10000]) {
       for (const vary of ['noise', 'excitation', 'both']) {
         const n = chunkSize({ kind: 'montecarlo', seeds, vary }, workers);
-        assert.ok(Number.isInteger(n) && n >= 1 && n <= 25, `${vary} ${seeds} on ${workers}: ${n}`);
+        assert.ok(Number.isInteger(n) && n >= 1 && n <= (vary === 'noise' ? 50 : 10), `${vary} ${seeds} on ${workers}: ${n}`);
         if (seeds >= 4 * workers * n) assert.ok(Math.ceil(seeds / n) >= 4 * workers);
       }
       for (const m of [1, 8, 50, 200]) {

@@ -17,12 +17,13 @@ api.initSync({ module: fs.readFileSync(path.join(ROOT, 'pkg', 'ddpp_bg.wasm')) }
 const config = api.defaults();
 
 /**
- * A factory of fake workers: each answers with protocol.js's handler on `api` after `delay(n)`
- * ms (n: its request count), its replies structured-cloned with their transfer lists as
+ * A factory of fake workers: each answers with protocol.js's handler on `api` after `delay(n,
+ * w)` ms (n: its request count, w: the worker's number), its replies structured-cloned with their transfer lists as
  * postMessage does. `wrap(api, workerNumber, requestNumber)` may replace the api for one request.
  */
 function fakeWorkers({ delay = () => 0, wrap = (a) => a, ready = true } = {}) {
   const made = [];
+  const replied = []; // chunk numbers in the order the replies were sent
   const create = () => {
     const number = made.length;
     const listeners = { message: [], error: [], messageerror: [] };
@@ -40,8 +41,11 @@ function fakeWorkers({ delay = () => 0, wrap = (a) => a, ready = true } = {}) {
         worker.requests = requests;
         setTimeout(() => {
           if (worker.terminated) return;
-          handleMessage(wrap(api, number, n), copy, (reply, transfer) => emit('message', { data: structuredClone(reply, { transfer }) }));
-        }, delay(n));
+          handleMessage(wrap(api, number, n), copy, (reply, transfer) => {
+            replied.push(reply.chunk);
+            emit('message', { data: structuredClone(reply, { transfer }) });
+          });
+        }, delay(n, number));
       },
       terminate() { worker.terminated = true; },
     };
@@ -51,7 +55,7 @@ function fakeWorkers({ delay = () => 0, wrap = (a) => a, ready = true } = {}) {
     made.push(worker);
     return worker;
   };
-  return { create, made };
+  return { create, made, replied };
 }
 
 /** Schedules main-thread slices on the next macrotask (node has no animation frames). */
@@ -102,7 +106,8 @@ test('poolSize follows the cores, 1 … 8', () => {
 });
 
 test('a Monte Carlo study on 3 workers with uneven delays gives exactly the single call\'s summary', async () => {
-  const fakes = fakeWorkers({ delay: (n) => (n * 7) % 5 });
+  // Worker 0 is slow: later chunks come back before earlier ones.
+  const fakes = fakeWorkers({ delay: (n, w) => (w === 0 ? 25 : (n * 7) % 5) });
   const runner = new StudyRunner(api, { workers: 3, createWorker: fakes.create, summaryIntervalMs: 0, frame });
   const log = recorder();
   const outcome = await runner.runMonteCarlo({ config, seeds: 60, vary: 'noise' }, log.callbacks);
@@ -113,6 +118,7 @@ test('a Monte Carlo study on 3 workers with uneven delays gives exactly the sing
   assertProgress(log, 60);
   assert.equal(fakes.made.length, 3);
   assert.ok(fakes.made.every((w) => w.requests >= 2), 'every worker asked for more chunks');
+  assert.ok(fakes.replied.some((c, i) => i > 0 && c < fakes.replied[i - 1]), `the chunks came back in order (${fakes.replied}): the test shows nothing`);
   const partial = log.summaries.filter((x) => !x.info.final);
   assert.ok(partial.length >= 2, 'partial summaries arrived');
   assert.ok(partial.every((x, i) => i === 0 || x.s.seeds >= partial[i - 1].s.seeds));

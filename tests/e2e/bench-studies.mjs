@@ -1,0 +1,86 @@
+// Browser benchmark of the studies (not a test; prints figures): `node bench-studies.mjs` in
+// tests/e2e. On the studies test page (studies.html) in Chromium, each study from the call to
+// its final summary (the runner's onEnd), on the page's pool of workers (one per core):
+//   - Monte Carlo, 1000 seeds, noise seed only (the simulation reused within a chunk)  ≤ 1 s
+//   - Monte Carlo, 200 seeds, both seeds (every seed re-simulates)                      ≤ 2 s
+//   - sweep of M = 1 … 50 × 100 seeds                                                   ≤ 3 s
+// "cold" is the first study on a fresh page (workers created, module compiled in each); the
+// others reuse the pool. Also printed: the longest gap between animation frames during the run
+// (how long the main thread was busy at once). RUNS=n sets the runs per study (default 5).
+
+import { startServer, launchBrowser } from './lib.mjs';
+
+const RUNS = Number(process.env.RUNS ?? 5);
+
+/** Median of numbers. */
+function median(xs) {
+  const s = [...xs].sort((a, b) => a - b);
+  const m = s.length >> 1;
+  return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
+}
+
+/** One line of figures. */
+function report(name, xs, target, gaps) {
+  const verdict = target === undefined ? '' : `  (target ≤ ${target} ms: ${median(xs) <= target ? 'met' : 'NOT met'})`;
+  const gap = gaps ? `   longest frame gap median ${median(gaps).toFixed(0)} ms` : '';
+  console.log(`${name.padEnd(52)} median ${median(xs).toFixed(0).padStart(6)} ms   min ${Math.min(...xs).toFixed(0).padStart(6)}   max ${Math.max(...xs).toFixed(0).padStart(6)}   n=${xs.length}${verdict}${gap}`);
+}
+
+/** Runs one study on the page's default runner; resolves to {ms, gap, seeds, mode}. */
+function timeStudy(page, kind, options) {
+  return page.evaluate(async ([k, o]) => {
+    let last = performance.now();
+    let gap = 0;
+    let running = true;
+    const tick = (t) => {
+      gap = Math.max(gap, t - last);
+      last = t;
+      if (running) requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+    const outcome = await window.studiesTest.run('default', k, { config: window.studiesTest.defaults(), ...o });
+    running = false;
+    if (outcome.status !== 'done') throw new Error(`${k}: ${outcome.status} ${outcome.error?.message ?? ''}`);
+    return { ms: window.studiesTest.log('default').endedAt, gap, seeds: outcome.seeds, mode: outcome.mode };
+  }, [kind, options]);
+}
+
+const STUDIES = [
+  ['Monte Carlo, 1000 seeds, noise only', 'montecarlo', { seeds: 1000, vary: 'noise' }, 1000],
+  ['Monte Carlo, 200 seeds, both seeds (re-simulating)', 'montecarlo', { seeds: 200, vary: 'both' }, 2000],
+  ['sweep M = 1…50 × 100 seeds', 'sweep', { axis: 'prefilterOrder', values: Array.from({ length: 50 }, (_, i) => i + 1), seeds: 100 }, 3000],
+];
+
+const server = await startServer();
+const browser = await launchBrowser();
+try {
+  const url = new URL('../tests/e2e/studies.html', server.url).href;
+  const probe = await browser.newPage();
+  await probe.goto(url);
+  await probe.waitForFunction(() => window.ddpp?.renderCount > 0);
+  const cores = await probe.evaluate(() => navigator.hardwareConcurrency);
+  await probe.close();
+  console.log(`Chromium ${browser.version()}, ${cores} logical cores (so ${Math.min(8, cores)} workers), ${RUNS} runs per study; shared machine: figures are noisy`);
+  for (const [name, kind, options, target] of STUDIES) {
+    const cold = [];
+    const warm = [];
+    const gaps = [];
+    for (let i = 0; i < RUNS; i++) {
+      const page = await browser.newPage();
+      await page.goto(url);
+      await page.waitForFunction(() => window.ddpp?.renderCount > 0);
+      const first = await timeStudy(page, kind, options);
+      const second = await timeStudy(page, kind, options);
+      if (first.mode !== 'workers' || second.mode !== 'workers') throw new Error(`${name} ran on the ${first.mode}`);
+      cold.push(first.ms);
+      warm.push(second.ms);
+      gaps.push(second.gap);
+      await page.close();
+    }
+    report(`${name}, workers reused`, warm, target, gaps);
+    report(`${name}, cold (workers created)`, cold);
+  }
+} finally {
+  await browser.close();
+  server.stop();
+}
