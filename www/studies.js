@@ -150,7 +150,7 @@ export class StudyRunner {
   start(kind, options, callbacks) {
     this.cancel();
     return new Promise((resolve) => {
-      const run = { id: this.nextId++, kind, callbacks: callbacks ?? {}, resolve, startedAt: this.now(), finished: false, done: 0, merged: 0, total: 0, restarts: 0, mode: 'workers', summary: null, acc: null, timer: 0, lastSummaryAt: -Infinity, summaryMs: 0, attempts: new Map(), inOrder: new InOrder(), queue: [] };
+      const run = this.newRun(kind, callbacks, resolve);
       this.current = run;
       try {
         run.study = normalizeStudy(kind, options);
@@ -166,6 +166,15 @@ export class StudyRunner {
       if (this.workersBroken || !this.fillPool(run)) this.runOnMainThread(run);
       else for (const slot of this.pool) this.dispatch(run, slot);
     });
+  }
+
+  /** The state of one study. */
+  newRun(kind, callbacks, resolve) {
+    return {
+      id: this.nextId++, kind, callbacks: callbacks ?? {}, resolve, startedAt: this.now(), study: null,
+      finished: false, mode: 'workers', total: 0, done: 0, merged: 0, restarts: 0, attempts: new Map(), // chunk index → traps
+      queue: [], inOrder: new InOrder(), acc: null, summary: null, timer: 0, lastSummaryAt: -Infinity, summaryMs: 0,
+    };
   }
 
   /** The main thread's accumulator for a checked study (its constructor checks the configuration). */
@@ -185,14 +194,14 @@ export class StudyRunner {
     return this.pool.length > 0;
   }
 
-  /** Creates one worker and adds it to the pool; false (and workers marked broken when none exists) if creation throws. */
+  /** Creates one worker and adds it to the pool; null if creation throws (and workers are marked broken when none exists). */
   addWorker() {
     let worker;
     try {
       worker = this.createWorker();
     } catch (e) {
-      if (!this.workersWork) this.workersBroken = true;
-      console.warn('ddpp: cannot create a study worker; computing on the main thread', e);
+      if (this.pool.length === 0 && !this.workersWork) this.workersBroken = true;
+      console.warn('ddpp: cannot create a study worker', e);
       return null;
     }
     this.created += 1;
