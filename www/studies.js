@@ -140,6 +140,17 @@ export class StudyRunner {
     return true;
   }
 
+  /** Creates the pool ahead of a study (so that its workers load the module meanwhile); resolves to how many loaded it. */
+  prepare() {
+    if (!this.workersBroken) {
+      while (this.pool.length < this.size) {
+        if (!this.addWorker()) break;
+      }
+    }
+    if (this.current) for (const slot of this.pool) this.dispatch(this.current, slot);
+    return Promise.all(this.pool.map((slot) => slot.settled)).then((loaded) => loaded.filter(Boolean).length);
+  }
+
   /** Cancels any study and terminates every worker. */
   dispose() {
     this.cancel();
@@ -205,7 +216,8 @@ export class StudyRunner {
       return null;
     }
     this.created += 1;
-    const slot = { worker, chunk: null, ready: false, dead: false };
+    const slot = { worker, chunk: null, ready: false, dead: false, settle: null, settled: null };
+    slot.settled = new Promise((resolve) => { slot.settle = resolve; }); // true once loaded, false if it cannot be
     worker.addEventListener('message', (event) => this.onReply(slot, event.data));
     worker.addEventListener('error', (event) => this.onWorkerError(slot, event));
     worker.addEventListener('messageerror', (event) => this.onWorkerError(slot, event));
@@ -215,6 +227,7 @@ export class StudyRunner {
 
   /** Terminates one worker and removes it from the pool. */
   terminate(slot) {
+    slot.settle(slot.ready);
     slot.dead = true;
     slot.chunk = null;
     try {
@@ -251,9 +264,10 @@ export class StudyRunner {
     if (reply?.type === 'ready') {
       slot.ready = true;
       this.workersWork = true;
+      slot.settle(true);
       return;
     }
-    if (!run || run.finished) return;
+    if (!run || run.finished) return this.onIdleFailure(slot, reply?.type === 'unavailable');
     if (reply === null) return this.fail(run, 'internal error (please report): a worker sent a malformed reply', false);
     if (reply.type === 'unavailable') return this.onUnavailable(run, slot, reply.message);
     const chunk = slot.chunk;
@@ -280,9 +294,16 @@ export class StudyRunner {
     const run = this.current;
     if (slot.dead) return;
     const message = event?.message || 'the worker failed';
-    if (!run || run.finished) return this.terminate(slot);
+    if (!run || run.finished) return this.onIdleFailure(slot, true);
     if (!slot.ready && !this.workersWork) return this.onUnavailable(run, slot, message);
     this.restart(run, slot, slot.chunk, message);
+  }
+
+  /** Something went wrong with a worker between studies: it is terminated (and workers marked broken if none ever loaded the module). */
+  onIdleFailure(slot, failed) {
+    if (!failed) return;
+    if (!slot.ready && !this.workersWork) this.workersBroken = true;
+    this.terminate(slot);
   }
 
   /** A worker cannot load the module: before any worker ever could, the study moves to the main thread; later, it counts as a crash. */

@@ -4,8 +4,9 @@
 //   - Monte Carlo, 1000 seeds, noise seed only (the simulation reused within a chunk)  ≤ 1 s
 //   - Monte Carlo, 200 seeds, both seeds (every seed re-simulates)                      ≤ 2 s
 //   - sweep of M = 1 … 50 × 100 seeds                                                   ≤ 3 s
-// "cold" is the first study on a fresh page (workers created, module compiled in each); the
-// others reuse the pool. Also printed: the longest gap between animation frames during the run
+// "cold" is the first study on a fresh page (workers created, module compiled in each), "after
+// prepare()" the first study once the page's runner.prepare() has loaded the workers, "workers
+// reused" a second study on the same pool. Also printed: the longest gap between animation frames during the run
 // (how long the main thread was busy at once). RUNS=n sets the runs per study (default 5).
 
 import { startServer, launchBrowser } from './lib.mjs';
@@ -63,6 +64,7 @@ try {
   console.log(`Chromium ${browser.version()}, ${cores} logical cores (so ${Math.min(8, cores)} workers), ${RUNS} runs per study; shared machine: figures are noisy`);
   for (const [name, kind, options, target] of STUDIES) {
     const cold = [];
+    const prepared = [];
     const warm = [];
     const gaps = [];
     for (let i = 0; i < RUNS; i++) {
@@ -76,8 +78,16 @@ try {
       warm.push(second.ms);
       gaps.push(second.gap);
       await page.close();
+      const fresh = await browser.newPage();
+      await fresh.goto(url);
+      await fresh.waitForFunction(() => window.ddpp?.renderCount > 0);
+      const loaded = await fresh.evaluate(() => window.studiesTest.prepare('default'));
+      if (loaded !== Math.min(8, cores)) throw new Error(`prepare() loaded ${loaded} workers`);
+      prepared.push((await timeStudy(fresh, kind, options)).ms);
+      await fresh.close();
     }
     report(`${name}, workers reused`, warm, target, gaps);
+    report(`${name}, first study after prepare()`, prepared);
     report(`${name}, cold (workers created)`, cold);
   }
 } finally {

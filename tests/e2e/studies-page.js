@@ -102,6 +102,8 @@ window.studiesTest = Object.freeze({
   run: (runnerName, kind, options) => start(runnerName, kind, options),
   /** Starts a study without waiting. */
   start: (runnerName, kind, options) => void start(runnerName, kind, options),
+  /** Creates a runner's workers ahead of a study; resolves to how many loaded the module. */
+  prepare: (runnerName) => runners[runnerName].prepare(),
   /** Cancels the study of a runner. */
   cancel: (runnerName) => runners[runnerName].cancel(),
   /** The last study's log on a runner. */

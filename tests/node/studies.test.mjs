@@ -295,6 +295,26 @@ test('workers that cannot load the module hand the study to the main thread', as
   }
 });
 
+test('prepare() creates the pool ahead of a study, which then uses it', async () => {
+  const fakes = fakeWorkers();
+  const runner = new StudyRunner(api, { workers: 3, createWorker: fakes.create, frame });
+  assert.equal(await runner.prepare(), 3);
+  assert.equal(runner.workerCount, 3);
+  const outcome = await runner.runMonteCarlo({ config, seeds: 30 });
+  assert.equal(outcome.mode, 'workers');
+  assert.equal(fakes.made.length, 3);
+  assert.equal(await runner.prepare(), 3, 'a second prepare() creates nothing');
+  assert.equal(fakes.made.length, 3);
+  for (const ready of ['unavailable', 'error']) {
+    const broken = fakeWorkers({ ready });
+    const r = new StudyRunner(api, { workers: 2, createWorker: broken.create, frame });
+    assert.equal(await r.prepare(), 0);
+    assert.equal(r.workerCount, 0);
+    assert.equal((await r.runMonteCarlo({ config, seeds: 3 })).mode, 'main-thread', ready);
+    assert.equal(broken.made.length, 2);
+  }
+});
+
 test('transferList is what the fake workers move', () => {
   const r = api.runSeeds(config, 'noise', 0, 1);
   assert.deepEqual(transferList([r]), [r.data.buffer]);
