@@ -30,6 +30,13 @@ import { isTrap } from './engine.js';
 export const MAX_SEEDS = 10000;
 /** Most values of one sweep (the module's limit). */
 export const MAX_VALUES = 200;
+/**
+ * Most runs (values × seeds) of one sweep: the main thread keeps ~0.9 KB per run and the sweep's
+ * summary copies it all, so 100 000 runs already take ~180 MB of the module's memory (and ~45 s
+ * on two cores); the module's limits (200 values, 10 000 seeds) would allow 2 million runs,
+ * which would exhaust its memory and trap the page's instance.
+ */
+export const MAX_SWEEP_RUNS = 100000;
 /** Largest seed index the module takes (u32). */
 export const MAX_SEED_INDEX = 4294967295;
 /** Which seed a Monte Carlo study varies. */
@@ -110,7 +117,11 @@ export function normalizeStudy(kind, options) {
   if (kind === 'sweep') {
     const axis = own(options, 'axis');
     if (!AXES.includes(axis)) throw new Error(`axis must be prefilterOrder or noiseScale (got ${describe(axis)})`);
-    return { kind, config, axis, values: checkValues(axis, own(options, 'values')), seeds: checkSeeds(own(options, 'seeds') ?? 100) };
+    const study = { kind, config, axis, values: checkValues(axis, own(options, 'values')), seeds: checkSeeds(own(options, 'seeds') ?? 100) };
+    if (study.values.length * study.seeds > MAX_SWEEP_RUNS) {
+      throw new Error(`a sweep may run at most ${MAX_SWEEP_RUNS} experiments, values × seeds (got ${study.values.length} × ${study.seeds}): use fewer seeds or values`);
+    }
+    return study;
   }
   throw new Error(`unknown study ${describe(kind)}`);
 }

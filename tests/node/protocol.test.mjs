@@ -11,7 +11,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import {
   planChunks, chunkSize, normalizeStudy, chunkMessage, readRequest, handleMessage, readReply, transferList, InOrder, studyApi,
-  MAX_SEEDS, MAX_VALUES,
+  MAX_SEEDS, MAX_VALUES, MAX_SWEEP_RUNS,
 } from '../../www/protocol.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
@@ -152,9 +152,11 @@ test('normalizeStudy fills the defaults and names a bad option', () => {
     ['sweep', { axis: 'prefilterOrder', values: [1, 2.5] }, /values\[1\] must be a whole prefilter order/],
     ['sweep', { axis: 'noiseScale', values: [1, -1] }, /values\[1\] must be a positive noise factor/],
     ['sweep', { axis: 'noiseScale', values: Array(MAX_VALUES + 1).fill(1) }, /values must be a list/],
+    ['sweep', { axis: 'prefilterOrder', values: Array.from({ length: 20 }, (_, i) => i + 1), seeds: 5001 }, /at most 100000 experiments, values × seeds \(got 20 × 5001\)/],
     ['table', {}, /unknown study/],
   ];
   for (const [kind, options, pattern] of bad) assert.throws(() => normalizeStudy(kind, options), pattern, JSON.stringify(options));
+  assert.equal(normalizeStudy('sweep', { axis: 'noiseScale', values: Array(20).fill(1), seeds: MAX_SWEEP_RUNS / 20 }).seeds, 5000);
   // Inherited options are not read.
   assert.equal(normalizeStudy('montecarlo', Object.create({ seeds: 5 })).seeds, 200);
 });
