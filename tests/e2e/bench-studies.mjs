@@ -7,7 +7,8 @@
 // "cold" is the first study on a fresh page (workers created, module compiled in each), "after
 // prepare()" the first study once the page's runner.prepare() has loaded the workers, "workers
 // reused" a second study on the same pool. Also printed: the longest gap between animation frames during the run
-// (how long the main thread was busy at once). RUNS=n sets the runs per study (default 5).
+// (how long the main thread was busy at once). RUNS=n sets the runs per study (default 5),
+// ONLY=noise,both,sweep which studies run (default all).
 
 import { startServer, launchBrowser } from './lib.mjs';
 
@@ -46,11 +47,12 @@ function timeStudy(page, kind, options) {
   }, [kind, options]);
 }
 
+const ONLY = (process.env.ONLY ?? 'noise,both,sweep').split(',');
 const STUDIES = [
-  ['Monte Carlo, 1000 seeds, noise only', 'montecarlo', { seeds: 1000, vary: 'noise' }, 1000],
-  ['Monte Carlo, 200 seeds, both seeds (re-simulating)', 'montecarlo', { seeds: 200, vary: 'both' }, 2000],
-  ['sweep M = 1…50 × 100 seeds', 'sweep', { axis: 'prefilterOrder', values: Array.from({ length: 50 }, (_, i) => i + 1), seeds: 100 }, 3000],
-];
+  ['noise', 'Monte Carlo, 1000 seeds, noise only', 'montecarlo', { seeds: 1000, vary: 'noise' }, 1000],
+  ['both', 'Monte Carlo, 200 seeds, both seeds (re-simulating)', 'montecarlo', { seeds: 200, vary: 'both' }, 2000],
+  ['sweep', 'sweep M = 1…50 × 100 seeds', 'sweep', { axis: 'prefilterOrder', values: Array.from({ length: 50 }, (_, i) => i + 1), seeds: 100 }, 3000],
+].filter(([id]) => ONLY.includes(id));
 
 const server = await startServer();
 const browser = await launchBrowser();
@@ -62,7 +64,7 @@ try {
   const cores = await probe.evaluate(() => navigator.hardwareConcurrency);
   await probe.close();
   console.log(`Chromium ${browser.version()}, ${cores} logical cores (so ${Math.min(8, cores)} workers), ${RUNS} runs per study; shared machine: figures are noisy`);
-  for (const [name, kind, options, target] of STUDIES) {
+  for (const [, name, kind, options, target] of STUDIES) {
     const cold = [];
     const prepared = [];
     const warm = [];
