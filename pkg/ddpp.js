@@ -265,6 +265,9 @@ export class Lab {
     /**
      * Every gain of the last result on the nonlinear robot (see
      * [`crate::studies::validate_gains`]); `settings` as `{tiltDeg, horizon, boundDeg}`.
+     * Returns `{settings, samples, runs: [{label, kind, gains, verdict, samples}], skipped}`;
+     * the trajectories stay in the lab for [`Lab::draw_responses`], [`Lab::draw_robot`] and
+     * [`Lab::validation_svg`].
      * @param {any} settings
      * @returns {any}
      */

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The one command that sets up and runs every test: lints, native tests (cargo test, with the
 # property tests), the same core tests and the boundary tests under wasm32 in node (wasm-pack test
-# --node), the check that the committed pkg/ was built from these sources, and the browser
+# --node), the page's study modules in node (node --test), the check that the committed pkg/
+# was built from these sources, and the browser
 # end-to-end test of that pkg/ in Debian's Chromium (Playwright). Installs whatever is missing
 # first. After changing Rust code, run `bash scripts/build.sh` and commit pkg/.
 set -euo pipefail
@@ -22,6 +23,9 @@ cargo test
 
 step "wasm32 tests in node (wasm-pack test --node)"
 wasm-pack test --node --release --mode no-install
+
+step "page modules in node (node --test: the studies' worker protocol and runner, on the committed pkg/)"
+node --test tests/node/
 
 step "the committed pkg/ matches its sources (pkg/stamp.json)"
 node scripts/pkg-stamp.mjs --check

@@ -209,6 +209,17 @@ fn worker_chunks_summarised_in_the_module_equal_the_native_study() {
     // A record that does not match its description is refused.
     let chunk = ddpp::wasm::run_seeds(to_js(&config), "noise", 0, 1).unwrap();
     assert!(mc.add(chunk, &[1.0, 2.0]).is_err());
+    // The accumulators draw their SVG figures: Table 2's values marked for the paper's setting,
+    // the current run's values only when the lab's last run is of the study's configuration.
+    let mut lab = ddpp::wasm::Lab::new();
+    let before = mc.svg("montecarlo.svg", &lab).unwrap();
+    assert!(before.starts_with("<svg") && before.contains("paper (Table 2)") && !before.contains("this seed"));
+    lab.run_fast(to_js(&config)).unwrap();
+    assert!(mc.svg("montecarlo.svg", &lab).unwrap().contains("this seed"));
+    assert!(mc.svg("montecarlo-poles.svg", &lab).unwrap().contains("achieved"));
+    assert!(mc.svg("nothing.svg", &lab).is_err());
+    let sweep_svg = sw.svg().unwrap();
+    assert!(sweep_svg.contains("prefilter order M"), "the sweep's x axis is named");
 }
 
 #[wasm_bindgen_test]
@@ -222,9 +233,20 @@ fn the_lab_keeps_its_last_result_for_validation_and_the_exports() {
     assert_eq!(lines.len(), 2 + 461);
     let json: serde_json::Value = serde_json::from_str(&lab.result_json().unwrap()).unwrap();
     assert_eq!(json["states"].as_array().unwrap().len(), 461);
+    assert!(lab.frame_count("validation").is_err(), "no validation yet");
     let v = from_js(lab.validate(to_js(&serde_json::json!({"tiltDeg": 5}))).unwrap());
     assert_eq!(v["runs"][1]["label"], "F0");
     assert_eq!(v["runs"][1]["verdict"]["staysUp"], true);
+    // the verdicts cross, the trajectories stay in the lab for the drawings
+    let native = ddpp::studies::validate_gains(&ddpp::Config::default(), &ddpp::run(&ddpp::Config::default()).unwrap(), &Default::default()).unwrap();
+    assert_eq!(v["samples"], native.time.len());
+    assert!(v["runs"][1].get("states").is_none());
+    assert_eq!(v["runs"].as_array().unwrap().len(), native.runs.len());
+    assert_eq!(lab.frame_count("validation").unwrap() as usize, native.time.len());
+    assert_eq!(lab.frame_count("experiment").unwrap(), 461);
+    assert!(lab.frame_count("elsewhere").is_err());
+    let svg = lab.validation_svg("TLS+PF", "").unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("nonlinear robot"));
     let e = lab.validate(to_js(&serde_json::json!({"tilt": 5}))).map(|_| ()).map_err(JsValue::from).unwrap_err();
     assert!(js_error_message(e).contains("tilt"));
 }

@@ -13,6 +13,8 @@ import { linkFromHash, hashForConfig } from './urlstate.js';
 import { clone, sameJson } from './paths.js';
 import { matrixText } from './format.js';
 import { isTrap } from './engine.js';
+import { attachStudies } from './studyui.js';
+import { attachPlant } from './plant.js';
 
 const byId = (id) => document.getElementById(id);
 const HASH_DELAY = 250;
@@ -145,6 +147,7 @@ function update() {
   state.lastRunMs = performance.now() - t0;
   state.result = result;
   state.config = config;
+  state.plant?.invalidate();
   state.lastGood = { config: clone(config), presetId: state.activePreset };
   state.fromLink = false;
   scheduleHash();
@@ -169,6 +172,8 @@ async function recoverFromTrap(error, during) {
     const api = await state.reload();
     state.api = api;
     state.lab = new api.Lab();
+    state.studies?.reset(api);
+    state.plant?.reset();
   } catch (e) {
     state.restarting = false;
     showFatal(e);
@@ -214,6 +219,9 @@ function renderAll(force = false) {
   renderMatrices(byId('matrices'), r);
   renderDiagnostics(byId('diagnostics'), byId('warnings'), r);
   byId('model-label').textContent = `${r.selected} solve`;
+  state.studies?.refresh();
+  state.studies?.draw(force);
+  state.plant?.draw(force);
   state.renderCount += 1;
   if (state.renderCount === 1) performance.mark('ddpp:first-results');
 }
@@ -448,6 +456,18 @@ function prefillExplicit() {
   });
 }
 
+/** Sets the prefilter order control to `m` (and turns the prefilter on), as typing would. */
+function setPrefilterOrder(m) {
+  const enabled = byId('pf-enabled');
+  if (!enabled.checked) {
+    enabled.checked = true;
+    enabled.dispatchEvent(new Event('change', { bubbles: true }));
+  }
+  const input = byId('pf-order');
+  input.value = String(m);
+  input.dispatchEvent(new Event('input', { bubbles: true }));
+}
+
 /** Draws a fresh seed (the module's getrandom, i.e. crypto.getRandomValues) into the seed input named by the button; the value stays visible so the run can be reproduced. */
 function newSeed(button) {
   const input = byId(button.dataset.seed);
@@ -500,7 +520,7 @@ function attachListeners() {
 
 /** Draws placeholders in the canvases until the first result arrives. */
 function drawPlaceholders() {
-  for (const c of document.querySelectorAll('canvas.plot')) drawMessage(c, 'computing…');
+  for (const c of document.querySelectorAll('#panel-overview canvas.plot, #panel-signals canvas.plot')) drawMessage(c, 'computing…');
 }
 
 /** Exposes hooks for the browser tests and benchmarks. */
@@ -542,6 +562,12 @@ function exposeHooks() {
     /** True while a fresh module instance is loading. */
     get restarting() { return state.restarting; },
     simulations: () => state.lab.simulations(),
+    /** The studies tab: its runner and the last Monte Carlo and sweep ({summary, outcome, config}). */
+    get studies() { return state.studies; },
+    /** The page's Lab (its last result draws "this seed" in the studies' figures). */
+    get lab() { return state.lab; },
+    /** The plant tab: its state (validation summary, animation row, playing). */
+    get plant() { return state.plant; },
   });
 }
 
@@ -563,6 +589,17 @@ export function start(api, reload) {
     attachListeners();
     attachFigureTools();
     state.tabs = attachTabs(document.querySelector('.tabs'), () => scheduleDraw());
+    const shown = (...ids) => () => ids.some((id) => byId(id)?.getClientRects().length > 0);
+    const host = {
+      api: () => state.api,
+      lab: () => state.lab,
+      config: () => state.config,
+      result: () => state.result,
+      guarded,
+      onTrap: (e, during) => recoverFromTrap(e, during),
+    };
+    state.studies = attachStudies({ ...host, visible: shown('card-montecarlo', 'card-sweep'), setPrefilterOrder });
+    state.plant = attachPlant({ ...host, visible: shown('card-plant', 'card-animation') });
     const snippetTool = buildSnippetTool(byId('embed-tool-body'), () => settingHash());
     byId('embed-tool').addEventListener('toggle', () => snippetTool.refresh());
     exposeHooks();

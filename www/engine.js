@@ -7,7 +7,11 @@
 // WebAssembly.Instance and memory; the .wasm bytes come from the browser cache.
 
 const GLUE = '../pkg/ddpp.js';
-const EXPORTS = ['Lab', 'defaults', 'presets', 'paperTable', 'parsePoles', 'version', 'decodeHash', 'encodeHash', 'freshSeed', 'trapForTesting'];
+const EXPORTS = [
+  'Lab', 'defaults', 'presets', 'paperTable', 'parsePoles', 'version', 'decodeHash', 'encodeHash', 'freshSeed', 'trapForTesting',
+  // the studies (protocol.js STUDY_EXPORTS)
+  'runSeeds', 'sweepChunk', 'noiseValues', 'MonteCarlo', 'Sweep', 'validateConfig',
+];
 
 let generation = 0;
 

@@ -329,7 +329,7 @@ export class StudyRunner {
       const attempts = (run.attempts.get(chunk.index) ?? 0) + 1;
       run.attempts.set(chunk.index, attempts);
       if (attempts > 1) {
-        this.fail(run, `The computation engine crashed twice on ${seedText(chunk)} (an internal error: please report it: ${message}); the study was stopped.`, true);
+        this.fail(run, `The computation engine crashed twice on ${seedText(chunk)} (an internal error: please report it: ${message}); the study was stopped.`, true, 'worker');
         return;
       }
       run.queue.unshift(chunk);
@@ -392,7 +392,7 @@ export class StudyRunner {
     }
     run.lastSummaryAt = this.now();
     run.summaryMs = run.lastSummaryAt - t0;
-    notify(run.callbacks.onSummary, run.summary, { seeds: run.merged, done: run.done, total: run.total, final });
+    notify(run.callbacks.onSummary, run.summary, { seeds: run.merged, done: run.done, total: run.total, final, accumulator: run.acc });
     return true;
   }
 
@@ -403,9 +403,9 @@ export class StudyRunner {
     if (this.summarise(run, true)) this.end(run, 'done', null);
   }
 
-  /** Fails the study with `message` (trap: the main thread's module or a chunk trapped). */
-  fail(run, message, trap) {
-    this.end(run, 'failed', { message, trap });
+  /** Fails the study with `message` (trap: a module trapped; where: 'page' (the main thread's instance) or 'worker'). */
+  fail(run, message, trap, where = 'page') {
+    this.end(run, 'failed', { message, trap, where });
   }
 
   /** Ends the study: stops its timer, frees the accumulator, terminates the workers unless it is done, and resolves. */
@@ -416,13 +416,19 @@ export class StudyRunner {
     run.timer = 0;
     if (this.current === run) this.current = null;
     if (status !== 'done') this.terminateAll();
-    try {
-      run.acc?.free?.();
-    } catch {
-      // A trapped instance cannot free; the page replaces it.
+    // With callbacks.keepAccumulator the caller owns the accumulator of a study that has a
+    // summary (it draws from it) and frees it; otherwise it is freed here.
+    const keep = Boolean(run.callbacks.keepAccumulator) && run.summary !== null && !(error?.trap && error.where !== 'worker');
+    if (!keep) {
+      try {
+        run.acc?.free?.();
+      } catch {
+        // A trapped instance cannot free; the page replaces it.
+      }
     }
+    const accumulator = keep ? run.acc : null;
     run.acc = null;
-    const outcome = { status, kind: run.kind, summary: run.summary, seeds: run.merged, done: run.done, total: run.total, elapsedMs: this.now() - run.startedAt, mode: run.mode, restarts: run.restarts, error };
+    const outcome = { status, kind: run.kind, summary: run.summary, seeds: run.merged, done: run.done, total: run.total, elapsedMs: this.now() - run.startedAt, mode: run.mode, restarts: run.restarts, error, accumulator };
     notify(run.callbacks.onEnd, outcome);
     run.resolve(outcome);
   }

@@ -12,10 +12,10 @@ import { promisify } from 'node:util';
 import { ROOT, check, assert, openPage } from './lib.mjs';
 
 /** Native and wasm32 builds may round a few operations differently (libm); medians agree to this relative difference. */
-const NATIVE_TOLERANCE = 1e-8;
+export const NATIVE_TOLERANCE = 1e-8;
 
 /** Runs the CLI (`cargo run --release --bin ddpp -- ARGS`, built first if need be) from the repository root; resolves to its parsed JSON output. */
-async function cli(args) {
+export async function cli(args) {
   try {
     const { stdout } = await promisify(execFile)('cargo', ['run', '--quiet', '--release', '--bin', 'ddpp', '--', ...args], { cwd: ROOT, encoding: 'utf8', maxBuffer: 64 << 20, timeout: 30 * 60 * 1000 });
     return JSON.parse(stdout);
@@ -44,7 +44,7 @@ function medians(summary) {
 }
 
 /** Compares the medians of two summaries; returns the largest relative difference, throwing when the structure differs or one exceeds `tolerance`. */
-function compareMedians(got, want, tolerance) {
+export function compareMedians(got, want, tolerance) {
   const a = medians(got);
   const b = medians(want);
   assert(a.length === b.length && a.length > 0, `${a.length} medians in the page, ${b.length} from the CLI`);

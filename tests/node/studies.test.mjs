@@ -319,3 +319,53 @@ test('transferList is what the fake workers move', () => {
   const r = api.runSeeds(config, 'noise', 0, 1);
   assert.deepEqual(transferList([r]), [r.data.buffer]);
 });
+
+test('keepAccumulator hands the accumulator of a finished or cancelled study to the caller, unfreed', async () => {
+  const fakes = fakeWorkers();
+  const runner = new StudyRunner(api, { workers: 2, createWorker: fakes.create, frame, chunkSeeds: 5 });
+  let seen = null;
+  const done = await runner.runMonteCarlo({ config, seeds: 12, vary: 'noise' }, {
+    keepAccumulator: true,
+    onSummary: (_, info) => { seen = info.accumulator; },
+  });
+  assert.equal(done.status, 'done');
+  assert.ok(done.accumulator, 'the outcome carries the accumulator');
+  assert.equal(done.accumulator, seen, 'the one the summaries came from');
+  // still alive: it summarises the same 12 seeds again
+  assert.equal(done.accumulator.summary().seeds, 12);
+  done.accumulator.free();
+  // without the option the runner frees it and hands out nothing
+  const plain = await runner.runMonteCarlo({ config, seeds: 4, vary: 'noise' });
+  assert.equal(plain.accumulator, null);
+  // a sweep cancelled after its first summary keeps what it has
+  const slow = fakeWorkers({ delay: (n) => (n === 0 ? 0 : 200) });
+  const r2 = new StudyRunner(api, { workers: 1, createWorker: slow.create, frame, chunkSeeds: 2, summaryIntervalMs: 0 });
+  let summaries = 0;
+  const pending = r2.runSweep({ config, axis: 'prefilterOrder', values: [2, 6], seeds: 8 }, {
+    keepAccumulator: true,
+    onSummary: () => {
+      summaries += 1;
+      if (summaries === 1) setTimeout(() => r2.cancel(), 0);
+    },
+  });
+  const cancelled = await pending;
+  assert.equal(cancelled.status, 'cancelled');
+  assert.ok(cancelled.accumulator && cancelled.seeds > 0 && cancelled.seeds < 8, `kept ${cancelled.seeds} seeds`);
+  assert.equal(cancelled.accumulator.summary().points.length, 2);
+  cancelled.accumulator.free();
+});
+
+test('a chunk that traps twice in workers is reported as a worker trap, not the page\'s', async () => {
+  const wrap = (a) => ({
+    runSeeds(c, vary, from, to) {
+      if (from === 0) throw new WebAssembly.RuntimeError('unreachable');
+      return a.runSeeds(c, vary, from, to);
+    },
+  });
+  const fakes = fakeWorkers({ wrap });
+  const runner = new StudyRunner(api, { workers: 2, createWorker: fakes.create, frame, chunkSeeds: 5 });
+  const outcome = await runner.runMonteCarlo({ config, seeds: 10, vary: 'noise' }, { keepAccumulator: true });
+  assert.equal(outcome.status, 'failed');
+  assert.equal(outcome.error.trap, true);
+  assert.equal(outcome.error.where, 'worker');
+});

@@ -1,0 +1,424 @@
+// The studies tab: a Monte Carlo over seeds and the sweeps of the prefilter order and the noise
+// level, of the setting on screen. The seeds run in the worker pool (studies.js: one module
+// instance per worker); the main thread's module merges them into a MonteCarlo or Sweep
+// accumulator, which also draws the figures (src/figures, through plotters-canvas). A study's
+// results stay on screen until the next study has some of its own: a bad field, a cancel or a
+// failure never blanks them.
+
+import { StudyRunner } from './studies.js';
+import { MAX_SEEDS, MAX_VALUES, MAX_SWEEP_RUNS } from './protocol.js';
+import { sizeCanvas, drawn, drawMessage } from './figures.js';
+import { download, exportPng } from './exports.js';
+import { isTrap } from './engine.js';
+
+const byId = (id) => document.getElementById(id);
+
+/** Metrics of the studies, as the module indexes them (src/studies: METRIC_KEYS). */
+export const METRICS = ['δλ(Ad)', 'ΔA', 'ΔB', 'δλ(A)', 'ΔG'];
+/** The metrics the sweep draws (rows of its figure): δλ(Ad), ΔA, ΔG. */
+export const SWEEP_METRICS = [0, 1, 4];
+/** Most values of a noise sweep (the module's and the CLI's limit). */
+export const MAX_NOISE_STEPS = 100;
+
+/** A whole number in [lo, hi] from an input's text, or an error message naming `name`. */
+export function readWhole(text, name, lo, hi) {
+  const t = String(text).trim();
+  const v = Number(t);
+  if (t === '' || !Number.isInteger(v) || v < lo || v > hi) return { error: `${name} must be a whole number from ${lo} to ${hi.toLocaleString('en-US').replace(/,/g, ' ')} (got "${t.slice(0, 40)}")` };
+  return { value: v };
+}
+
+/** A positive finite number from an input's text, or an error message naming `name`. */
+export function readPositive(text, name, hi = Infinity) {
+  const t = String(text).trim();
+  const v = Number(t);
+  if (t === '' || !Number.isFinite(v) || v <= 0 || v > hi) return { error: `${name} must be a number above 0${Number.isFinite(hi) ? ` and at most ${hi}` : ''} (got "${t.slice(0, 40)}")` };
+  return { value: v };
+}
+
+/** "0.84 s", "120 ms". */
+function duration(ms) {
+  return ms >= 1000 ? `${(ms / 1000).toFixed(2)} s` : `${Math.round(ms)} ms`;
+}
+
+/** Sets the text (and kind) of a status line only when it changes (a live region speaks each change). */
+function say(node, text, kind = 'info') {
+  if (node.textContent !== text) node.textContent = text;
+  if (node.dataset.kind !== kind) node.dataset.kind = kind;
+}
+
+/** Marks a field's input and error line. */
+function fieldError(id, message) {
+  const input = byId(id);
+  const err = byId(`${id}-error`);
+  if (err) err.textContent = message ?? '';
+  if (input) {
+    if (message) input.setAttribute('aria-invalid', 'true');
+    else input.removeAttribute('aria-invalid');
+  }
+}
+
+/**
+ * Wires the studies tab. `host`: {api(), lab(), config() (the setting on screen), guarded(fn),
+ * onTrap(error, during), setPrefilterOrder(m), visible() (the tab is shown)}. Returns
+ * {draw(force), refresh(), reset(api), runner, state}.
+ */
+export function attachStudies(host) {
+  const runner = new StudyRunner(host.api());
+  const studies = {
+    montecarlo: { acc: null, summary: null, config: null, generation: 0, version: 0, outcome: null },
+    sweep: { acc: null, summary: null, config: null, generation: 0, version: 0, outcome: null, axis: null },
+  };
+  const drawnVersion = new WeakMap();
+
+  /** Replaces a study's accumulator (the old one is freed unless its module instance is gone). */
+  function adopt(study, acc) {
+    if (study.acc && study.acc !== acc && study.generation === host.api().generation) {
+      try {
+        study.acc.free();
+      } catch {
+        // already freed or its instance trapped
+      }
+    }
+    study.acc = acc;
+    study.generation = host.api().generation;
+  }
+
+  /** Whether a study's accumulator may be used now (same module instance as the page's lab). */
+  function usable(study) {
+    return study.acc !== null && study.generation === host.api().generation;
+  }
+
+  function sameConfig(a, b) {
+    return a !== null && b !== null && JSON.stringify(a) === JSON.stringify(b);
+  }
+
+  // ---- Monte Carlo ----
+
+  function readMonteCarlo() {
+    const seeds = readWhole(byId('mc-seeds').value, 'Seeds K', 1, MAX_SEEDS);
+    fieldError('mc-seeds', seeds.error);
+    return seeds.error ? null : { seeds: seeds.value, vary: byId('mc-vary').value };
+  }
+
+  function runMonteCarlo() {
+    const opts = readMonteCarlo();
+    const status = byId('mc-status');
+    if (!opts) {
+      say(status, `Not started: ${byId('mc-seeds-error').textContent}.${studies.montecarlo.summary ? ' The results shown are of the last study.' : ''}`, 'error');
+      return;
+    }
+    const config = host.config();
+    if (!config) {
+      say(status, 'Not started: there is no valid setting on screen yet.', 'error');
+      return;
+    }
+    const study = studies.montecarlo;
+    setRunning('mc', true);
+    say(status, `Monte Carlo of ${opts.seeds} seeds started (varying ${opts.vary === 'both' ? 'both seeds' : `the ${opts.vary} seed`}).`);
+    const started = { config, seeds: opts.seeds, vary: opts.vary };
+    runner.runMonteCarlo({ config, seeds: opts.seeds, vary: opts.vary }, {
+      keepAccumulator: true,
+      onProgress: (p) => progress('mc', p, runner),
+      onSummary: host.guarded((summary, info) => {
+        adopt(study, info.accumulator);
+        study.summary = summary;
+        study.config = started.config;
+        study.started = started;
+        study.version += 1;
+        byId('mc-json').disabled = false;
+        drawMonteCarlo(true);
+        refresh();
+      }),
+      onEnd: host.guarded((outcome) => {
+        setRunning('mc', false);
+        study.outcome = outcome;
+        if (outcome.accumulator && outcome.summary) adopt(study, outcome.accumulator);
+        say(status, endWords('Monte Carlo', outcome, started.seeds), outcome.status === 'failed' ? 'error' : 'info');
+        if (outcome.error?.trap && outcome.error.where !== 'worker') host.onTrap(new WebAssembly.RuntimeError(outcome.error.message), 'running the Monte Carlo study');
+        progress('mc', { done: outcome.done, total: outcome.total }, runner, outcome.status);
+      }),
+    });
+  }
+
+  /** Writes `text` on the canvases of a study that has nothing to show (yet, or any more). */
+  function placeholders(ids, text, force) {
+    for (const id of ids) {
+      const canvas = byId(id);
+      if (canvas) drawStudyCanvas(canvas, `placeholder|${text}`, force, () => {
+        drawMessage(canvas, text);
+        return { layout: null, kind: 'placeholder', index: '' };
+      });
+    }
+  }
+
+  function drawMonteCarlo(force) {
+    const study = studies.montecarlo;
+    if (!host.visible()) return;
+    if (!usable(study)) {
+      if (!study.summary) placeholders(['fig-mc-dist-sub1', 'fig-mc-dist-sub2', 'fig-mc-cloud-sub1', 'fig-mc-cloud-sub2'], 'press “Run Monte Carlo” to fill this', force);
+      return;
+    }
+    const k = Number(byId('mc-metric').value) || 0;
+    const zoom = byId('mc-zoom').checked;
+    const lab = host.lab();
+    for (const s of [0, 1]) {
+      const dist = byId(`fig-mc-dist-sub${s + 1}`);
+      drawStudyCanvas(dist, `${study.version}|${k}`, force, (dpr) => ({ layout: study.acc.drawDistribution(dist, s, k, lab, dpr), kind: 'montecarlo-', index: s + 1 }));
+      const cloud = byId(`fig-mc-cloud-sub${s + 1}`);
+      drawStudyCanvas(cloud, `${study.version}|${zoom}`, force, (dpr) => ({ layout: study.acc.drawCloud(cloud, s, zoom, dpr), kind: 'montecarlo-poles-', index: s + 1 }));
+    }
+  }
+
+  // ---- sweeps ----
+
+  function syncSweepAxis() {
+    const noise = byId('sweep-axis').value === 'noiseScale';
+    byId('sweep-steps-field').hidden = !noise;
+    byId('sweep-from-label').textContent = noise ? 'From factor' : 'From M';
+    byId('sweep-to-label').textContent = noise ? 'To factor' : 'To M';
+    const from = byId('sweep-from');
+    const to = byId('sweep-to');
+    if (from.dataset.axis !== byId('sweep-axis').value) {
+      from.value = noise ? '0.1' : '1';
+      to.value = noise ? '10' : '50';
+      from.dataset.axis = byId('sweep-axis').value;
+    }
+    for (const id of ['sweep-from', 'sweep-to', 'sweep-steps']) fieldError(id, null);
+  }
+
+  function readSweep(config) {
+    const axis = byId('sweep-axis').value === 'noiseScale' ? 'noiseScale' : 'prefilterOrder';
+    const errors = [];
+    const seeds = readWhole(byId('sweep-seeds').value, 'Seeds per point', 1, MAX_SEEDS);
+    fieldError('sweep-seeds', seeds.error);
+    if (seeds.error) errors.push(seeds.error);
+    let values = null;
+    if (axis === 'prefilterOrder') {
+      const top = Math.min(MAX_VALUES, config.experiment.window.length);
+      const from = readWhole(byId('sweep-from').value, 'From M', 1, top);
+      const to = readWhole(byId('sweep-to').value, 'To M', 1, top);
+      fieldError('sweep-from', from.error);
+      fieldError('sweep-to', to.error ?? (!from.error && to.value < from.value ? `To M must be at least From M (${from.value}; got ${to.value})` : null));
+      if (from.error || to.error) errors.push(from.error ?? to.error);
+      else if (to.value < from.value) errors.push(byId('sweep-to-error').textContent);
+      else values = Array.from({ length: to.value - from.value + 1 }, (_, i) => from.value + i);
+    } else {
+      const low = readPositive(byId('sweep-from').value, 'From factor', 1000);
+      const high = readPositive(byId('sweep-to').value, 'To factor', 1000);
+      const steps = readWhole(byId('sweep-steps').value, 'Steps', 2, MAX_NOISE_STEPS);
+      fieldError('sweep-from', low.error);
+      fieldError('sweep-to', high.error ?? (!low.error && high.value <= low.value ? `To factor must be above From factor (${low.value}; got ${high.value})` : null));
+      fieldError('sweep-steps', steps.error);
+      const bad = low.error ?? high.error ?? steps.error ?? (high.value <= low.value ? byId('sweep-to-error').textContent : null);
+      if (bad) errors.push(bad);
+      else {
+        try {
+          values = Array.from(host.api().noiseValues(low.value, high.value, steps.value));
+        } catch (e) {
+          if (isTrap(e)) throw e;
+          errors.push(e?.message ?? String(e));
+        }
+      }
+    }
+    if (!errors.length && values && values.length * seeds.value > MAX_SWEEP_RUNS) {
+      const message = `Seeds per point × values must be at most ${MAX_SWEEP_RUNS.toLocaleString('en-US').replace(/,/g, ' ')} runs (got ${values.length} × ${seeds.value})`;
+      fieldError('sweep-seeds', message);
+      errors.push(message);
+    }
+    return errors.length ? { error: errors[0] } : { axis, values, seeds: seeds.value };
+  }
+
+  function runSweep() {
+    const status = byId('sweep-status');
+    const config = host.config();
+    if (!config) {
+      say(status, 'Not started: there is no valid setting on screen yet.', 'error');
+      return;
+    }
+    const opts = readSweep(config);
+    if (opts.error) {
+      say(status, `Not started: ${opts.error}.${studies.sweep.summary ? ' The results shown are of the last sweep.' : ''}`, 'error');
+      return;
+    }
+    const study = studies.sweep;
+    setRunning('sweep', true);
+    const what = opts.axis === 'prefilterOrder' ? `M = ${opts.values[0]} … ${opts.values.at(-1)}` : `noise × ${opts.values[0]} … ${opts.values.at(-1)}`;
+    say(status, `Sweep of ${what} (${opts.values.length} values × ${opts.seeds} seeds) started.`);
+    const started = { config, ...opts };
+    runner.runSweep({ config, axis: opts.axis, values: opts.values, seeds: opts.seeds }, {
+      keepAccumulator: true,
+      onProgress: (p) => progress('sweep', p, runner),
+      onSummary: host.guarded((summary, info) => {
+        adopt(study, info.accumulator);
+        study.summary = summary;
+        study.config = started.config;
+        study.started = started;
+        study.version += 1;
+        showBest(summary);
+        drawSweep(true);
+        refresh();
+      }),
+      onEnd: host.guarded((outcome) => {
+        setRunning('sweep', false);
+        study.outcome = outcome;
+        if (outcome.accumulator && outcome.summary) adopt(study, outcome.accumulator);
+        say(status, endWords('Sweep', outcome, started.seeds), outcome.status === 'failed' ? 'error' : 'info');
+        if (outcome.error?.trap && outcome.error.where !== 'worker') host.onTrap(new WebAssembly.RuntimeError(outcome.error.message), 'running the sweep');
+        progress('sweep', { done: outcome.done, total: outcome.total }, runner, outcome.status);
+      }),
+    });
+  }
+
+  function showBest(summary) {
+    const row = byId('sweep-best-row');
+    const best = summary?.best;
+    if (best === undefined || best === null) {
+      row.hidden = true;
+      return;
+    }
+    const order = summary.axis === 'prefilterOrder';
+    byId('sweep-best').textContent = order
+      ? `Best prefilter order: M = ${Math.round(best)} (smallest median δλ(Ad1) of TLS+PF over ${summary.seeds} seeds).`
+      : `Smallest median δλ(Ad1) of TLS+PF at noise × ${Number(best.toPrecision(3))}.`;
+    const use = byId('sweep-use-best');
+    use.hidden = !order;
+    use.textContent = `Use M = ${Math.round(best)}`;
+    use.dataset.order = String(Math.round(best));
+    row.hidden = false;
+  }
+
+  function drawSweep(force) {
+    const study = studies.sweep;
+    if (!host.visible()) return;
+    if (!usable(study)) {
+      if (!study.summary) placeholders(SWEEP_METRICS.flatMap((k) => [1, 2].map((s) => `fig-sweep-${k}-sub${s}`)), 'press “Run sweep” to fill this', force);
+      return;
+    }
+    for (const k of SWEEP_METRICS) {
+      for (const s of [0, 1]) {
+        const canvas = byId(`fig-sweep-${k}-sub${s + 1}`);
+        drawStudyCanvas(canvas, `${study.version}`, force, (dpr) => ({ layout: study.acc.draw(canvas, s, k, dpr), kind: `sweep-${METRICS[k]}-`, index: s + 1 }));
+      }
+    }
+  }
+
+  // ---- shared ----
+
+  /** Draws a canvas unless it already shows `key` at its size, or is hidden. */
+  function drawStudyCanvas(canvas, key, force, draw) {
+    if (!canvas || canvas.clientWidth === 0) return;
+    const full = `${key}|${canvas.clientWidth}x${canvas.clientHeight}@${window.devicePixelRatio}`;
+    if (!force && drawnVersion.get(canvas) === full) return;
+    const dpr = sizeCanvas(canvas);
+    const d = draw(dpr);
+    if (d.layout) drawn.set(canvas, { ...d, dpr });
+    else drawn.delete(canvas);
+    drawnVersion.set(canvas, full);
+  }
+
+  function setRunning(prefix, running) {
+    byId(`${prefix}-run`).disabled = running;
+    byId(`${prefix}-cancel`).disabled = !running;
+  }
+
+  function progress(prefix, p, r, ended) {
+    const bar = byId(`${prefix}-progress`);
+    const total = Math.max(1, p.total ?? 1);
+    bar.max = total;
+    bar.value = Math.min(total, p.done ?? 0);
+    const mode = r.mode === 'main-thread' || (!ended && r.workerCount === 0) ? 'on the page (no workers)' : `${r.workerCount || r.size} worker${(r.workerCount || r.size) === 1 ? '' : 's'}`;
+    const text = ended ? '' : `${p.done ?? 0} of ${p.total} seeds · ${mode}`;
+    byId(`${prefix}-progress-text`).textContent = text;
+  }
+
+  function endWords(what, outcome, seeds) {
+    const t = duration(outcome.elapsedMs ?? 0);
+    if (outcome.status === 'done') return `${what} done: ${outcome.seeds} seeds in ${t}${outcome.mode === 'main-thread' ? ' (on the page: this browser gave no workers)' : ''}.`;
+    if (outcome.status === 'cancelled') return outcome.seeds > 0 ? `${what} cancelled after ${outcome.seeds} of ${seeds} seeds; the results shown are of those seeds.` : `${what} cancelled before any seed finished.`;
+    const kept = outcome.summary ? ' The results shown are of the seeds that finished.' : '';
+    return `${what} failed: ${outcome.error?.message ?? 'unknown error'}.${kept}`;
+  }
+
+  /** Says when a study's results are for another setting than the one on screen. */
+  function refresh() {
+    const config = host.config();
+    for (const [name, study] of Object.entries(studies)) {
+      const status = byId(name === 'montecarlo' ? 'mc-status' : 'sweep-status');
+      if (!study.summary || runner.busy) continue;
+      const stale = !sameConfig(study.config, config);
+      if (stale && status.dataset.kind !== 'error') say(status, `These results are for an earlier setting: run the ${name === 'montecarlo' ? 'Monte Carlo' : 'sweep'} again to update them.`, 'stale');
+      else if (!stale && status.dataset.kind === 'stale') say(status, `These results are for the setting on screen.`, 'info');
+    }
+  }
+
+  function exportStudy(button) {
+    const canvas = byId(button.dataset.canvas);
+    if (!canvas) return;
+    if (button.dataset.studyExport === 'png') {
+      if (drawn.get(canvas)) exportPng(canvas);
+      return;
+    }
+    const id = canvas.id;
+    let svg = null;
+    let name = '';
+    if (id.startsWith('fig-mc-') && usable(studies.montecarlo)) {
+      name = id.startsWith('fig-mc-cloud') ? 'montecarlo-poles.svg' : 'montecarlo.svg';
+      svg = studies.montecarlo.acc.svg(name, host.lab());
+    } else if (id.startsWith('fig-sweep-') && usable(studies.sweep)) {
+      name = studies.sweep.summary?.axis === 'noiseScale' ? 'sweep-noise.svg' : 'sweep-prefilter.svg';
+      svg = studies.sweep.acc.svg();
+    }
+    if (svg) download(new Blob([svg], { type: 'image/svg+xml' }), `ddpp-${name}`);
+  }
+
+  byId('mc-run').addEventListener('click', host.guarded(runMonteCarlo));
+  byId('sweep-run').addEventListener('click', host.guarded(runSweep));
+  for (const id of ['mc-cancel', 'sweep-cancel']) byId(id).addEventListener('click', host.guarded(() => runner.cancel()));
+  byId('mc-metric').addEventListener('change', host.guarded(() => drawMonteCarlo(false)));
+  byId('mc-zoom').addEventListener('change', host.guarded(() => drawMonteCarlo(false)));
+  byId('mc-seeds').addEventListener('input', () => fieldError('mc-seeds', null));
+  byId('sweep-axis').addEventListener('change', host.guarded(syncSweepAxis));
+  for (const id of ['sweep-from', 'sweep-to', 'sweep-steps', 'sweep-seeds']) byId(id).addEventListener('input', () => fieldError(id, null));
+  byId('sweep-use-best').addEventListener('click', host.guarded(() => host.setPrefilterOrder(Number(byId('sweep-use-best').dataset.order))));
+  byId('mc-json').addEventListener('click', host.guarded(() => {
+    if (studies.montecarlo.summary) download(new Blob([JSON.stringify(studies.montecarlo.summary, null, 1)], { type: 'application/json' }), 'ddpp-montecarlo.json');
+  }));
+  document.addEventListener('click', host.guarded((e) => {
+    const b = e.target.closest?.('button[data-study-export]');
+    if (b) exportStudy(b);
+  }));
+  syncSweepAxis();
+  // Workers load their module while the user reads the tab, not when Run is pressed.
+  const warm = () => runner.prepare().catch(() => {});
+  if (typeof requestIdleCallback === 'function') requestIdleCallback(warm, { timeout: 3000 });
+  else setTimeout(warm, 1500);
+
+  return {
+    runner,
+    studies,
+    /** Redraws the studies' figures (only those whose data or size changed, unless `force`). */
+    draw(force = false) {
+      try {
+        drawMonteCarlo(force);
+        drawSweep(force);
+      } catch (e) {
+        if (isTrap(e)) host.onTrap(e, 'drawing the studies');
+        else throw e;
+      }
+    },
+    refresh,
+    /** After the page's module instance was replaced: the studies' accumulators are gone with the old one. */
+    reset(api) {
+      runner.cancel();
+      runner.setApi(api);
+      for (const study of Object.values(studies)) {
+        study.acc = null;
+        study.generation = 0;
+      }
+      for (const id of ['mc-status', 'sweep-status']) {
+        if (studies[id === 'mc-status' ? 'montecarlo' : 'sweep'].summary) say(byId(id), 'The computation engine restarted: the figures above stay as they were; run the study again to redraw them.', 'stale');
+      }
+    },
+  };
+}
