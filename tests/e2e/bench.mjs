@@ -2,7 +2,9 @@
 //   - load → first results: navigation start to the page's performance.mark('ddpp:first-results')
 //   - full redraw of every table and plot from the current result (window.ddpp.redraw())
 //   - one update while dragging the M slider: read controls, Lab.run on cached data, redraw
-// Targets: redraw ≤ 16 ms, load → first results ≤ 1 s. Canvas rasterisation and compositing
+//   - one frame of dragging a desired pole: the new target identified on the cached record, redrawn
+// Every figure of the paper is on the page at once (embed mode), so "full redraw" draws them all.
+// Targets: redraw ≤ 16 ms, a pole-drag frame ≤ 33 ms, load → first results ≤ 1 s. Canvas rasterisation and compositing
 // happen after the script and are not in these figures.
 
 import { startServer, launchBrowser, waitForRender } from './lib.mjs';
@@ -37,10 +39,13 @@ async function loadTimes(browser, url, scale) {
   return times;
 }
 
+/** Every panel of the paper's figures on one page (embed mode shows them all, without tabs). */
+const ALL_FIGURES = '#embed=polemap,metrics,diagnostics,model,poles,noise,excitation,response';
+
 /** Redraw and update timings on one page. */
 async function pageTimes(browser, url, scale) {
   const page = await browser.newPage({ viewport: { width: 1400, height: 900 }, deviceScaleFactor: scale });
-  await page.goto(url);
+  await page.goto(`${url}${ALL_FIGURES}`);
   await waitForRender(page, 0, 20000);
   return page.evaluate(async (n) => {
     const frame = () => new Promise((r) => requestAnimationFrame(r));
@@ -77,7 +82,25 @@ async function pageTimes(browser, url, scale) {
       full.push(performance.now() - t);
       fullRun.push(window.ddpp.lastRunMs);
     }
-    return { redraw, redrawLayout, update, updateRun, full, fullRun };
+    // Dragging a desired pole: each frame writes the moved pole into the field (as the drag
+    // does), identifies with the new target on the cached record and redraws.
+    const drag = [];
+    const dragRun = [];
+    const poles = document.getElementById('poles-sub1');
+    const base = poles.value.split(',').map((x) => Number(x));
+    for (let i = 0; i < n; i++) {
+      await frame();
+      const moved = [...base];
+      moved[1] = base[1] + 0.002 * (i % 10);
+      poles.value = moved.join(', ');
+      const t = performance.now();
+      window.ddpp.update();
+      void document.body.offsetHeight;
+      drag.push(performance.now() - t);
+      dragRun.push(window.ddpp.lastRunMs);
+    }
+    const canvases = [...document.querySelectorAll('canvas.plot')].filter((c) => c.clientWidth > 0).length;
+    return { redraw, redrawLayout, update, updateRun, full, fullRun, drag, dragRun, canvases };
   }, REDRAWS);
 }
 
@@ -89,12 +112,14 @@ try {
     const loads = await loadTimes(browser, server.url, scale);
     const t = await pageTimes(browser, server.url, scale);
     report(`[dpr ${scale}] load → first results`, loads, 1000);
-    report(`[dpr ${scale}] full redraw (4 tables, 13 canvases)`, t.redraw, 16);
+    report(`[dpr ${scale}] full redraw (4 tables, ${t.canvases} canvases)`, t.redraw, 16);
     report(`[dpr ${scale}] full redraw + forced style/layout`, t.redrawLayout, 16);
     report(`[dpr ${scale}] M changed: read + run (cached sim) + redraw + layout`, t.update, 16);
     report(`[dpr ${scale}]   of which the Lab call (runFast) alone`, t.updateRun);
     report(`[dpr ${scale}] seed changed: read + run (re-simulate) + redraw + layout`, t.full, 16);
     report(`[dpr ${scale}]   of which the Lab call (runFast) alone`, t.fullRun);
+    report(`[dpr ${scale}] pole dragged: read + identify (new target) + redraw + layout`, t.drag, 33);
+    report(`[dpr ${scale}]   of which the Lab call (runFast) alone`, t.dragRun);
   }
 } finally {
   await browser.close();
