@@ -31,11 +31,12 @@ export class Lab {
      */
     drawResponses(canvas: HTMLCanvasElement, dashed: string, dpr: number): any;
     /**
-     * Draws frame `row` of the robot animation (side view and top view) from `source`
+     * Draws the robot animation (side view and top view) at sample `position` of `source`
      * (`experiment`: the true states of the last run; `validation`: run `run` of the last
-     * validation). A row past the end shows the last sample.
+     * validation); a fractional position interpolates between two samples. A position past the
+     * end shows the last sample.
      */
-    drawRobot(canvas: HTMLCanvasElement, source: string, run: number, row: number, dpr: number): any;
+    drawRobot(canvas: HTMLCanvasElement, source: string, run: number, position: number, dpr: number): any;
     /**
      * One of the paper's figures of the last result as SVG (`fig2-noise.svg` …
      * `fig5-poles.svg`; what `ddpp figures` writes).

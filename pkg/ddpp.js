@@ -96,19 +96,20 @@ export class Lab {
         return takeFromExternrefTable0(ret[0]);
     }
     /**
-     * Draws frame `row` of the robot animation (side view and top view) from `source`
+     * Draws the robot animation (side view and top view) at sample `position` of `source`
      * (`experiment`: the true states of the last run; `validation`: run `run` of the last
-     * validation). A row past the end shows the last sample.
+     * validation); a fractional position interpolates between two samples. A position past the
+     * end shows the last sample.
      * @param {HTMLCanvasElement} canvas
      * @param {string} source
      * @param {number} run
-     * @param {number} row
+     * @param {number} position
      * @param {number} dpr
      * @returns {any}
      */
-    drawRobot(canvas, source, run, row, dpr) {
+    drawRobot(canvas, source, run, position, dpr) {
         const val2 = +run;
-        const val3 = +row;
+        const val3 = +position;
         const val4 = +dpr;
         const ptr0 = passStringToWasm0(source, wasm.__wbindgen_malloc, wasm.__wbindgen_realloc);
         const len0 = WASM_VECTOR_LEN;

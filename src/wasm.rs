@@ -492,17 +492,25 @@ impl Lab {
         }
     }
 
-    /// Draws frame `row` of the robot animation (side view and top view) from `source`
+    /// Draws the robot animation (side view and top view) at sample `position` of `source`
     /// (`experiment`: the true states of the last run; `validation`: run `run` of the last
-    /// validation). A row past the end shows the last sample.
+    /// validation); a fractional position interpolates between two samples. A position past the
+    /// end shows the last sample.
     #[wasm_bindgen(js_name = drawRobot)]
-    pub fn draw_robot(&self, canvas: web_sys::HtmlCanvasElement, source: &str, run: u32, row: u32, dpr: f64) -> Result<JsValue, JsError> {
+    pub fn draw_robot(&self, canvas: web_sys::HtmlCanvasElement, source: &str, run: u32, position: f64, dpr: f64) -> Result<JsValue, JsError> {
+        use crate::figures::from_studies as fs;
         let (c, r) = self.last()?;
-        let frame = match source {
-            "experiment" => crate::figures::from_studies::robot_frame(&r.states, &r.time, row as usize, &c.robot),
-            "validation" => crate::figures::from_studies::validation_frame(self.validation()?, run as usize, row as usize, &c.robot).ok_or_else(|| JsError::new(&format!("the validation has no run {run}")))?,
-            other => return Err(JsError::new(&format!("source must be experiment or validation (got \"{other}\")"))),
+        let p = if position.is_finite() { position.clamp(0.0, u32::MAX as f64) } else { 0.0 };
+        let (row, f) = (p.floor() as usize, p - p.floor());
+        let frame_at = |k: usize| -> Result<crate::figures::robot_frame::RobotFrame, JsError> {
+            match source {
+                "experiment" => Ok(fs::robot_frame(&r.states, &r.time, k, &c.robot)),
+                "validation" => fs::validation_frame(self.validation()?, run as usize, k, &c.robot).ok_or_else(|| JsError::new(&format!("the validation has no run {run}"))),
+                other => Err(JsError::new(&format!("source must be experiment or validation (got \"{other}\")"))),
+            }
         };
+        let a = frame_at(row)?;
+        let frame = if f > 0.0 { fs::between(&a, &frame_at(row + 1)?, f) } else { a };
         let layout = on_canvas(canvas, |area| crate::figures::robot_frame::draw(area, &frame, &crate::figures::Style::canvas(dpr)))?;
         to_js(&layout)
     }

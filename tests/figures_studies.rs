@@ -821,3 +821,21 @@ fn a_long_sweep_thins_its_markers_but_not_its_line() {
     let line = polylines(&svg).into_iter().filter(|p| p.stroke == purple).map(|p| p.points.len()).max().unwrap_or(0);
     assert!(line > 100, "the line keeps its vertices ({line})");
 }
+
+#[test]
+fn animation_frames_between_samples_interpolate_state_and_time() {
+    let s = studies();
+    let a = from_studies::robot_frame(&s.run.states, &s.run.time, 10, &s.config.robot);
+    let b = from_studies::robot_frame(&s.run.states, &s.run.time, 11, &s.config.robot);
+    let m = from_studies::between(&a, &b, 0.25);
+    for i in 0..6 {
+        let want = 0.75 * a.state[i] + 0.25 * b.state[i];
+        assert!((m.state[i] - want).abs() <= 1e-15 * want.abs().max(1.0), "state {i}: {} vs {want}", m.state[i]);
+    }
+    assert!((m.time - (a.time + 0.25 * (b.time - a.time))).abs() < 1e-12);
+    let end = from_studies::between(&a, &b, 1.0);
+    assert!(end.state.iter().zip(b.state).all(|(x, y)| (x - y).abs() <= 1e-15 * y.abs().max(1.0)), "a whole step lands on the next sample");
+    for f in [0.0, -0.5, 1.5, f64::NAN] {
+        assert_eq!(from_studies::between(&a, &b, f), a, "fraction {f}");
+    }
+}

@@ -194,7 +194,8 @@ export function attachPlant(host) {
     const canvas = byId('fig-robot');
     if (!host.result() || (state.source !== 'experiment' && !state.validation)) return;
     const [source, run] = sourceParts();
-    drawCanvas(canvas, `${state.version}|${host.result().selected}|${JSON.stringify(host.config())}|${state.source}|${state.row}`, force, (dpr) => ({ layout: host.lab().drawRobot(canvas, source, run, state.row, dpr), kind: 'robot', index: '' }));
+    const at = state.playing ? state.clock / period() : state.row;
+    drawCanvas(canvas, `${state.version}|${host.result().selected}|${JSON.stringify(host.config())}|${state.source}|${at}`, force, (dpr) => ({ layout: host.lab().drawRobot(canvas, source, run, at, dpr), kind: 'robot', index: '' }));
   }
 
   // ---- animation ----
@@ -265,6 +266,7 @@ export function attachPlant(host) {
     const b = byId('anim-play');
     b.textContent = 'Play';
     b.setAttribute('aria-pressed', 'false');
+    drawRobot(false); // on the sample the slider shows
   }
 
   function tick(now) {
@@ -278,15 +280,15 @@ export function attachPlant(host) {
     const row = Math.floor(state.clock / period() + 1e-9);
     try {
       if (row >= state.frames - 1) {
-        setRow(state.frames - 1);
         pause();
+        setRow(state.frames - 1);
         return;
       }
-      if (row !== state.row) {
-        const clock = state.clock;
-        setRow(row);
-        state.clock = clock;
-      }
+      // Between samples the module interpolates, so the robot moves at the display's rate.
+      const clock = state.clock;
+      setRow(row, false);
+      state.clock = clock;
+      drawRobot(false);
     } catch (e) {
       pause();
       if (isTrap(e)) host.onTrap(e, 'drawing the animation');

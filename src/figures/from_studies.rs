@@ -265,6 +265,20 @@ fn frame_at(states: &Series, time: &[f64], row: usize, geometry: RobotGeometry, 
     RobotFrame { state, time: t, geometry, x_range, note }
 }
 
+/// The frame a fraction `f` (0 … 1) of the way from `a` to `b` (consecutive samples): states and
+/// time interpolated linearly, so that an animation between samples moves smoothly (the samples
+/// are h = 0.1 s apart); `a`'s note. A fraction outside 0 … 1 or a non-finite one gives `a`.
+pub fn between(a: &RobotFrame, b: &RobotFrame, f: f64) -> RobotFrame {
+    let mut out = a.clone();
+    if f.is_finite() && f > 0.0 && f <= 1.0 {
+        for (x, y) in out.state.iter_mut().zip(b.state) {
+            *x += f * (y - *x);
+        }
+        out.time += f * (b.time - a.time);
+    }
+    out
+}
+
 /// Frame `row` of run `run` of a validation (the robot under one gain), its caption noting a
 /// fall once it has happened; `None` when there is no such run.
 pub fn validation_frame(v: &ValidationResult, run: usize, row: usize, params: &RobotParams) -> Option<RobotFrame> {
