@@ -444,6 +444,7 @@ fn write_svgs(extra: &[String], flag: &str, files: impl FnOnce() -> std::result:
 fn cmd_sweep(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, note: &mut dyn FnMut(&str), write: Write) -> Result<String> {
     let (cfg, extra) = experiment_config(args, read, note)?;
     check_extra(&extra, &["--prefilter-order", "--noise-scale", "--seeds", "--threads", "--svg"], &["--json"])?;
+    flag_value(&extra, "--svg")?; // a missing directory is said before the study, not after it
     let seeds = parse_seeds(&extra, 100)?;
     let threads = parse_threads(&extra)?;
     let result = match (flag_value(&extra, "--prefilter-order")?, flag_value(&extra, "--noise-scale")?) {
@@ -509,6 +510,7 @@ fn cmd_sweep(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, no
 fn cmd_montecarlo(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, note: &mut dyn FnMut(&str), write: Write) -> Result<String> {
     let (cfg, extra) = experiment_config(args, read, note)?;
     check_extra(&extra, &["--seeds", "--vary", "--threads", "--svg"], &["--json"])?;
+    flag_value(&extra, "--svg")?;
     let seeds = parse_seeds(&extra, 200)?;
     let threads = parse_threads(&extra)?;
     let vary = match flag_value(&extra, "--vary")? {
@@ -582,6 +584,7 @@ fn cmd_figures(
 fn cmd_validate(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, note: &mut dyn FnMut(&str), write: Write) -> Result<String> {
     let (cfg, extra) = experiment_config(args, read, note)?;
     check_extra(&extra, &["--tilt", "--horizon", "--bound", "--svg"], &["--json"])?;
+    flag_value(&extra, "--svg")?;
     let mut settings = crate::studies::ValidationSettings::default();
     for (flag, slot) in [("--tilt", &mut settings.tilt_deg), ("--horizon", &mut settings.horizon), ("--bound", &mut settings.bound_deg)] {
         if let Some(t) = flag_value(&extra, flag)? {
@@ -617,7 +620,9 @@ fn cmd_validate(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>,
             (false, None) => "left the simulation".to_string(),
         };
         let settle = r.verdict.settling_time.map(|t| format!("{} s", crate::error::Sig(t, 3))).unwrap_or_else(|| "–".into());
-        out.push_str(&format!("{:<12}{:<22}{:<16}{:<14}{}°\n", r.label, verdict, settle, format!("{:.1} %", r.verdict.overshoot_percent), crate::error::Sig(r.verdict.peak_deg, 3)));
+        // after a fall the swing and the peak say nothing about the controller
+        let (overshoot, peak) = if r.verdict.stays_up { (format!("{:.1} %", r.verdict.overshoot_percent), format!("{}°", crate::error::Sig(r.verdict.peak_deg, 3))) } else { ("–".into(), "–".into()) };
+        out.push_str(&format!("{:<12}{:<22}{:<16}{:<14}{peak}\n", r.label, verdict, settle, overshoot));
     }
     for (label, why) in &v.skipped {
         out.push_str(&format!("{label:<12}no gain: {why}\n"));

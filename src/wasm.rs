@@ -266,9 +266,13 @@ impl MonteCarlo {
         self.summary.as_ref().ok_or_else(|| internal("no summary"))
     }
 
-    /// The lab's last run if it is of this study's configuration (its values are "this seed").
-    fn this_seed<'a>(&self, lab: &'a Lab) -> Option<&'a crate::experiment::RunResult> {
-        lab.last.as_ref().filter(|(c, _)| *c == self.config).map(|(_, r)| r)
+    /// The summary (computed if need be), the lab's last run if it is of this study's
+    /// configuration (its values are "this seed"), and whether Table 2's values are a fair mark.
+    fn drawing<'a>(&'a mut self, lab: &'a Lab) -> Result<(&'a crate::studies::MonteCarloResult, Option<&'a crate::experiment::RunResult>, bool), JsError> {
+        self.result()?;
+        let mc = self.summary.as_ref().ok_or_else(|| internal("no summary"))?;
+        let seed = lab.last.as_ref().filter(|(c, _)| *c == self.config).map(|(_, r)| r);
+        Ok((mc, seed, crate::studies::is_paper_setting(&self.config)))
     }
 }
 
@@ -280,9 +284,8 @@ impl MonteCarlo {
     /// the layout.
     #[wasm_bindgen(js_name = drawDistribution)]
     pub fn draw_distribution(&mut self, canvas: web_sys::HtmlCanvasElement, sub: u32, k: u32, lab: &Lab, dpr: f64) -> Result<JsValue, JsError> {
-        let paper = crate::studies::is_paper_setting(&self.config);
-        let seed = self.this_seed(lab).cloned();
-        let d = crate::figures::from_studies::distribution(self.result()?, sub as usize, k as usize, seed.as_ref(), paper);
+        let (mc, seed, paper) = self.drawing(lab)?;
+        let d = crate::figures::from_studies::distribution(mc, sub as usize, k as usize, seed, paper);
         let layout = on_canvas(canvas, |area| crate::figures::distribution::draw(area, &d, &crate::figures::Style::canvas(dpr)))?;
         to_js(&layout)
     }
@@ -299,11 +302,9 @@ impl MonteCarlo {
     /// `montecarlo.svg` (the distributions) or `montecarlo-poles.svg` (the clouds), as the CLI's
     /// `montecarlo --svg` writes them.
     pub fn svg(&mut self, name: &str, lab: &Lab) -> Result<String, JsError> {
-        let paper = crate::studies::is_paper_setting(&self.config);
-        let seed = self.this_seed(lab).cloned();
-        let mc = self.result()?;
+        let (mc, seed, paper) = self.drawing(lab)?;
         match name {
-            "montecarlo.svg" => crate::figures::compose::montecarlo_figure(mc, seed.as_ref(), paper),
+            "montecarlo.svg" => crate::figures::compose::montecarlo_figure(mc, seed, paper),
             "montecarlo-poles.svg" => crate::figures::compose::montecarlo_poles_figure(mc),
             other => return Err(JsError::new(&format!("no figure {other}"))),
         }
@@ -366,7 +367,7 @@ impl Sweep {
 impl Sweep {
     fn result(&mut self) -> Result<&crate::studies::SweepResult, JsError> {
         if self.summary.is_none() {
-            let parts: Vec<crate::studies::Outcomes> = self.parts.iter().map(|p| p.clone().ok_or_else(|| JsError::new("sweep: a value has no seeds yet"))).collect::<Result<_, _>>()?;
+            let parts: Vec<&crate::studies::Outcomes> = self.parts.iter().map(|p| p.as_ref().ok_or_else(|| JsError::new("sweep: a value has no seeds yet"))).collect::<Result<_, _>>()?;
             self.summary = Some(crate::studies::sweep_summary(&self.config, self.axis, &self.values, &parts).map_err(js_err)?);
         }
         self.summary.as_ref().ok_or_else(|| internal("no summary"))

@@ -548,9 +548,15 @@ fn the_real_sweeps_mark_the_best_order_and_the_current_setting_at_their_x() {
             assert!(!layout.legend.overlaps(&layout.plot));
             let (cx, _) = layout.to_pixel(sw.current, 1.0);
             assert!(polylines(&svg).iter().any(|p| p.stroke == hex(palette::GREY) && p.points.iter().all(|q| close(q.0, cx, 0.5))), "{name}: current at {cx}");
-            let b = sw.best.unwrap_or(f64::NAN);
-            let (bx, _) = layout.to_pixel(b, 1.0);
-            assert!(polygons(&svg).iter().any(|p| p.fill == hex(palette::BLACK) && p.points.len() == 3 && close(p.points.iter().map(|q| q.0).sum::<f64>() / 3.0, bx, 1.0)), "{name}: best at {bx}");
+            let triangles = polygons(&svg).into_iter().filter(|p| p.fill == hex(palette::BLACK) && p.points.len() == 3).collect::<Vec<_>>();
+            match sw.best {
+                Some(b) => {
+                    let (bx, _) = layout.to_pixel(b, 1.0);
+                    assert!(triangles.iter().any(|p| close(p.points.iter().map(|q| q.0).sum::<f64>() / 3.0, bx, 1.0)), "{name}: best at {bx}");
+                }
+                // along the noise level the smallest is trivially best: nothing is marked
+                None => assert!(name == "noise" && triangles.is_empty(), "{name}: no best, or a best marked on the noise sweep"),
+            }
         }
     }
     let caption: String = texts(figure("sweep-prefilter.svg")).into_iter().map(|t| t.content).collect::<Vec<_>>().join(" ");

@@ -77,3 +77,19 @@ fn validation_settings_are_checked_with_named_fields() {
         assert!(e.starts_with(field), "{e}");
     }
 }
+
+#[test]
+fn a_horizon_that_would_take_too_long_is_refused_before_it_runs() {
+    // h = 1e-3 s: 10 s is 10 000 samples × 40 substeps = 400 000 steps per gain, above the cap.
+    let mut c = Config { sampling_period: 1e-3, ..Config::default() };
+    c.experiment.samples = 4000;
+    c.experiment.window.length = 3000;
+    let r = ddpp::run(&c).unwrap();
+    let e = validate_gains(&c, &r, &ValidationSettings::default()).unwrap_err().to_string();
+    assert!(e.starts_with("validation.horizon") && e.contains("400000 integration steps") && e.contains("at most 200000"), "{e}");
+    let f = &c.initial_gain;
+    assert!(apply_gains(&c, "F0", [&f.sub1, &f.sub2], &ValidationSettings::default()).is_err());
+    // at the cap it runs: 5 s at h = 1e-3 is 200 000 steps
+    let ok = ValidationSettings { horizon: 5.0, ..Default::default() };
+    assert!(validate_gains(&c, &r, &ok).is_ok());
+}

@@ -597,6 +597,7 @@ export function start(api, reload) {
       result: () => state.result,
       guarded,
       onTrap: (e, during) => recoverFromTrap(e, during),
+      restarting: () => state.restarting,
     };
     state.studies = attachStudies({ ...host, visible: shown('card-montecarlo', 'card-sweep'), setPrefilterOrder });
     state.plant = attachPlant({ ...host, visible: shown('card-plant', 'card-animation') });

@@ -66,7 +66,8 @@ function gainWhat(run) {
  */
 export function attachPlant(host) {
   const state = {
-    validation: null, // the last validation object (without its big arrays) for the table
+    validation: null, // the last validation's verdicts, for the table
+    fresh: false, // the lab holds that validation, of the result on screen (it drops it when the result changes)
     key: '', // the result and settings it is of
     linearChoice: null, // the user's choice of dashed linear response ('' none), or null: the selected solve
     version: 0,
@@ -94,7 +95,7 @@ export function attachPlant(host) {
     const status = byId('plant-status');
     if (read.errors) {
       for (const e of read.errors) fieldError(e.id, e.message);
-      say(status, `Not updated: ${read.errors[0].message}.${state.validation ? ' The responses shown are of the last valid settings.' : ''}`, 'error');
+      say(status, `Not updated: ${read.errors[0].message}.${keptWords()}`, 'error');
       return false;
     }
     const key = `${JSON.stringify(host.config())}|${JSON.stringify(read.settings)}|${result.selected}`;
@@ -111,19 +112,29 @@ export function attachPlant(host) {
       const message = e?.message ?? String(e);
       const f = PLANT_FIELDS.find((x) => message.startsWith(`validation.${x.key}`));
       if (f) fieldError(f.id, message.replace(`validation.${f.key}`, f.label));
-      say(status, `Not updated: ${f ? message.replace(`validation.${f.key}`, f.label) : message}.${state.validation ? ' The responses shown are of the last valid settings.' : ''}`, 'error');
+      say(status, `Not updated: ${f ? message.replace(`validation.${f.key}`, f.label) : message}.${keptWords()}`, 'error');
       return false;
     }
     const ms = performance.now() - t0;
     state.validation = v;
+    state.fresh = true;
     state.key = key;
     state.version += 1;
     const up = v.runs.filter((r) => r.verdict.staysUp).length;
-    say(status, `${v.runs.length} gains on the nonlinear robot from a ${v.settings.tiltDeg}° tilt: ${up} stay${up === 1 ? 's' : ''} up, ${v.runs.length - up} fall${v.runs.length - up === 1 ? 's' : ''} (simulated in ${Math.round(ms)} ms).`);
+    say(status, `${v.runs.length} gains on the nonlinear robot from a ${v.settings.tiltDeg}° tilt: ${up} stay${up === 1 ? 's' : ''} up, ${v.runs.length - up} fall${v.runs.length - up === 1 ? 's' : ''}.`);
+    byId('plant-timing').textContent = `simulated in ${Math.round(ms)} ms`;
+    byId('plant-table').classList.remove('stale');
     renderTable();
     fillLinearChoice(result.selected);
     fillSources();
     return true;
+  }
+
+  /** What the table and the figure on screen are, after a refused update. */
+  function keptWords() {
+    byId('plant-table').classList.toggle('stale', Boolean(state.validation) && !state.fresh);
+    if (!state.validation) return '';
+    return state.fresh ? ' The verdicts and responses shown are of the last valid settings.' : ' The verdicts and responses shown are of an earlier setting of the controls, not the one on screen.';
   }
 
   function renderTable() {
@@ -134,8 +145,9 @@ export function attachPlant(host) {
       el('td', { text: gainWhat(r), cls: 'what' }),
       el('td', { text: verdictWords(r.verdict), cls: r.verdict.staysUp ? 'up' : 'fell' }),
       el('td', { text: typeof r.verdict.settlingTime === 'number' ? `${r.verdict.settlingTime.toFixed(2)} s` : '–' }),
-      el('td', { text: `${r.verdict.overshootPercent.toFixed(1)} %` }),
-      el('td', { text: `${r.verdict.peakDeg.toPrecision(3)}°` }),
+      // after a fall the swing and the peak say nothing about the controller
+      el('td', { text: r.verdict.staysUp ? `${r.verdict.overshootPercent.toFixed(1)} %` : '–' }),
+      el('td', { text: r.verdict.staysUp ? `${r.verdict.peakDeg.toPrecision(3)}°` : '–' }),
     ]));
     for (const [label, why] of v.skipped) rows.push(el('tr', {}, [el('th', { text: label, attrs: { scope: 'row' } }), el('td', { text: `no gain: ${why}`, cls: 'failed', attrs: { colspan: '5' } })]));
     byId('plant-table').replaceChildren(el('caption', { cls: 'sr-only', text: 'Verdict of each gain on the nonlinear robot' }), head, el('tbody', {}, rows));
@@ -179,7 +191,7 @@ export function attachPlant(host) {
   }
 
   function drawResponses(force) {
-    if (!state.validation) return;
+    if (!state.fresh) return;
     const canvas = byId('fig-plant-responses');
     const dashed = byId('plant-linear').value;
     drawCanvas(canvas, `${state.version}|${dashed}`, force, (dpr) => ({ layout: host.lab().drawResponses(canvas, dashed, dpr), kind: 'validation', index: '' }));
@@ -192,7 +204,7 @@ export function attachPlant(host) {
 
   function drawRobot(force) {
     const canvas = byId('fig-robot');
-    if (!host.result() || (state.source !== 'experiment' && !state.validation)) return;
+    if (!host.result() || (state.source !== 'experiment' && !state.fresh)) return;
     const [source, run] = sourceParts();
     const at = state.playing ? state.clock / period() : state.row;
     drawCanvas(canvas, `${state.version}|${host.result().selected}|${JSON.stringify(host.config())}|${state.source}|${at}`, force, (dpr) => ({ layout: host.lab().drawRobot(canvas, source, run, at, dpr), kind: 'robot', index: '' }));
@@ -253,9 +265,7 @@ export function attachPlant(host) {
     if (state.row >= state.frames - 1) setRow(0, false);
     state.playing = true;
     state.lastTick = performance.now();
-    const b = byId('anim-play');
-    b.textContent = 'Pause';
-    b.setAttribute('aria-pressed', 'true');
+    byId('anim-play').textContent = 'Pause';
     state.raf = requestAnimationFrame(tick);
   }
 
@@ -263,9 +273,7 @@ export function attachPlant(host) {
     state.playing = false;
     if (state.raf) cancelAnimationFrame(state.raf);
     state.raf = 0;
-    const b = byId('anim-play');
-    b.textContent = 'Play';
-    b.setAttribute('aria-pressed', 'false');
+    byId('anim-play').textContent = 'Play';
     drawRobot(false); // on the sample the slider shows
   }
 
@@ -322,7 +330,7 @@ export function attachPlant(host) {
     const canvas = byId(b.dataset.canvas);
     if (b.dataset.studyExport === 'png') {
       if (drawn.get(canvas)) exportPng(canvas);
-    } else if (state.validation) {
+    } else if (state.fresh) {
       download(new Blob([host.lab().validationSvg(byId('plant-linear').value, '')], { type: 'image/svg+xml' }), 'ddpp-validation.svg');
     }
   }));
@@ -331,7 +339,6 @@ export function attachPlant(host) {
     if (!host.visible() || !host.result()) return;
     try {
       const changed = validateIfNeeded();
-      if (!state.validation) return;
       if (changed) setSource(state.source, false);
       drawResponses(force || changed);
       drawRobot(force || changed);
@@ -347,12 +354,14 @@ export function attachPlant(host) {
     /** The result on screen changed: the validation is redone when the tab is next drawn. */
     invalidate() {
       state.key = '';
+      state.fresh = false;
       if (state.source === 'experiment') setSource('experiment', false);
     },
     /** After the module instance was replaced: nothing of the old one may be drawn. */
     reset() {
       pause();
       state.validation = null;
+      state.fresh = false;
       state.key = '';
     },
     play,

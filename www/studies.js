@@ -419,6 +419,15 @@ export class StudyRunner {
     // With callbacks.keepAccumulator the caller owns the accumulator of a study that has a
     // summary (it draws from it) and frees it; otherwise it is freed here.
     const keep = Boolean(run.callbacks.keepAccumulator) && run.summary !== null && !(error?.trap && error.where !== 'worker');
+    // Seeds merged after the last (throttled) summary: the kept accumulator draws all of them,
+    // so the outcome's summary must count them too.
+    if (keep && status !== 'done' && run.summary.seeds !== run.merged) {
+      try {
+        run.summary = run.acc.summary();
+      } catch {
+        // keep the last summary; the accumulator still draws what it has
+      }
+    }
     if (!keep) {
       try {
         run.acc?.free?.();

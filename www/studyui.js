@@ -10,6 +10,8 @@ import { MAX_SEEDS, MAX_VALUES, MAX_SWEEP_RUNS } from './protocol.js';
 import { sizeCanvas, drawn, drawMessage } from './figures.js';
 import { download, exportPng } from './exports.js';
 import { isTrap } from './engine.js';
+import { el } from './tables.js';
+import { fmt } from './format.js';
 
 const byId = (id) => document.getElementById(id);
 
@@ -102,8 +104,12 @@ export function attachStudies(host) {
   }
 
   function runMonteCarlo() {
-    const opts = readMonteCarlo();
     const status = byId('mc-status');
+    if (host.restarting()) {
+      say(status, 'Not started: the computation engine is restarting; try again in a moment.', 'error');
+      return;
+    }
+    const opts = readMonteCarlo();
     if (!opts) {
       say(status, `Not started: ${byId('mc-seeds-error').textContent}.${studies.montecarlo.summary ? ' The results shown are of the last study.' : ''}`, 'error');
       return;
@@ -126,17 +132,17 @@ export function attachStudies(host) {
         study.config = started.config;
         study.started = started;
         study.version += 1;
-        byId('mc-json').disabled = false;
         drawMonteCarlo(true);
         refresh();
       }),
       onEnd: host.guarded((outcome) => {
         setRunning('mc', false);
         study.outcome = outcome;
-        if (outcome.accumulator && outcome.summary) adopt(study, outcome.accumulator);
+        finish(study, outcome, () => drawMonteCarlo(true));
         say(status, endWords('Monte Carlo', outcome, started.seeds), outcome.status === 'failed' ? 'error' : 'info');
-        if (outcome.error?.trap && outcome.error.where !== 'worker') host.onTrap(new WebAssembly.RuntimeError(outcome.error.message), 'running the Monte Carlo study');
         progress('mc', { done: outcome.done, total: outcome.total }, runner, outcome.status);
+        if (outcome.error?.trap && outcome.error.where !== 'worker') host.onTrap(new WebAssembly.RuntimeError(outcome.error.message), 'running the Monte Carlo study');
+        refresh();
       }),
     });
   }
@@ -162,12 +168,32 @@ export function attachStudies(host) {
     const k = Number(byId('mc-metric').value) || 0;
     const zoom = byId('mc-zoom').checked;
     const lab = host.lab();
+    renderMcTable(study, k);
     for (const s of [0, 1]) {
       const dist = byId(`fig-mc-dist-sub${s + 1}`);
       drawStudyCanvas(dist, `${study.version}|${k}`, force, (dpr) => ({ layout: study.acc.drawDistribution(dist, s, k, lab, dpr), kind: 'montecarlo-', index: s + 1 }));
       const cloud = byId(`fig-mc-cloud-sub${s + 1}`);
       drawStudyCanvas(cloud, `${study.version}|${zoom}`, force, (dpr) => ({ layout: study.acc.drawCloud(cloud, s, zoom, dpr), kind: 'montecarlo-poles-', index: s + 1 }));
     }
+  }
+
+  /** The numbers behind the distributions, as a table (the figures' text alternative). */
+  function renderMcTable(study, k) {
+    const table = byId('mc-table');
+    const key = `${study.version}|${k}`;
+    if (!table || table.dataset.key === key || !study.summary) return;
+    table.dataset.key = key;
+    const cell = (sub) => {
+      const q = sub?.metrics?.[k];
+      const failed = sub?.failures ? ` (${sub.failures} failed)` : '';
+      return el('td', { text: q ? `${fmt(q.median)} [${fmt(q.p10)}, ${fmt(q.p90)}]${failed}` : `–${failed}` });
+    };
+    const name = METRICS[k] ?? '';
+    table.replaceChildren(
+      el('caption', { text: `${name} per solve: median [10 %, 90 %] over ${study.summary.seeds} seeds` }),
+      el('thead', {}, [el('tr', {}, [el('th', { text: 'solve', attrs: { scope: 'col' } }), el('th', { text: 'subsystem 1', attrs: { scope: 'col' } }), el('th', { text: 'subsystem 2', attrs: { scope: 'col' } })])]),
+      el('tbody', {}, study.summary.solves.map((sv) => el('tr', {}, [el('th', { text: sv.label, attrs: { scope: 'row' } }), cell(sv.subsystems?.[0]), cell(sv.subsystems?.[1])]))),
+    );
   }
 
   // ---- sweeps ----
@@ -231,6 +257,10 @@ export function attachStudies(host) {
 
   function runSweep() {
     const status = byId('sweep-status');
+    if (host.restarting()) {
+      say(status, 'Not started: the computation engine is restarting; try again in a moment.', 'error');
+      return;
+    }
     const config = host.config();
     if (!config) {
       say(status, 'Not started: there is no valid setting on screen yet.', 'error');
@@ -262,10 +292,14 @@ export function attachStudies(host) {
       onEnd: host.guarded((outcome) => {
         setRunning('sweep', false);
         study.outcome = outcome;
-        if (outcome.accumulator && outcome.summary) adopt(study, outcome.accumulator);
+        finish(study, outcome, () => {
+          showBest(study.summary);
+          drawSweep(true);
+        });
         say(status, endWords('Sweep', outcome, started.seeds), outcome.status === 'failed' ? 'error' : 'info');
-        if (outcome.error?.trap && outcome.error.where !== 'worker') host.onTrap(new WebAssembly.RuntimeError(outcome.error.message), 'running the sweep');
         progress('sweep', { done: outcome.done, total: outcome.total }, runner, outcome.status);
+        if (outcome.error?.trap && outcome.error.where !== 'worker') host.onTrap(new WebAssembly.RuntimeError(outcome.error.message), 'running the sweep');
+        refresh();
       }),
     });
   }
@@ -317,9 +351,40 @@ export function attachStudies(host) {
     drawnVersion.set(canvas, full);
   }
 
+  /** Takes a study's outcome: its last summary (every merged seed) and the accumulator it kept, or none after the page's module trapped. */
+  function finish(study, outcome, redraw) {
+    if (outcome.error?.trap && outcome.error.where !== 'worker') {
+      study.acc = null; // freed by the runner; the instance is being replaced
+      study.generation = 0;
+      return;
+    }
+    if (outcome.accumulator && outcome.summary) {
+      adopt(study, outcome.accumulator);
+      study.summary = outcome.summary;
+      study.version += 1;
+      redraw();
+    }
+  }
+
+  /** One study at a time (starting one would cancel the other): both Run buttons wait; focus follows the enabled button. */
   function setRunning(prefix, running) {
-    byId(`${prefix}-run`).disabled = running;
-    byId(`${prefix}-cancel`).disabled = !running;
+    const run = byId(`${prefix}-run`);
+    const cancel = byId(`${prefix}-cancel`);
+    const focused = document.activeElement;
+    for (const id of ['mc-run', 'sweep-run']) byId(id).disabled = running;
+    cancel.disabled = !running;
+    if (running && focused === run) cancel.focus();
+    else if (!running && focused === cancel) run.focus();
+    syncExports();
+  }
+
+  /** Export buttons work only when there is a figure to export. */
+  function syncExports() {
+    const mc = usable(studies.montecarlo);
+    const sw = usable(studies.sweep);
+    for (const b of document.querySelectorAll('#card-montecarlo button[data-study-export]')) b.disabled = !mc;
+    for (const b of document.querySelectorAll('#card-sweep button[data-study-export]')) b.disabled = !sw;
+    byId('mc-json').disabled = !studies.montecarlo.summary;
   }
 
   function progress(prefix, p, r, ended) {
@@ -334,10 +399,11 @@ export function attachStudies(host) {
 
   function endWords(what, outcome, seeds) {
     const t = duration(outcome.elapsedMs ?? 0);
-    if (outcome.status === 'done') return `${what} done: ${outcome.seeds} seeds in ${t}${outcome.mode === 'main-thread' ? ' (on the page: this browser gave no workers)' : ''}.`;
-    if (outcome.status === 'cancelled') return outcome.seeds > 0 ? `${what} cancelled after ${outcome.seeds} of ${seeds} seeds; the results shown are of those seeds.` : `${what} cancelled before any seed finished.`;
-    const kept = outcome.summary ? ' The results shown are of the seeds that finished.' : '';
-    return `${what} failed: ${outcome.error?.message ?? 'unknown error'}.${kept}`;
+    const shown = outcome.summary?.seeds ?? 0;
+    if (outcome.status === 'done') return `${what} done: ${shown} seeds in ${t}${outcome.mode === 'main-thread' ? ' (on the page: this browser gave no workers)' : ''}.`;
+    if (outcome.status === 'cancelled') return shown > 0 ? `${what} cancelled after ${shown} of ${seeds} seeds; the results shown are of those seeds.` : `${what} cancelled before any seed finished.`;
+    const kept = outcome.summary ? ` The results shown are of the ${shown} seeds that finished.` : '';
+    return `${what} failed: ${String(outcome.error?.message ?? 'unknown error').replace(/\.\s*$/, '')}.${kept}`;
   }
 
   /** Says when a study's results are for another setting than the one on screen. */
@@ -354,7 +420,7 @@ export function attachStudies(host) {
 
   function exportStudy(button) {
     const canvas = byId(button.dataset.canvas);
-    if (!canvas) return;
+    if (!canvas || !/^fig-(mc|sweep)-/.test(canvas.id)) return; // the plant tab's own buttons are plant.js's
     if (button.dataset.studyExport === 'png') {
       if (drawn.get(canvas)) exportPng(canvas);
       return;
@@ -389,6 +455,7 @@ export function attachStudies(host) {
     if (b) exportStudy(b);
   }));
   syncSweepAxis();
+  syncExports();
   // Workers load their module while the user reads the tab, not when Run is pressed.
   const warm = () => runner.prepare().catch(() => {});
   if (typeof requestIdleCallback === 'function') requestIdleCallback(warm, { timeout: 3000 });
@@ -416,6 +483,7 @@ export function attachStudies(host) {
         study.acc = null;
         study.generation = 0;
       }
+      syncExports();
       for (const id of ['mc-status', 'sweep-status']) {
         if (studies[id === 'mc-status' ? 'montecarlo' : 'sweep'].summary) say(byId(id), 'The computation engine restarted: the figures above stay as they were; run the study again to redraw them.', 'stale');
       }

@@ -63,7 +63,7 @@ pub struct SweepResult {
     pub current: f64,
     /// The points, in order of value.
     pub points: Vec<SweepPoint>,
-    /// The value with the smallest median δλ(Ad1) of TLS+PF.
+    /// The prefilter order with the smallest median δλ(Ad1) of TLS+PF (a prefilter sweep only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub best: Option<f64>,
 }
@@ -145,12 +145,13 @@ pub fn sweep_chunk(config: &Config, axis: SweepAxis, values: &[f64], range: std:
 ///
 /// # Errors
 /// [`Error::Invalid`] when the records do not match the values.
-pub fn sweep_summary(config: &Config, axis: SweepAxis, values: &[f64], outcomes: &[Outcomes]) -> Result<SweepResult> {
+pub fn sweep_summary<O: std::borrow::Borrow<Outcomes>>(config: &Config, axis: SweepAxis, values: &[f64], outcomes: &[O]) -> Result<SweepResult> {
     if outcomes.len() != values.len() {
         return Err(Error::invalid("outcomes", format!("one record per value is needed ({} values, {} records)", values.len(), outcomes.len())));
     }
     let mut points = Vec::new();
     for (o, &x) in outcomes.iter().zip(values) {
+        let o = o.borrow();
         let summaries = summarize(o);
         let curves = curve_ids(axis, x, config)
             .into_iter()
@@ -166,10 +167,13 @@ pub fn sweep_summary(config: &Config, axis: SweepAxis, values: &[f64], outcomes:
         SweepAxis::PrefilterOrder => config.solver.prefilter.order as f64,
         SweepAxis::NoiseScale => config.experiment.noise_scale,
     };
-    let seeds = outcomes.first().map(|o| o.indices.len()).unwrap_or(0);
+    let seeds = outcomes.first().map(|o| o.borrow().indices.len()).unwrap_or(0);
     let mut result = SweepResult { axis, seeds, current, points, best: None };
-    let medians: Vec<(f64, f64)> = result.curve("TLS+PF", 0, 0).iter().zip(values).filter_map(|(q, x)| q.map(|q| (*x, q.median))).collect();
-    result.best = medians.iter().min_by(|a, b| a.1.total_cmp(&b.1)).map(|p| p.0);
+    // The best prefilter order; along the noise level the smallest is trivially best, not marked.
+    if axis == SweepAxis::PrefilterOrder {
+        let medians: Vec<(f64, f64)> = result.curve("TLS+PF", 0, 0).iter().zip(values).filter_map(|(q, x)| q.map(|q| (*x, q.median))).collect();
+        result.best = medians.iter().min_by(|a, b| a.1.total_cmp(&b.1)).map(|p| p.0);
+    }
     Ok(result)
 }
 

@@ -126,6 +126,11 @@ pub struct ValidationResult {
     pub skipped: Vec<(String, String)>,
 }
 
+/// Most integration steps (samples × RK4 substeps) of one gain's run on the plant: the page
+/// validates on every change while its tab is shown, so the horizon is bounded by the work it
+/// costs (the default, 100 samples × 40 substeps, is 4000; the cap takes ~15 ms per gain natively).
+pub const MAX_VALIDATION_STEPS: usize = 200_000;
+
 /// Judges a θb trajectory (rad) sampled at `h` (s) from tilt `theta0` (rad).
 pub fn verdict(theta_b: &[f64], h: f64, theta0: f64, bound: f64, horizon_samples: usize) -> Verdict {
     let fall = theta_b.iter().position(|x| !x.is_finite() || x.abs() > bound);
@@ -195,6 +200,7 @@ fn linear_theta_b(models: &crate::experiment::Models, gains: &[DMatrix<f64>; 2],
 pub fn validate_gains(config: &Config, result: &RunResult, settings: &ValidationSettings) -> Result<ValidationResult> {
     settings.validate()?;
     let v = config.validate()?;
+    check_work(config, settings)?;
     let models = models(&v)?;
     let h = config.sampling_period;
     let samples = ((settings.horizon / h).round() as usize).max(1);
@@ -261,6 +267,25 @@ fn run_gain(
     }
 }
 
+/// Refuses a horizon that would cost more than [`MAX_VALIDATION_STEPS`] integration steps per gain.
+fn check_work(config: &Config, settings: &ValidationSettings) -> Result<()> {
+    let samples = (settings.horizon / config.sampling_period).round();
+    let steps = samples * config.experiment.substeps as f64;
+    if !(steps.is_finite() && steps <= MAX_VALIDATION_STEPS as f64) {
+        return Err(Error::invalid(
+            "validation.horizon",
+            format!(
+                "of {} s at a sampling period of {} s with {} substeps is {} integration steps per gain (at most {MAX_VALIDATION_STEPS}): shorten the horizon",
+                crate::error::Num(settings.horizon),
+                crate::error::Num(config.sampling_period),
+                config.experiment.substeps,
+                crate::error::Num(steps)
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Applies one pair of gains (F1 1×4, F2 1×2) to the nonlinear robot of `config`.
 ///
 /// # Errors
@@ -268,6 +293,7 @@ fn run_gain(
 pub fn apply_gains(config: &Config, label: &str, gains: [&[f64]; 2], settings: &ValidationSettings) -> Result<ValidationRun> {
     settings.validate()?;
     let v = config.validate()?;
+    check_work(config, settings)?;
     let models = models(&v)?;
     for (s, g) in gains.iter().enumerate() {
         if g.len() != SUBSYSTEM_STATES[s].len() || g.iter().any(|x| !x.is_finite()) {

@@ -72,8 +72,11 @@ export async function runWhatIf(browser, url) {
   await check('what-if: a Monte Carlo run from the page shows progress, can be cancelled, and keeps what it had', async () => {
     await page.fill('#mc-seeds', '4000');
     await page.selectOption('#mc-vary', 'both');
-    await page.click('#mc-run');
+    await page.focus('#mc-run');
+    await page.keyboard.press('Enter');
     assert(!(await page.isEnabled('#mc-run')) && await page.isEnabled('#mc-cancel'), 'Run not disabled / Cancel not enabled while running');
+    assert(!(await page.isEnabled('#sweep-run')), 'a sweep could be started (it would cancel the Monte Carlo)');
+    assert(await page.evaluate(() => document.activeElement?.id) === 'mc-cancel', 'focus was lost when Run was disabled');
     await until(page, () => document.querySelector('#mc-progress').value >= 150 && window.ddpp.studies.studies.montecarlo.summary);
     const mid = await page.evaluate(() => ({ value: document.querySelector('#mc-progress').value, max: document.querySelector('#mc-progress').max, text: document.querySelector('#mc-progress-text').textContent }));
     assert(mid.max === 4000 && mid.value < 4000 && /of 4000 seeds/.test(mid.text), `progress ${mid.value}/${mid.max} "${mid.text}"`);
@@ -83,6 +86,9 @@ export async function runWhatIf(browser, url) {
     assert(/cancelled after \d+ of 4000 seeds; the results shown are of those seeds/.test(status), `status "${status}"`);
     const summary = await page.evaluate(() => window.ddpp.studies.studies.montecarlo.summary);
     assert(summary.seeds > 0 && summary.seeds < 4000, `the kept summary has ${summary.seeds} seeds`);
+    assert(status.includes(`after ${summary.seeds} of 4000`), `the status "${status}" and the summary (${summary.seeds} seeds) disagree`);
+    assert((await page.textContent('#mc-table caption')).includes(`over ${summary.seeds} seeds`), 'the medians table is of another count');
+    assert(await page.evaluate(() => document.activeElement?.id) === 'mc-run', 'focus did not come back to Run');
     for (const id of MC_CANVASES) assert((await page.evaluate((cid) => window.ddpp.figure(cid)?.kind, id))?.startsWith('montecarlo'), `${id} does not show the study`);
     assert(page.workers().length === 0, `${page.workers().length} workers alive after cancel`);
   });
@@ -219,6 +225,42 @@ export async function runWhatIf(browser, url) {
     await until(page, () => / 0 fall/.test(document.querySelector('#plant-status').textContent));
   });
 
+  await check('what-if: a bad plant field, then a new setting: the old verdicts are marked as of an earlier setting, no internal error', async () => {
+    await page.fill('#plant-tilt', '100');
+    await page.dispatchEvent('#plant-tilt', 'input');
+    const n = await renderCount(page);
+    await setValue(page, '#noise-scale', '3');
+    await waitForRender(page, n);
+    await settle(page);
+    const main = await page.textContent('#status');
+    assert(!/internal error/.test(main) && /up to date/.test(main), `the page's status says "${main}"`);
+    assert(/of an earlier setting/.test(await page.textContent('#plant-status')), `plant status "${await page.textContent('#plant-status')}"`);
+    assert(await page.$eval('#plant-table', (t) => t.classList.contains('stale')), 'the old verdicts are not marked');
+    const downloads = [];
+    page.on('download', (d) => downloads.push(d.suggestedFilename()));
+    await page.click('#card-plant button[data-study-export="svg"]');
+    await page.waitForTimeout(300);
+    assert(downloads.length === 0, `an SVG of the old verdicts was exported: ${downloads.join(', ')}`);
+    await page.fill('#plant-tilt', '5');
+    await page.dispatchEvent('#plant-tilt', 'input');
+    await until(page, () => !document.querySelector('#plant-table').classList.contains('stale'));
+    const m = await renderCount(page);
+    await setValue(page, '#noise-scale', '1');
+    await waitForRender(page, m);
+    await until(page, () => / 0 fall/.test(document.querySelector('#plant-status').textContent));
+  });
+
+  await check('what-if: each PNG button downloads one file', async () => {
+    const downloads = [];
+    const listen = (d) => downloads.push(d.suggestedFilename());
+    page.on('download', listen);
+    await page.click('#card-plant button[data-study-export="png"]');
+    await page.click('#card-animation button[data-study-export="png"]');
+    await page.waitForTimeout(500);
+    page.off('download', listen);
+    assert(downloads.length === 2, `downloads: ${downloads.join(', ')}`);
+  });
+
   await check('what-if: bad plant fields name themselves and keep the verdicts and the responses', async () => {
     const table = await page.textContent('#plant-table');
     const plot = await pixels(page, ['fig-plant-responses']);
@@ -244,14 +286,14 @@ export async function runWhatIf(browser, url) {
   await check('what-if: the animation plays, pauses and scrubs, from the experiment and from a run on the plant', async () => {
     assert(await painted(page, 'fig-robot'), 'no robot drawn');
     await page.click('#anim-play');
-    assert((await page.getAttribute('#anim-play', 'aria-pressed')) === 'true', 'Play not pressed');
+    assert((await page.textContent('#anim-play')) === 'Pause', 'Play did not turn into Pause');
     await page.waitForTimeout(700);
     const row = await page.evaluate(() => window.ddpp.plant.state.row);
     assert(row >= 3, `after 0.7 s at 1× the robot is at sample ${row}`);
     await page.click('#anim-play');
     const paused = await page.evaluate(() => window.ddpp.plant.state.row);
     await page.waitForTimeout(300);
-    assert(await page.evaluate(() => window.ddpp.plant.state.row) === paused && (await page.getAttribute('#anim-play', 'aria-pressed')) === 'false', 'Pause did not stop it');
+    assert(await page.evaluate(() => window.ddpp.plant.state.row) === paused && (await page.textContent('#anim-play')) === 'Play', 'Pause did not stop it');
     const before = await pixels(page, ['fig-robot']);
     await page.$eval('#anim-scrub', (s) => { s.value = '40'; s.dispatchEvent(new Event('input', { bubbles: true })); });
     assert(await page.evaluate(() => window.ddpp.plant.state.row) === 40, 'scrub did not move to sample 40');

@@ -351,6 +351,7 @@ test('keepAccumulator hands the accumulator of a finished or cancelled study to 
   const cancelled = await pending;
   assert.equal(cancelled.status, 'cancelled');
   assert.ok(cancelled.accumulator && cancelled.seeds > 0 && cancelled.seeds < 8, `kept ${cancelled.seeds} seeds`);
+  assert.equal(cancelled.summary.seeds, cancelled.seeds, 'the outcome summarises every seed the kept accumulator holds');
   assert.equal(cancelled.accumulator.summary().points.length, 2);
   cancelled.accumulator.free();
 });
@@ -368,4 +369,23 @@ test('a chunk that traps twice in workers is reported as a worker trap, not the 
   assert.equal(outcome.status, 'failed');
   assert.equal(outcome.error.trap, true);
   assert.equal(outcome.error.where, 'worker');
+});
+
+test('a cancelled study\'s outcome counts the seeds merged after its last throttled summary', async () => {
+  const fakes = fakeWorkers();
+  // one summary at the first merge, then none for a minute: later chunks are merged unsummarised
+  const runner = new StudyRunner(api, { workers: 1, createWorker: fakes.create, frame, chunkSeeds: 2, summaryIntervalMs: 60000 });
+  let summaries = 0;
+  const pending = runner.runMonteCarlo({ config, seeds: 40, vary: 'noise' }, {
+    keepAccumulator: true,
+    onSummary: () => { summaries += 1; },
+    onProgress: ({ merged }) => { if (merged >= 8) runner.cancel(); },
+  });
+  const outcome = await pending;
+  assert.equal(outcome.status, 'cancelled');
+  assert.equal(summaries, 1, 'only the first merge was summarised while running');
+  assert.ok(outcome.seeds >= 8, `${outcome.seeds} seeds merged`);
+  assert.equal(outcome.summary.seeds, outcome.seeds, 'the outcome\'s summary is of every merged seed');
+  assert.equal(outcome.accumulator.summary().seeds, outcome.seeds);
+  outcome.accumulator.free();
 });
