@@ -7,7 +7,7 @@
 //! of the paper's Table 2.
 //!
 //! Layers, dependencies pointing one way:
-//! - numerics: [`linalg`], [`rng`], [`robot`], [`design`], [`solver`], [`metrics`];
+//! - numerics: [`linalg`], [`rng`], [`robot`], [`design`], [`solver`], [`informativity`], [`metrics`];
 //! - experiment: [`config`], [`experiment`], [`identify`] (own data), [`studies`], [`urlstate`]
 //!   (the page's URL hash, decoded against an allow-list), [`figures`] (Figs. 2–5 drawn with
 //!   plotters: SVG natively, a canvas in the page);
@@ -37,6 +37,8 @@
 //!   errors-in-variables models", IEEE Trans. Automatic Control 47 (2002) 1142–1147.
 //! - \[BM58\] G. E. P. Box, M. E. Muller, "A note on the generation of random normal deviates",
 //!   Annals of Mathematical Statistics 29 (1958) 610–611.
+//! - \[WRMD05\] J. C. Willems, P. Rapisarda, I. Markovsky, B. L. M. De Moor, "A note on
+//!   persistency of excitation", Systems & Control Letters 54 (2005) 325–329.
 //! - \[BV21\] D. Blackman, S. Vigna, "Scrambled linear pseudorandom number generators", ACM TOMS
 //!   47 (2021).
 #![warn(missing_docs)]
@@ -49,6 +51,7 @@ pub mod error;
 pub mod experiment;
 pub mod figures;
 pub mod identify;
+pub mod informativity;
 pub mod linalg;
 pub mod metrics;
 pub mod rng;

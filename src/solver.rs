@@ -105,6 +105,11 @@ pub struct Diagnostics {
     /// Warnings in words about this solve (a target that may not be reachable, …).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
+    /// Whether the data of this solve (after its prefilter) can determine the answer: the rank
+    /// and condition of `[X0P2Φ; U0Φ]`, the input's order of persistent excitation, the minimum
+    /// window (see [`crate::informativity`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub informativity: Option<crate::informativity::Informativity>,
 }
 
 /// The check that a multi-input target is reachable from the plant behind the data (see
@@ -251,6 +256,8 @@ pub struct Factorization {
     reachability: Option<Reachability>,
     /// The square triangular factor of `[Χ 𝒰]` (`(k+1)²`), for the noise-aware estimators.
     factor: DMatrix<f64>,
+    /// See [`Diagnostics::informativity`].
+    informativity: Option<crate::informativity::Informativity>,
 }
 
 /// Dimension of `{(T', F') : T' Bd = 0, T' Ad − Ad T' + Bd F' = 0}`.
@@ -409,7 +416,8 @@ impl Factorization {
         };
         let rhs = rf.view((0, k), (k, 1)).column(0).into_owned();
         let factor = rf.rows(0, k + 1).into_owned();
-        Ok(Factorization { sizes, ad: ad.clone(), bd: bd.clone(), full, chi_singular_values, chi_factor, rhs, freedom, chi_svd, reachability, factor })
+        let informativity = crate::informativity::assess(x0, u0, order, &[]).ok();
+        Ok(Factorization { sizes, ad: ad.clone(), bd: bd.clone(), full, chi_singular_values, chi_factor, rhs, freedom, chi_svd, reachability, factor, informativity })
     }
 
     /// Singular values of `[Χ 𝒰]`, descending.
@@ -543,6 +551,7 @@ impl Factorization {
             structural_freedom: d,
             reachability: self.reachability,
             warnings,
+            informativity: self.informativity.clone(),
         };
         let (sol, cond_t) = model_from_eta(&eta, n, m, &self.ad, &self.bd)?;
         diagnostics.condition_t = cond_t.min(f64::MAX);
@@ -619,6 +628,7 @@ impl Factorization {
             structural_freedom: 0,
             reachability: None,
             warnings: Vec::new(),
+            informativity: self.informativity.clone(),
         };
         let (sol, cond_t) = model_from_eta(&eta, n, m, &self.ad, &self.bd)?;
         diagnostics.condition_t = cond_t.min(f64::MAX);
@@ -879,6 +889,7 @@ fn model_from_eta(eta: &[f64], n: usize, m: usize, ad: &DMatrix<f64>, bd: &DMatr
         structural_freedom: 0,
         reachability: None,
         warnings: Vec::new(),
+        informativity: None,
     };
     Ok((Solution { f, t, a, b, diagnostics: placeholder }, cond_t))
 }
@@ -1016,6 +1027,7 @@ pub fn two_step(x0: &DMatrix<f64>, u0: &DMatrix<f64>, poles: &[crate::linalg::C6
         structural_freedom: 0,
         reachability: None,
         warnings: Vec::new(),
+        informativity: crate::informativity::assess(x0, u0, order, &[]).ok(),
     };
     Ok(Solution { f, t: DMatrix::identity(n, n), a: model.a, b: model.b, diagnostics })
 }
