@@ -8,7 +8,7 @@
 //!
 //! Layers, dependencies pointing one way:
 //! - numerics: [`linalg`], [`rng`], [`robot`], [`design`], [`solver`], [`informativity`], [`metrics`];
-//! - experiment: [`config`], [`experiment`], [`identify`] (own data), [`studies`], [`urlstate`]
+//! - experiment: [`config`], [`experiment`], [`dataset`] (CSV import), [`identify`] (own data), [`studies`], [`urlstate`]
 //!   (the page's URL hash, decoded against an allow-list), [`figures`] (Figs. 2–5 drawn with
 //!   plotters: SVG natively, a canvas in the page);
 //! - the WebAssembly boundary (`wasm`, compiled for `wasm32` only).
@@ -39,6 +39,8 @@
 //!   Annals of Mathematical Statistics 29 (1958) 610–611.
 //! - \[WRMD05\] J. C. Willems, P. Rapisarda, I. Markovsky, B. L. M. De Moor, "A note on
 //!   persistency of excitation", Systems & Control Letters 54 (2005) 325–329.
+//! - \[RFC4180\] Y. Shafranovich, "Common Format and MIME Type for Comma-Separated Values (CSV)
+//!   Files", RFC 4180 (2005).
 //! - \[BV21\] D. Blackman, S. Vigna, "Scrambled linear pseudorandom number generators", ACM TOMS
 //!   47 (2021).
 #![warn(missing_docs)]
@@ -46,6 +48,7 @@
 
 pub mod cli;
 pub mod config;
+pub mod dataset;
 pub mod design;
 pub mod error;
 pub mod experiment;
