@@ -15,10 +15,26 @@ ddpp — data-driven pole placement (Shwe & Yamamoto 2017)
 
 usage:
   ddpp table2 [--seeds K] [--target canonical|nominal] [--threads N] [--json]
-  ddpp simulate [CONFIG.json|-] [--preset ID] [--link URL#HASH] [--seed N|random]
-                                     experiment data as JSON {x, u, v, config}
-  ddpp identify FILE.json|-          F, T, A, B from recorded data
-                                     {x0, u0, ad, bd | poles [, target: canonical|data], method, prefilterOrder}
+  ddpp simulate [CONFIG.json|-] [--preset ID] [--link URL#HASH] [--seed N|random] [--csv]
+                                     experiment data as JSON {x, u, v, config}; --csv: the page's
+                                     CSV export of the run (time, states, measured, u, v, noise)
+  ddpp identify FILE.csv|FILE.json|- [--states COL,COL,…] [--inputs COL,…] [--poles P,P,…]
+             [--method ls|tls|bcls|mixed|wtls|twostep] [--prefilter-order M] [--start I] [--length N]
+             [--noise-std S,S,…] [--target canonical|data] [--time COL] [--h SECONDS]
+             [--delimiter comma|semicolon|tab] [--json]
+                                     F, T, A, B of a recorded experiment by every estimator, with
+                                     the informativity of the data (CSV with a header row, columns
+                                     by name; or JSON {x0, u0, ad, bd | poles, target, method,
+                                     prefilterOrder, noiseStd, start, length, samplingPeriod});
+                                     --noise-std: σ per state, '?' to estimate one
+  ddpp compare [CONFIG.json|-] [--preset ID] [--link URL#HASH] [--seeds K] [--vary noise|excitation|both]
+             [--threads N] [--json]
+                                     every estimator, without and with the prefilter, on the robot
+                                     over K seeds (default 200, both seeds varied as in Table 2):
+                                     median [10 %, 90 %] of δλ(Ad), ΔA, ΔB, δλ(A), ΔG
+  ddpp sample robot|two-mass [--truth]
+                                     the sample records of www/samples/ (CSV; --truth: the
+                                     two-mass system's true model as JSON)
   ddpp sweep --prefilter-order FROM..TO | --noise-scale LOW..HIGH[:STEPS]
              [CONFIG.json|-] [--preset ID] [--link URL#HASH] [--seeds K] [--threads N] [--json]
                                      median and 10–90 % band over seeds as the setting moves
@@ -73,14 +89,16 @@ pub fn main_with_files(
         "table2" => cmd_table2(rest),
         "simulate" => {
             let (cfg, extra) = experiment_config(rest, read, note)?;
-            no_extra(&extra)?;
+            check_extra(&extra, &[], &["--csv"])?;
+            if extra.iter().any(|a| a == "--csv") {
+                let run = crate::experiment::run(&cfg)?;
+                return Ok(run.to_csv(cfg.sampling_period).trim_end().to_string());
+            }
             cmd_simulate(&cfg)
         }
-        "identify" => {
-            let path = rest.first().ok_or_else(|| Error::invalid("FILE.json", "is missing: ddpp identify FILE.json"))?;
-            let text = read_input(path, read)?;
-            to_json(&crate::identify::identify_json(&text)?)
-        }
+        "identify" => cmd_identify(rest, read),
+        "compare" => cmd_compare(rest, read, note),
+        "sample" => cmd_sample(rest),
         "sweep" => cmd_sweep(rest, read, note),
         "montecarlo" => cmd_montecarlo(rest, read, note),
         "figures" => cmd_figures(rest, read, note, write),
@@ -591,4 +609,292 @@ fn cmd_validate(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>,
         out.push_str(&format!("{label:<12}no gain: {why}\n"));
     }
     Ok(out)
+}
+
+/// A method by its command-line name.
+fn parse_method(text: &str, flag: &str) -> Result<crate::solver::Method> {
+    crate::solver::METHODS
+        .iter()
+        .copied()
+        .find(|m| m.name() == text)
+        .ok_or_else(|| Error::invalid(flag, format!("must be one of {} (got \"{}\")", crate::solver::METHODS.map(|m| m.name()).join(", "), crate::dataset::shorten(text))))
+}
+
+/// A comma-separated list of column names.
+fn parse_names(text: &str) -> Vec<String> {
+    text.split(',').map(|t| t.trim().to_string()).filter(|t| !t.is_empty()).collect()
+}
+
+fn parse_count(text: &str, flag: &str) -> Result<usize> {
+    text.trim().parse::<usize>().map_err(|_| Error::invalid(flag, format!("must be a whole number (got \"{}\")", crate::dataset::shorten(text))))
+}
+
+/// Applies the flags of `ddpp identify` to the request the file suggests.
+fn identify_request(args: &[String], mut r: crate::identify::DatasetRequest) -> Result<crate::identify::DatasetRequest> {
+    if let Some(t) = flag_value(args, "--states")? {
+        r.states = parse_names(t);
+    }
+    if let Some(t) = flag_value(args, "--inputs")? {
+        r.inputs = parse_names(t);
+    }
+    if let Some(t) = flag_value(args, "--time")? {
+        r.time = Some(t.trim().to_string()).filter(|s| !s.is_empty() && s != "none");
+    }
+    if let Some(t) = flag_value(args, "--h")? {
+        let h = t.trim().parse::<f64>().map_err(|_| Error::invalid("--h", format!("must be a number of seconds (got \"{}\")", crate::dataset::shorten(t))))?;
+        r.sampling_period = Some(h);
+    }
+    if let Some(t) = flag_value(args, "--start")? {
+        r.start = parse_count(t, "--start")?;
+    }
+    if let Some(t) = flag_value(args, "--length")? {
+        r.length = Some(parse_count(t, "--length")?);
+    }
+    if let Some(t) = flag_value(args, "--method")? {
+        r.method = parse_method(t.trim(), "--method")?;
+    }
+    if let Some(t) = flag_value(args, "--prefilter-order")? {
+        r.prefilter_order = parse_count(t, "--prefilter-order")?;
+    }
+    if let Some(t) = flag_value(args, "--poles")? {
+        let p = crate::design::parse_poles(t, "--poles")?;
+        r.poles = Some(p.into_iter().map(Pole::from_complex).collect());
+        r.ad = None;
+        r.bd = None;
+    } else if r.states.len() != r.poles.as_ref().map(Vec::len).unwrap_or(r.states.len()) && r.ad.is_none() {
+        // Columns chosen on the command line: the suggested poles no longer fit.
+        return Err(Error::invalid("--poles", format!("is needed: {} states are chosen, so {} desired poles (e.g. --poles {})", r.states.len(), r.states.len(), crate::identify::default_poles(r.states.len()).iter().map(|p| crate::design::format_complex(p.to_complex())).collect::<Vec<_>>().join(","))));
+    }
+    if let Some(t) = flag_value(args, "--target")? {
+        r.target = Some(match t.trim() {
+            "canonical" => crate::identify::IdentifyTarget::Canonical,
+            "data" => crate::identify::IdentifyTarget::Data,
+            other => return Err(Error::invalid("--target", format!("must be canonical or data (got \"{}\"); explicit targets come from a JSON input", crate::dataset::shorten(other)))),
+        });
+    }
+    if let Some(t) = flag_value(args, "--noise-std")? {
+        let values: Vec<Option<f64>> = t
+            .split(',')
+            .map(|v| match v.trim() {
+                "?" | "est" | "estimate" => Ok(None),
+                x => x.parse::<f64>().map(Some).map_err(|_| Error::invalid("--noise-std", format!("must be numbers or ? (estimate), one per state (got \"{}\")", crate::dataset::shorten(x)))),
+            })
+            .collect::<Result<_>>()?;
+        r.noise_std = Some(values);
+    }
+    Ok(r)
+}
+
+/// `ddpp identify FILE [flags]`: every estimator on a recorded experiment.
+fn cmd_identify(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>) -> Result<String> {
+    let values = [
+        "--states", "--inputs", "--time", "--h", "--start", "--length", "--method", "--prefilter-order", "--poles", "--target", "--noise-std", "--delimiter",
+    ];
+    let path = args.first().filter(|a| !a.starts_with("--") || a.as_str() == "-").ok_or_else(|| Error::invalid("FILE", "is missing: ddpp identify FILE.csv|FILE.json|- [flags]"))?;
+    check_flags(&args[1..], &values, &["--json"])?;
+    let text = read_input(path, read)?;
+    let options = crate::dataset::CsvOptions { delimiter: flag_value(args, "--delimiter")?.map(|d| crate::dataset::Delimiter::parse(d, "--delimiter")).transpose()? };
+    let name = if path == "-" { "standard input" } else { path.rsplit('/').next().unwrap_or(path) };
+    let loaded = crate::identify::load(&text, name, options)?;
+    let request = identify_request(&args[1..], loaded.suggestion)?;
+    let out = crate::identify::identify_dataset(&loaded.dataset, &request)?;
+    if args.iter().any(|a| a == "--json") {
+        return to_json(&out);
+    }
+    Ok(identify_text(&out))
+}
+
+fn matrix_text(name: &str, rows: &[Vec<f64>]) -> String {
+    let cells: Vec<Vec<String>> = rows.iter().map(|r| r.iter().map(|x| fmt4(*x)).collect()).collect();
+    let width = cells.iter().flatten().map(|c| c.chars().count()).max().unwrap_or(1);
+    let mut out = String::new();
+    for (i, r) in cells.iter().enumerate() {
+        let lead = if i == 0 { format!("{name:>4} = ") } else { " ".repeat(7) };
+        out.push_str(&format!("{lead}[ {} ]\n", r.iter().map(|c| format!("{c:>width$}")).collect::<Vec<_>>().join("  ")));
+    }
+    out
+}
+
+fn poles_text(p: &[[f64; 2]]) -> String {
+    let one = |z: &[f64; 2]| match z[1] {
+        im if im == 0.0 => fmt4(z[0]),
+        im => format!("{}{}{}i", fmt4(z[0]), if im < 0.0 { "-" } else { "+" }, fmt4(im.abs())),
+    };
+    p.iter().map(one).collect::<Vec<_>>().join(", ")
+}
+
+/// The human-readable report of `ddpp identify`.
+fn identify_text(o: &crate::identify::IdentifyOutput) -> String {
+    let d = &o.data;
+    let mut out = format!(
+        "{}: {} rows; states {}; inputs {}; window rows {} … {} (N = {}); h = {} s ({})\n",
+        d.name,
+        d.rows,
+        d.states.join(", "),
+        d.inputs.join(", "),
+        d.start,
+        d.start + d.length,
+        d.length,
+        crate::error::Num(d.sampling_period),
+        d.sampling_period_source
+    );
+    out.push_str(&format!("target: {}, desired poles {}\n", o.target.kind.name(), poles_text(&o.target_poles)));
+    let noise = &o.noise;
+    if noise.std.is_empty() {
+        out.push_str(&format!("noise σ: unavailable ({})\n", noise.error.clone().unwrap_or_default()));
+    } else {
+        let parts: Vec<String> = noise.std.iter().zip(&noise.estimated).map(|(s, e)| format!("{}{}", fmt(*s), if *e { " (estimated)" } else { "" })).collect();
+        out.push_str(&format!("noise σ per state: {}", parts.join(", ")));
+        if noise.mixed_std != noise.std {
+            out.push_str(&format!("; mixed LS–TLS treats as noise-free the states with σ = 0 in [{}]", noise.mixed_std.iter().map(|s| fmt(*s)).collect::<Vec<_>>().join(", ")));
+        }
+        out.push('\n');
+        if let Some(est) = &noise.estimate {
+            out.push_str(&format!("  estimated by the {} ({} iterations{})\n", est.method, est.iterations, if est.converged { "" } else { ", not converged" }));
+        }
+    }
+    out.push_str(&format!("\nmain solve {} (prefilter order M = {}):\n", o.label, o.prefilter_order));
+    for (name, m) in [("F", &o.f), ("T", &o.t), ("Â", &o.a), ("B̂", &o.b)] {
+        out.push_str(&matrix_text(name, m));
+    }
+    out.push_str(&format!("eig(Â + B̂F) = {}\neig(Â)      = {}\n", poles_text(&o.closed_loop_poles), poles_text(&o.model_poles)));
+    out.push_str(&format!(
+        "residual RMS per state: {}; cond(Χ) = {}, cond(T) = {}\n",
+        o.residuals.rms.iter().map(|x| fmt(*x)).collect::<Vec<_>>().join(", "),
+        fmt(o.diagnostics.condition_x),
+        fmt(o.diagnostics.condition_t)
+    ));
+    if let Some(i) = &o.informativity {
+        out.push_str(&format!(
+            "\ninformativity: rank [X0P2; U0] = {} of the n + m = {} needed (cond {}); input persistently exciting of order {} (tested to depth {}); at least N = {} transitions needed\n",
+            i.regressor_rank,
+            i.regressor_rank_needed,
+            fmt(i.regressor_condition),
+            i.excitation_order,
+            i.excitation_depth_tested,
+            i.minimum_length
+        ));
+    }
+    if !o.warnings.is_empty() {
+        out.push_str("warnings:\n");
+        for w in &o.warnings {
+            out.push_str(&format!("  - {w}\n"));
+        }
+    }
+    let rows: Vec<[String; 5]> = o
+        .estimators
+        .iter()
+        .map(|e| {
+            let mark = if e.selected { "*" } else { " " };
+            match &e.outcome {
+                Some(x) => [
+                    format!("{mark}{}", e.label),
+                    poles_text(&x.model_poles),
+                    x.residual_rms.iter().map(|v| fmt(*v)).collect::<Vec<_>>().join(" "),
+                    fmt(x.model_difference),
+                    fmt(x.condition_t),
+                ],
+                None => [format!("{mark}{}", e.label), format!("failed: {}", e.error.clone().unwrap_or_default()), String::new(), String::new(), String::new()],
+            }
+        })
+        .collect();
+    let head = ["solve".to_string(), "eig(Â)".into(), "residual RMS per state".into(), "Δ[Â B̂] rel.".into(), "cond(T)".into()];
+    let widths: Vec<usize> = (0..5)
+        .map(|c| rows.iter().filter(|r| !r[1].starts_with("failed") || c == 0).map(|r| r[c].chars().count()).chain([head[c].chars().count()]).max().unwrap_or(0) + 2)
+        .collect();
+    out.push_str("\nevery estimator (* = the main solve; Δ[Â B̂] rel. = distance from the main model):\n");
+    for r in std::iter::once(&head).chain(rows.iter()) {
+        if r[1].starts_with("failed") {
+            out.push_str(&format!("{:<w$}{}\n", r[0], r[1], w = widths[0]));
+            continue;
+        }
+        for (c, cell) in r.iter().enumerate() {
+            out.push_str(&format!("{cell:<w$}", w = widths[c]));
+        }
+        out.push('\n');
+    }
+    out.lines().map(str::trim_end).collect::<Vec<_>>().join("\n").trim_end().to_string()
+}
+
+/// `ddpp compare`: every estimator on the robot over many seeds.
+fn cmd_compare(args: &[String], read: &dyn Fn(&str) -> std::io::Result<String>, note: &mut dyn FnMut(&str)) -> Result<String> {
+    let (cfg, extra) = experiment_config(args, read, note)?;
+    check_extra(&extra, &["--seeds", "--vary", "--threads"], &["--json"])?;
+    let seeds = parse_seeds(&extra, 200)?;
+    let threads = parse_threads(&extra)?;
+    let vary = match flag_value(&extra, "--vary")? {
+        Some(v) => crate::studies::Vary::parse(v, "--vary")?,
+        None => crate::studies::Vary::Both,
+    };
+    let r = crate::studies::compare(&cfg, seeds, vary, threads)?;
+    if extra.iter().any(|a| a == "--json") {
+        return to_json(&r);
+    }
+    let names = ["δλ(Ad)", "ΔA", "ΔB", "δλ(A)", "ΔG"];
+    let mut out = format!(
+        "Every estimator on the robot, {} seeds varying the {} seed{}: median [10 %, 90 %]; +PF = prefilter of order M = {}\n",
+        r.seeds,
+        match vary {
+            crate::studies::Vary::Noise => "noise",
+            crate::studies::Vary::Excitation => "excitation",
+            crate::studies::Vary::Both => "noise and the excitation",
+        },
+        if vary == crate::studies::Vary::Both { "s" } else { "" },
+        r.prefilter_order
+    );
+    for sub in 0..2 {
+        out.push_str(&format!("\nsubsystem {}\n{:<12}", sub + 1, "solve"));
+        for (k, name) in names.iter().enumerate() {
+            out.push_str(&format!("{:<28}", format!("{name}{}", sub + 1)));
+            let _ = k;
+        }
+        out.push_str("failed\n");
+        for s in &r.solves {
+            out.push_str(&format!("{:<12}", s.label));
+            let summary = s.subsystems.get(sub);
+            for k in 0..names.len() {
+                let cell = summary.and_then(|x| x.metrics.get(k).copied().flatten()).map(|q| format!("{} [{}, {}]", fmt(q.median), fmt(q.p10), fmt(q.p90))).unwrap_or_else(|| "–".into());
+                out.push_str(&format!("{cell:<28}"));
+            }
+            out.push_str(&format!("{}\n", summary.map(|x| x.failures).unwrap_or(0)));
+        }
+    }
+    // Which solve has the smallest median of each metric.
+    out.push_str("\nsmallest median:");
+    for sub in 0..2 {
+        for (k, name) in names.iter().enumerate() {
+            let best = r
+                .solves
+                .iter()
+                .filter_map(|s| s.subsystems.get(sub).and_then(|x| x.metrics.get(k).copied().flatten()).map(|q| (s.label.as_str(), q.median)))
+                .min_by(|a, b| a.1.total_cmp(&b.1));
+            if let Some((label, _)) = best {
+                out.push_str(&format!(" {name}{}: {label};", sub + 1));
+            }
+        }
+    }
+    if !r.failed_runs.is_empty() {
+        out.push_str(&format!("\n{} runs failed entirely, e.g. seed {}: {}", r.failed_runs.len(), r.failed_runs[0].0, r.failed_runs[0].1));
+    }
+    Ok(out.trim_end_matches(';').to_string())
+}
+
+/// `ddpp sample robot|two-mass [--truth]`: the sample records of `www/samples/`.
+fn cmd_sample(args: &[String]) -> Result<String> {
+    let which = args.first().map(String::as_str).ok_or_else(|| Error::invalid("sample", "needs a name: robot or two-mass"))?;
+    check_flags(&args[1..], &[], &["--truth"])?;
+    let truth = args.iter().any(|a| a == "--truth");
+    match which {
+        "robot" if !truth => Ok(crate::samples::robot_csv()?.trim_end().to_string()),
+        "robot" => Err(Error::invalid("--truth", "is for two-mass only (the robot's true model is in the run: ddpp run)")),
+        "two-mass" => {
+            let r = crate::samples::TwoMass::default().record()?;
+            if truth {
+                serde_json::to_string_pretty(&r.truth).map_err(|e| Error::Internal(e.to_string()))
+            } else {
+                Ok(r.csv.trim_end().to_string())
+            }
+        }
+        other => Err(Error::invalid("sample", format!("must be robot or two-mass (got \"{}\")", crate::dataset::shorten(other)))),
+    }
 }

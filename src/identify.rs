@@ -1,5 +1,14 @@
 //! Own data: data-driven pole placement of a recorded experiment (any n ≤ 12 states, m ≤ n
-//! inputs), as the CLI's `ddpp identify` and the page's import use it.
+//! inputs), as the CLI's `ddpp identify` and the page's "Own data" tab use it.
+//!
+//! A record comes as CSV ([`crate::dataset`]) or as the CLI's JSON ([`IdentifyInput`]); either is
+//! loaded into a [`Dataset`] with a suggested [`DatasetRequest`] ([`load`]). A request names the
+//! state and input columns, the window, the sampling period, the desired poles and target, the
+//! method, the prefilter order and (optionally) the measurement-noise levels. [`identify_dataset`]
+//! then runs **every** estimator — LS, TLS, BC-LS, mixed LS–TLS, W-TLS and the two-step baseline,
+//! each without and (for M > 1) with the prefilter — and reports the selected one as the main
+//! result, with the informativity of the data ([`crate::informativity`]) and the residuals of the
+//! data equations over time.
 //!
 //! The target `(Ad, Bd)` of eq. (7) is given explicitly, or built from desired poles:
 //! - `canonical` (one input): the controllable canonical pair of the poles;
@@ -11,14 +20,32 @@
 //! With several inputs an arbitrary explicit target is generically not reachable from the
 //! plant (see [`crate::solver::reachability`]); such a solve is refused rather than
 //! returning a wrong model.
+//!
+//! **Noise levels.** The three estimators beyond the paper need the standard deviation σ of the
+//! white measurement noise on each state. Where the request gives none (or `null` for a state),
+//! σ is estimated from the window by [`estimate_noise`] (the lag-1 covariance of the one-step
+//! residuals, `E[r(k+1) r(k)ᵀ] = −AΣ`, iterated with bias-compensated least squares), and the
+//! output says which σ were estimated. For mixed LS–TLS an estimated σ below
+//! [`NOISE_FREE_FRACTION`] of the largest counts as noise-free (its columns exact).
 
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{from_value_with_path, matrix_from_ragged, matrix_from_rows, parse_json, rows_of};
+use crate::dataset::{shorten, CsvOptions, Dataset};
 use crate::design::{canonical_pair, place_multi, validate_poles, Pole};
-use crate::error::{Error, Result};
-use crate::solver::{least_squares_model, Diagnostics, Factorization, Method};
+use crate::error::{Error, Result, Sig};
+use crate::experiment::pairs;
+use crate::informativity::{assess, Informativity};
+use crate::linalg::{eigenvalues, matlab_sort, C64};
+use crate::solver::{estimate_noise, least_squares_model, moving_average, two_step, Diagnostics, Factorization, Method, NoiseEstimate, Solution, MAX_STATES, METHODS};
+
+/// An estimated σ below this fraction of the largest estimated σ counts as noise-free for mixed
+/// LS–TLS (the estimate of a noise-free state is rarely exactly zero).
+pub const NOISE_FREE_FRACTION: f64 = 0.1;
+
+/// Relative spread of the time steps above which a time column counts as not uniform (0.1 %).
+pub const UNIFORM_TOLERANCE: f64 = 1e-3;
 
 /// How the target pair is built from desired poles.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -43,8 +70,12 @@ impl IdentifyTarget {
     }
 }
 
-/// Input of `ddpp identify`.
-#[derive(Debug, Clone, Deserialize)]
+fn one() -> usize {
+    1
+}
+
+/// Input of `ddpp identify FILE.json`: the data as arrays of samples.
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct IdentifyInput {
     /// Measured states, one array of n per sample, N + 1 samples.
@@ -52,28 +83,113 @@ pub struct IdentifyInput {
     /// Inputs, one array of m per sample, N samples.
     pub u0: Vec<Vec<f64>>,
     /// Target Ad (n × n), with `bd`.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ad: Option<Vec<Vec<f64>>>,
     /// Target Bd (n × m), with `ad`.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bd: Option<Vec<Vec<f64>>>,
     /// Desired poles, in place of `ad`/`bd` (complex as `[re, im]`).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub poles: Option<Vec<Pole>>,
     /// How to build the target from `poles`: `canonical` (default for one input) or `data`
     /// (default for several).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub target: Option<IdentifyTarget>,
-    /// `ls` or `tls` (default `tls`).
+    /// The main method (default `tls`); every method is reported besides.
     #[serde(default)]
     pub method: Method,
-    /// Prefilter order M (default 1 = none).
+    /// Prefilter order M of the main solve (default 1 = none).
     #[serde(default = "one")]
     pub prefilter_order: usize,
+    /// σ of the measurement noise per state (`null`: estimate it); absent: estimate all.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise_std: Option<Vec<Option<f64>>>,
+    /// First sample of the window (default 0).
+    #[serde(default)]
+    pub start: usize,
+    /// Transitions N in the window (default: to the end).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length: Option<usize>,
+    /// Sampling period h (s), for the time axis of the residuals.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sampling_period: Option<f64>,
 }
 
-fn one() -> usize {
-    1
+impl Default for IdentifyInput {
+    fn default() -> Self {
+        IdentifyInput {
+            x0: Vec::new(),
+            u0: Vec::new(),
+            ad: None,
+            bd: None,
+            poles: None,
+            target: None,
+            method: Method::Tls,
+            prefilter_order: 1,
+            noise_std: None,
+            start: 0,
+            length: None,
+            sampling_period: None,
+        }
+    }
+}
+
+/// What to identify from a [`Dataset`]: which columns, which window, which target and method.
+///
+/// # Parameters
+/// | field | default | meaning | range | unit |
+/// |---|---|---|---|---|
+/// | `states` | (required) | state columns, by header name | 1 … 12 names | |
+/// | `inputs` | (required) | input columns | 1 … n names | |
+/// | `time` | none | a time column, checked for uniform spacing | a column | s |
+/// | `samplingPeriod` | from `time`, a `sampling period … s` comment, or 1 sample | h | > 0 | s |
+/// | `start` | 0 | first row i of the window | 0 … rows − 2 | rows |
+/// | `length` | to the last row | transitions N | ≥ 1 | rows |
+/// | `poles` | | desired poles (n), or `ad` and `bd` | inside the unit circle | |
+/// | `target` | `canonical` (m = 1) / `data` | how (Ad, Bd) is built from the poles | | |
+/// | `method` | `tls` | the main estimator | `ls tls bcls mixed wtls twostep` | |
+/// | `prefilterOrder` | 1 | M of the main solve | 1 … N | samples |
+/// | `noiseStd` | estimated | σ per state, `null` to estimate one | ≥ 0 | the state's unit |
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct DatasetRequest {
+    /// State columns.
+    pub states: Vec<String>,
+    /// Input columns.
+    pub inputs: Vec<String>,
+    /// Time column.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time: Option<String>,
+    /// Sampling period (s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sampling_period: Option<f64>,
+    /// First row of the window.
+    #[serde(default)]
+    pub start: usize,
+    /// Transitions in the window.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length: Option<usize>,
+    /// Desired poles.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poles: Option<Vec<Pole>>,
+    /// Explicit Ad.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ad: Option<Vec<Vec<f64>>>,
+    /// Explicit Bd.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bd: Option<Vec<Vec<f64>>>,
+    /// Target construction.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<IdentifyTarget>,
+    /// Main method.
+    #[serde(default)]
+    pub method: Method,
+    /// Prefilter order of the main solve.
+    #[serde(default = "one")]
+    pub prefilter_order: usize,
+    /// σ per state (`null`: estimate).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise_std: Option<Vec<Option<f64>>>,
 }
 
 /// The target pair a solve used.
@@ -88,7 +204,118 @@ pub struct TargetPair {
     pub bd: Vec<Vec<f64>>,
 }
 
-/// Output of `ddpp identify`.
+/// The noise levels the noise-aware estimators used.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct NoiseReport {
+    /// σ per state used by BC-LS and W-TLS (given or estimated); empty when unavailable.
+    pub std: Vec<f64>,
+    /// Which of them were estimated.
+    pub estimated: Vec<bool>,
+    /// σ used by mixed LS–TLS: estimated values below [`NOISE_FREE_FRACTION`] of the largest set
+    /// to 0 (noise-free, exact columns).
+    pub mixed_std: Vec<f64>,
+    /// The estimate, when any σ was estimated.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub estimate: Option<NoiseEstimate>,
+    /// Why σ is unavailable (the estimate failed), if it is.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+/// One estimator's answer (or why there is none).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct EstimatorResult {
+    /// `LS`, `TLS+PF`, `BC-LS`, …
+    pub label: String,
+    /// Method.
+    pub method: Method,
+    /// Prefilter order (1 = none).
+    pub prefilter_order: usize,
+    /// The request's main solve.
+    pub selected: bool,
+    /// Why it failed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// Its answer.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outcome: Option<EstimatorOutcome>,
+}
+
+/// F, T, the model and how well it fits.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct EstimatorOutcome {
+    /// F, m × n.
+    pub f: Vec<Vec<f64>>,
+    /// T, n × n (the identity for 2-step).
+    pub t: Vec<Vec<f64>>,
+    /// Â, n × n.
+    pub a: Vec<Vec<f64>>,
+    /// B̂, n × m.
+    pub b: Vec<Vec<f64>>,
+    /// `eig(Â + B̂F)`, sorted as MATLAB does.
+    pub closed_loop_poles: Vec<[f64; 2]>,
+    /// `eig(Â)`.
+    pub model_poles: Vec<[f64; 2]>,
+    /// RMS over the window of each state's residual (see [`Residuals`]).
+    pub residual_rms: Vec<f64>,
+    /// `cond(Χ)` (of the regressors for 2-step).
+    pub condition_x: f64,
+    /// `cond(T)`.
+    pub condition_t: f64,
+    /// `‖[Â B̂] − [Â B̂]_main‖_F / ‖[Â B̂]_main‖_F`: how far this model is from the main one.
+    pub model_difference: f64,
+}
+
+/// The residuals of the main solve's data equations over time.
+///
+/// Row k of eq. (15) of \[SY17\], `T x(k+1) − Ad T x(k) + Bd F x(k) − Bd u(k)`, equals
+/// `T e(k)` with `e(k) = x(k+1) − Â x(k) − B̂ u(k)` (by eq. (22)); `e(k)` is reported, in each
+/// state's unit, on the data the solve used (after its prefilter), so the residuals of
+/// different solves are comparable.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Residuals {
+    /// Time of x(k) of each residual, in s (sample numbers when there is no sampling period);
+    /// with the prefilter, the last sample of its averaging window.
+    pub time: Vec<f64>,
+    /// `e(k)`, one array of n per residual.
+    pub values: Vec<Vec<f64>>,
+    /// RMS per state.
+    pub rms: Vec<f64>,
+    /// The prefilter order they were computed with.
+    pub prefilter_order: usize,
+}
+
+/// What was read and which part was used.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct DataReport {
+    /// The file.
+    pub name: String,
+    /// Data rows in it.
+    pub rows: usize,
+    /// State columns used.
+    pub states: Vec<String>,
+    /// Input columns used.
+    pub inputs: Vec<String>,
+    /// The time column, if one was used.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time: Option<String>,
+    /// First row i of the window.
+    pub start: usize,
+    /// Transitions N.
+    pub length: usize,
+    /// Sampling period h (s), or 1 when unknown (then times are sample numbers).
+    pub sampling_period: f64,
+    /// Where h came from, in words.
+    pub sampling_period_source: String,
+}
+
+/// Output of `ddpp identify`: the main solve (its F, T, Â, B̂ at the top level, as before) and
+/// every estimator beside it.
 #[derive(Debug, Clone, Serialize)]
 #[serde(rename_all = "camelCase")]
 pub struct IdentifyOutput {
@@ -106,6 +333,182 @@ pub struct IdentifyOutput {
     pub singular_values: Vec<f64>,
     /// Condition numbers, sizes, structural freedom, reachability and warnings.
     pub diagnostics: Diagnostics,
+    /// The main solve's label (`TLS+PF`).
+    pub label: String,
+    /// Its method.
+    pub method: Method,
+    /// Its prefilter order.
+    pub prefilter_order: usize,
+    /// `eig(Ad)`: the desired poles.
+    pub target_poles: Vec<[f64; 2]>,
+    /// `eig(Â + B̂F)` of the main solve.
+    pub closed_loop_poles: Vec<[f64; 2]>,
+    /// `eig(Â)` of the main solve.
+    pub model_poles: Vec<[f64; 2]>,
+    /// Residuals of the main solve over time.
+    pub residuals: Residuals,
+    /// Every estimator, the main one included.
+    pub estimators: Vec<EstimatorResult>,
+    /// The noise levels used and how they were obtained.
+    pub noise: NoiseReport,
+    /// Informativity of the window without prefilter.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub informativity: Option<Informativity>,
+    /// Informativity after the main solve's prefilter (M > 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub informativity_prefiltered: Option<Informativity>,
+    /// The data used.
+    pub data: DataReport,
+    /// Warnings about the file, the time column and the data, in words.
+    pub warnings: Vec<String>,
+}
+
+/// A file loaded for identification: the data and the request the file suggests.
+#[derive(Debug, Clone)]
+pub struct Loaded {
+    /// The table.
+    pub dataset: Dataset,
+    /// `csv` or `json`.
+    pub format: &'static str,
+    /// A request to start from (columns recognised by name, the JSON's own settings).
+    pub suggestion: DatasetRequest,
+}
+
+/// Reads a CSV text or the CLI's JSON (a text whose first character other than white space is
+/// `{`) named `name`.
+///
+/// # Errors
+/// The CSV errors of [`Dataset::from_csv`] (line and column); for JSON, a syntax error with line
+/// and column or a field-named error of [`IdentifyInput`].
+pub fn load(text: &str, name: &str, options: CsvOptions) -> Result<Loaded> {
+    if text.trim_start_matches('\u{feff}').trim_start().starts_with('{') {
+        if text.len() > crate::dataset::MAX_BYTES {
+            return Err(Error::invalid(shorten(name), format!("is too large: {} bytes, more than the limit of {} MiB (MAX_BYTES)", text.len(), crate::dataset::MAX_BYTES / (1024 * 1024))));
+        }
+        let input: IdentifyInput = from_value_with_path(parse_json(text.trim_start_matches('\u{feff}'), "input")?, "input")?;
+        let (dataset, suggestion) = from_input(&input, name)?;
+        return Ok(Loaded { dataset, format: "json", suggestion });
+    }
+    let dataset = Dataset::from_csv(text, name, options)?;
+    let suggestion = suggest(&dataset);
+    Ok(Loaded { dataset, format: "csv", suggestion })
+}
+
+/// `n` distinct real poles spread over 0.35 … 0.65, a stable starting point for a data set with
+/// nothing better to suggest.
+pub fn default_poles(n: usize) -> Vec<Pole> {
+    (0..n).map(|j| Pole::Real(if n == 1 { 0.5 } else { 0.35 + 0.3 * j as f64 / (n - 1) as f64 })).collect()
+}
+
+/// Whether a column name reads as time (`t`, `t_s`, `time`, `time (s)`, …).
+fn is_time_name(name: &str) -> bool {
+    let l = name.trim().to_ascii_lowercase();
+    let base = l.trim_end_matches(['s', ']', ')', ' ', '[', '(', '_']).trim();
+    matches!(base, "t" | "time" | "zeit") || matches!(l.as_str(), "t_s" | "time_s" | "t (s)" | "time (s)" | "t[s]" | "time [s]")
+}
+
+/// Whether a column name reads as an input (`u`, `u1`, `u_2`, `input…`, `force…`).
+fn is_input_name(name: &str) -> bool {
+    let l = name.trim().to_ascii_lowercase();
+    let after_u = l.strip_prefix('u');
+    matches!(after_u, Some(rest) if rest.is_empty() || rest.starts_with(|c: char| c.is_ascii_digit() || c == '_' || c == ' ' || c == '(' || c == '['))
+        || l.starts_with("input")
+}
+
+/// The request a CSV data set suggests: the page's own export is recognised (subsystem 1 of the
+/// robot, measured states, its default window, poles, method and prefilter); otherwise a time
+/// column by name, inputs by name (`u…`, `input…`; else the last column) and every other
+/// column a state (at most [`MAX_STATES`]).
+pub fn suggest(data: &Dataset) -> DatasetRequest {
+    let names = &data.columns;
+    let time = names.iter().find(|c| is_time_name(c)).cloned();
+    let mut request = DatasetRequest {
+        states: Vec::new(),
+        inputs: Vec::new(),
+        time: time.clone(),
+        sampling_period: None,
+        start: 0,
+        length: None,
+        poles: None,
+        ad: None,
+        bd: None,
+        target: None,
+        method: Method::Tls,
+        prefilter_order: 1,
+        noise_std: None,
+    };
+    let robot: Vec<String> = crate::experiment::CSV_STATE_NAMES[..4].iter().map(|s| format!("{s}_meas")).collect();
+    if robot.iter().all(|s| names.contains(s)) && names.iter().any(|c| c == "u1") {
+        let c = crate::config::Config::default();
+        request.states = robot;
+        request.inputs = vec!["u1".into()];
+        request.poles = Some(c.desired_poles.sub1.clone());
+        request.method = c.solver.method;
+        request.prefilter_order = if c.solver.prefilter.enabled { c.solver.prefilter.order } else { 1 };
+        request.start = c.experiment.window.start;
+        request.length = Some(c.experiment.window.length).filter(|l| c.experiment.window.start + l < data.rows());
+        return request;
+    }
+    let others: Vec<&String> = names.iter().filter(|c| Some(*c) != time.as_ref()).collect();
+    let mut inputs: Vec<String> = others.iter().filter(|c| is_input_name(c)).map(|c| (*c).clone()).collect();
+    if inputs.is_empty() {
+        inputs.extend(others.last().map(|c| (*c).clone()));
+    }
+    let mut states: Vec<String> = others.iter().filter(|c| !inputs.contains(c)).map(|c| (*c).clone()).take(MAX_STATES).collect();
+    if states.is_empty() && inputs.len() > 1 {
+        states.push(inputs.remove(0));
+    }
+    inputs.truncate(states.len().max(1));
+    request.poles = Some(default_poles(states.len()));
+    request.states = states;
+    request.inputs = inputs;
+    request
+}
+
+/// The [`Dataset`] and request of the CLI's JSON input (columns `x1 … xn`, `u1 … um`; the
+/// inputs' last row is empty).
+///
+/// # Errors
+/// Field-named errors for malformed arrays, a missing target, or `u0` not one sample shorter
+/// than `x0`.
+pub fn from_input(input: &IdentifyInput, name: &str) -> Result<(Dataset, DatasetRequest)> {
+    let x0 = matrix_from_ragged(&input.x0, "x0")?;
+    let u0 = matrix_from_ragged(&input.u0, "u0")?;
+    match (&input.ad, &input.bd, &input.poles) {
+        (Some(_), Some(_), None) | (None, None, Some(_)) => {}
+        _ => return Err(Error::invalid("ad", "and bd together, or poles alone, must be given")),
+    }
+    let (rows, n, m) = (x0.nrows(), x0.ncols(), u0.ncols());
+    if n > MAX_STATES {
+        return Err(Error::invalid("x0", format!("may have at most {MAX_STATES} states (got {n})")));
+    }
+    if m > n {
+        return Err(Error::invalid("u0", format!("may have at most as many inputs as x0 has states, {n} (got {m}); B must have full column rank")));
+    }
+    if u0.nrows() + 1 != rows {
+        return Err(Error::invalid("u0", format!("must be m×N with N = {} one fewer than the samples in x0 (got {}×{})", rows.saturating_sub(1), m, u0.nrows())));
+    }
+    let states: Vec<String> = (1..=n).map(|i| format!("x{i}")).collect();
+    let inputs: Vec<String> = (1..=m).map(|j| format!("u{j}")).collect();
+    let mut values: Vec<Vec<f64>> = (0..n).map(|i| x0.column(i).iter().copied().collect()).collect();
+    values.extend((0..m).map(|j| u0.column(j).iter().copied().chain(std::iter::once(f64::NAN)).collect()));
+    let dataset = Dataset::from_columns(if name.is_empty() { "input" } else { name }, states.iter().chain(&inputs).cloned().collect(), values)?;
+    let request = DatasetRequest {
+        states,
+        inputs,
+        time: None,
+        sampling_period: input.sampling_period,
+        start: input.start,
+        length: input.length,
+        poles: input.poles.clone(),
+        ad: input.ad.clone(),
+        bd: input.bd.clone(),
+        target: input.target,
+        method: input.method,
+        prefilter_order: input.prefilter_order,
+        noise_std: input.noise_std.clone(),
+    };
+    Ok((dataset, request))
 }
 
 /// `ddpp identify` on a JSON text.
@@ -118,16 +521,23 @@ pub fn identify_json(text: &str) -> Result<IdentifyOutput> {
     identify(&input)
 }
 
-/// Builds the target pair of an [`IdentifyInput`] for data `x0` (n × (N+1)), `u0` (m × N).
+/// Solves an [`IdentifyInput`].
 ///
 /// # Errors
-/// Field-named errors for a missing, mis-shaped or contradictory target.
-pub fn target_pair(input: &IdentifyInput, x0: &DMatrix<f64>, u0: &DMatrix<f64>) -> Result<(IdentifyTarget, DMatrix<f64>, DMatrix<f64>)> {
+/// As [`identify_json`].
+pub fn identify(input: &IdentifyInput) -> Result<IdentifyOutput> {
+    let (dataset, request) = from_input(input, "input")?;
+    identify_dataset(&dataset, &request)
+}
+
+/// Builds the target pair for data `x0` (n × (N+1)), `u0` (m × N) from explicit `ad`/`bd` or
+/// desired poles.
+fn target_pair(request: &DatasetRequest, x0: &DMatrix<f64>, u0: &DMatrix<f64>) -> Result<(IdentifyTarget, DMatrix<f64>, DMatrix<f64>)> {
     let n = x0.nrows();
     let m = u0.nrows();
-    match (&input.ad, &input.bd, &input.poles) {
+    match (&request.ad, &request.bd, &request.poles) {
         (Some(ad), Some(bd), None) => {
-            if let Some(kind) = input.target.filter(|k| *k != IdentifyTarget::Explicit) {
+            if let Some(kind) = request.target.filter(|k| *k != IdentifyTarget::Explicit) {
                 return Err(Error::invalid("target", format!("is \"{}\" but ad and bd are given: give poles for a built target", kind.name())));
             }
             Ok((IdentifyTarget::Explicit, matrix_from_rows(ad, n, n, "ad")?, matrix_from_rows(bd, n, m, "bd")?))
@@ -135,7 +545,7 @@ pub fn target_pair(input: &IdentifyInput, x0: &DMatrix<f64>, u0: &DMatrix<f64>) 
         (None, None, Some(p)) => {
             let p: Vec<_> = p.iter().map(|q| q.to_complex()).collect();
             validate_poles(&p, n, "poles")?;
-            let kind = input.target.unwrap_or(if m == 1 { IdentifyTarget::Canonical } else { IdentifyTarget::Data });
+            let kind = request.target.unwrap_or(if m == 1 { IdentifyTarget::Canonical } else { IdentifyTarget::Data });
             match kind {
                 IdentifyTarget::Canonical if m == 1 => {
                     let (ad, bd) = canonical_pair(&p);
@@ -143,7 +553,7 @@ pub fn target_pair(input: &IdentifyInput, x0: &DMatrix<f64>, u0: &DMatrix<f64>) 
                 }
                 IdentifyTarget::Canonical => Err(Error::invalid(
                     "target",
-                    format!("\"canonical\" needs one input (u0 has {m}): use \"data\", or give ad and bd"),
+                    format!("\"canonical\" needs one input (there are {m}): use \"data\", or give ad and bd"),
                 )),
                 IdentifyTarget::Data => {
                     // Unfiltered, like the reachability check the solve runs on it.
@@ -159,23 +569,385 @@ pub fn target_pair(input: &IdentifyInput, x0: &DMatrix<f64>, u0: &DMatrix<f64>) 
     }
 }
 
-/// Solves an [`IdentifyInput`].
+/// A list of column names for messages (at most 12, then "…").
+fn column_list(names: &[String]) -> String {
+    let mut shown: Vec<String> = names.iter().take(12).map(|c| shorten(c)).collect();
+    if names.len() > 12 {
+        shown.push("…".into());
+    }
+    shown.join(", ")
+}
+
+/// Resolves column names to indices, naming `field` in errors.
+fn resolve(data: &Dataset, names: &[String], field: &str, limit: usize, taken: &[(usize, &str)]) -> Result<Vec<usize>> {
+    if names.is_empty() {
+        return Err(Error::invalid(field, format!("must name at least one column (the columns are: {})", column_list(&data.columns))));
+    }
+    if names.len() > limit {
+        return Err(Error::invalid(field, format!("may name at most {limit} columns (got {})", names.len())));
+    }
+    let mut out = Vec::with_capacity(names.len());
+    for name in names {
+        let index = data
+            .column_index(name)
+            .ok_or_else(|| Error::invalid(field, format!("names \"{}\", which is not a column (the columns are: {})", shorten(name), column_list(&data.columns))))?;
+        if out.contains(&index) {
+            return Err(Error::invalid(field, format!("names \"{}\" twice", shorten(name))));
+        }
+        if let Some((_, role)) = taken.iter().find(|(i, _)| *i == index) {
+            return Err(Error::invalid(field, format!("names \"{}\", which is already the {role}", shorten(name))));
+        }
+        out.push(index);
+    }
+    Ok(out)
+}
+
+/// Sorted eigenvalues as `[re, im]` (empty when they cannot be computed).
+fn poles_of(m: &DMatrix<f64>) -> Vec<[f64; 2]> {
+    match eigenvalues(m) {
+        Ok(mut e) => {
+            matlab_sort(&mut e);
+            pairs(&e)
+        }
+        Err(_) => Vec::new(),
+    }
+}
+
+/// `e(k) = y(k) − Â x(k) − B̂ u(k)` on the order-`order` moving means (n × L).
+fn residual_matrix(x0: &DMatrix<f64>, u0: &DMatrix<f64>, a: &DMatrix<f64>, b: &DMatrix<f64>, order: usize) -> DMatrix<f64> {
+    let samples = u0.ncols();
+    let next = moving_average(&x0.columns(1, samples).into_owned(), order);
+    let now = moving_average(&x0.columns(0, samples).into_owned(), order);
+    let input = moving_average(u0, order);
+    next - a * now - b * input
+}
+
+fn rms_rows(e: &DMatrix<f64>) -> Vec<f64> {
+    let count = e.ncols().max(1) as f64;
+    (0..e.nrows()).map(|i| (e.row(i).norm_squared() / count).sqrt()).collect()
+}
+
+/// Appends the informativity warnings to an error about data that do not determine the answer.
+fn with_diagnosis(e: Error, info: Option<&Informativity>) -> Error {
+    let Some(info) = info.filter(|i| !i.warnings.is_empty()) else { return e };
+    let note = format!(" — diagnostics: {}", info.warnings.join("; "));
+    match e {
+        Error::Invalid { field, message } if field == "target" => Error::Invalid { field, message: format!("{message}{note}") },
+        Error::Data(m) => Error::Data(format!("{m}{note}")),
+        Error::NoSolution(m) => Error::NoSolution(format!("{m}{note}")),
+        Error::Numerical(m) => Error::Numerical(format!("{m}{note}")),
+        other => other,
+    }
+}
+
+/// The sampling period of a request and where it came from, with warnings about the time column.
+fn sampling_period(data: &Dataset, request: &DatasetRequest, time_index: Option<usize>, start: usize, length: usize, warnings: &mut Vec<String>) -> Result<(f64, String, Option<Vec<f64>>)> {
+    let given = match request.sampling_period {
+        Some(h) if h.is_finite() && h > 0.0 => Some(h),
+        Some(h) => return Err(Error::invalid("samplingPeriod", format!("must be a positive number of seconds (got {})", crate::error::Num(h)))),
+        None => None,
+    };
+    let times = match time_index {
+        Some(c) => Some(data.values(c, start, length + 1, "the time column in the window")?.to_vec()),
+        None => None,
+    };
+    let from_time = times.as_ref().and_then(|t| {
+        let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+        if steps.is_empty() {
+            return None;
+        }
+        steps.sort_by(f64::total_cmp);
+        let median = steps[steps.len() / 2];
+        let name = request.time.as_deref().unwrap_or("time");
+        let (lo, hi) = (steps[0], steps[steps.len() - 1]);
+        if !(lo > 0.0) {
+            warnings.push(format!("the time column {} does not increase everywhere in the window (smallest step {} s)", shorten(name), Sig(lo, 3)));
+        } else if (hi - lo) > UNIFORM_TOLERANCE * median.abs() {
+            warnings.push(format!(
+                "the time column {} is not uniformly spaced in the window: steps range from {} s to {} s (median {} s); the method assumes one sampling period",
+                shorten(name),
+                Sig(lo, 4),
+                Sig(hi, 4),
+                Sig(median, 4)
+            ));
+        }
+        // The span over the steps is the more accurate estimate when the steps are uniform
+        // (printed times carry rounding in every step, not in the span).
+        let span = (t[t.len() - 1] - t[0]) / steps.len() as f64;
+        let h = if lo > 0.0 && (hi - lo) <= UNIFORM_TOLERANCE * median.abs() { span } else { median };
+        (h > 0.0 && h.is_finite()).then_some(h)
+    });
+    Ok(match (given, from_time) {
+        (Some(h), Some(ht)) => {
+            if (h - ht).abs() > UNIFORM_TOLERANCE * h {
+                warnings.push(format!("the given sampling period {} s differs from the time column's step {} s", Sig(h, 4), Sig(ht, 4)));
+            }
+            (h, "given".into(), times)
+        }
+        (Some(h), None) => (h, "given".into(), times),
+        (None, Some(ht)) => (ht, format!("the steps of the time column {}", shorten(request.time.as_deref().unwrap_or("time"))), times),
+        (None, None) => match data.comment_sampling_period {
+            Some(h) => (h, "a comment in the file".into(), times),
+            None => (1.0, "none given: times are sample numbers".into(), times),
+        },
+    })
+}
+
+/// The noise levels for the noise-aware estimators.
+fn noise_report(request: &DatasetRequest, x0: &DMatrix<f64>, u0: &DMatrix<f64>) -> Result<NoiseReport> {
+    let n = x0.nrows();
+    let given: Vec<Option<f64>> = match &request.noise_std {
+        Some(v) if v.len() != n => {
+            return Err(Error::invalid("noiseStd", format!("must hold {n} values, one per state, a number or null to estimate it (got {})", v.len())));
+        }
+        Some(v) => v.clone(),
+        None => vec![None; n],
+    };
+    if let Some((i, s)) = given.iter().enumerate().find_map(|(i, s)| s.filter(|x| !(x.is_finite() && *x >= 0.0)).map(|x| (i, x))) {
+        return Err(Error::invalid(format!("noiseStd[{i}]"), format!("must be a non-negative standard deviation (got {})", crate::error::Num(s))));
+    }
+    let estimated: Vec<bool> = given.iter().map(Option::is_none).collect();
+    if !estimated.iter().any(|&e| e) {
+        let std: Vec<f64> = given.iter().map(|s| s.unwrap_or(0.0)).collect();
+        return Ok(NoiseReport { mixed_std: std.clone(), std, estimated, estimate: None, error: None });
+    }
+    match estimate_noise(x0, u0) {
+        Ok(est) if est.std.len() == n && est.std.iter().all(|s| s.is_finite()) => {
+            let std: Vec<f64> = given.iter().zip(&est.std).map(|(g, e)| g.unwrap_or(*e)).collect();
+            let top = std.iter().zip(&estimated).filter(|(_, e)| **e).map(|(s, _)| *s).fold(0.0, f64::max);
+            let mixed_std = std.iter().zip(&estimated).map(|(s, e)| if *e && *s < NOISE_FREE_FRACTION * top { 0.0 } else { *s }).collect();
+            Ok(NoiseReport { std, estimated, mixed_std, estimate: Some(est), error: None })
+        }
+        Ok(_) => Ok(NoiseReport { std: Vec::new(), estimated, mixed_std: Vec::new(), estimate: None, error: Some("the noise estimate is not finite".into()) }),
+        Err(e) => Ok(NoiseReport { std: Vec::new(), estimated, mixed_std: Vec::new(), estimate: None, error: Some(format!("the noise could not be estimated: {e}")) }),
+    }
+}
+
+fn label(method: Method, order: usize) -> String {
+    if order > 1 {
+        format!("{}+PF", method.label())
+    } else {
+        method.label().to_string()
+    }
+}
+
+/// Runs every estimator on a [`Dataset`] for `request` and reports the requested one as the main
+/// result (see the module doc).
 ///
 /// # Errors
-/// As [`identify_json`].
-pub fn identify(input: &IdentifyInput) -> Result<IdentifyOutput> {
-    let x0 = matrix_from_ragged(&input.x0, "x0")?.transpose();
-    let u0 = matrix_from_ragged(&input.u0, "u0")?.transpose();
-    let (kind, ad, bd) = target_pair(input, &x0, &u0)?;
-    let fact = Factorization::new(&x0, &u0, &ad, &bd, input.prefilter_order)?;
-    let sol = fact.solve(input.method)?;
+/// Field-named errors for unknown or repeated columns, a window outside the data, a missing value
+/// in the window (naming its line and column), a bad sampling period, poles, target, order or
+/// noise levels; the main solve's own error when it fails (with the informativity warnings
+/// appended when the data cannot determine the answer).
+pub fn identify_dataset(data: &Dataset, request: &DatasetRequest) -> Result<IdentifyOutput> {
+    let time_index = match &request.time {
+        Some(name) => Some(data.column_index(name).ok_or_else(|| {
+            Error::invalid("time", format!("names \"{}\", which is not a column (the columns are: {})", shorten(name), column_list(&data.columns)))
+        })?),
+        None => None,
+    };
+    let taken_time: Vec<(usize, &str)> = time_index.map(|i| (i, "time column")).into_iter().collect();
+    let states = resolve(data, &request.states, "states", MAX_STATES, &taken_time)?;
+    let mut taken = taken_time.clone();
+    taken.extend(states.iter().map(|&i| (i, "a state")));
+    let inputs = resolve(data, &request.inputs, "inputs", states.len(), &taken)?;
+    let (n, m) = (states.len(), inputs.len());
+    let rows = data.rows();
+    if rows < 2 {
+        return Err(Error::invalid(&data.name, format!("has {rows} data row; at least two samples are needed")));
+    }
+    let last = rows - 1;
+    if request.start >= last {
+        return Err(Error::invalid("start", format!("must be below {last}, the last row but one (the data have {rows} rows, numbered from 0; got {})", request.start)));
+    }
+    let length = match request.length {
+        Some(0) => return Err(Error::invalid("length", "must be at least 1 transition")),
+        Some(l) => {
+            if request.start.checked_add(l).is_none_or(|end| end > last) {
+                return Err(Error::invalid(
+                    "length",
+                    format!("with start {} reaches past the last row {last} (at most {} transitions; got {l})", request.start, last - request.start),
+                ));
+            }
+            l
+        }
+        None => last - request.start,
+    };
+    let start = request.start;
+    let why = format!("the window (rows {start} … {})", start + length);
+    let mut x0 = DMatrix::zeros(n, length + 1);
+    for (i, &c) in states.iter().enumerate() {
+        for (k, v) in data.values(c, start, length + 1, &why)?.iter().enumerate() {
+            x0[(i, k)] = *v;
+        }
+    }
+    let mut u0 = DMatrix::zeros(m, length);
+    for (j, &c) in inputs.iter().enumerate() {
+        for (k, v) in data.values(c, start, length, &why)?.iter().enumerate() {
+            u0[(j, k)] = *v;
+        }
+    }
+    let order = request.prefilter_order;
+    if order < 1 || order > length {
+        return Err(Error::invalid("prefilterOrder", format!("must be between 1 and N = {length} (got {order})")));
+    }
+    let mut warnings = data.warnings.clone();
+    let (h, h_source, times) = sampling_period(data, request, time_index, start, length, &mut warnings)?;
+    let input_names: Vec<String> = request.inputs.iter().map(|s| shorten(s)).collect();
+    let informativity = assess(&x0, &u0, 1, &input_names).ok();
+    let informativity_prefiltered = if order > 1 { assess(&x0, &u0, order, &input_names).ok() } else { None };
+    let diagnosed = |e: Error| with_diagnosis(e, informativity_prefiltered.as_ref().or(informativity.as_ref()));
+
+    let (kind, ad, bd) = target_pair(request, &x0, &u0).map_err(diagnosed)?;
+    // The desired poles as given (what the two-step method places), or eig(Ad) of an explicit target.
+    let target_poles: Vec<C64> = match &request.poles {
+        Some(p) => p.iter().map(|q| q.to_complex()).collect(),
+        None => {
+            let mut e = eigenvalues(&ad).map_err(diagnosed)?;
+            matlab_sort(&mut e);
+            e
+        }
+    };
+    let noise = noise_report(request, &x0, &u0)?;
+
+    let orders: Vec<usize> = if order > 1 { vec![1, order] } else { vec![1] };
+    let mut solutions: Vec<(Method, usize, Result<Solution>)> = Vec::new();
+    for &o in &orders {
+        let fact = Factorization::new(&x0, &u0, &ad, &bd, o);
+        for method in METHODS {
+            let result = match (method, &fact) {
+                (Method::TwoStep, _) => two_step(&x0, &u0, &target_poles, o),
+                (_, Err(e)) => Err(e.clone()),
+                (Method::Ls | Method::Tls, Ok(f)) => f.solve(method),
+                (Method::Mixed, Ok(f)) if noise.error.is_none() => f.solve_with_noise(method, &noise.mixed_std),
+                (_, Ok(f)) if noise.error.is_none() => f.solve_with_noise(method, &noise.std),
+                (_, Ok(_)) => Err(Error::Data(format!("{} needs the noise levels: {}", method.label(), noise.error.clone().unwrap_or_default()))),
+            };
+            solutions.push((method, o, result));
+        }
+    }
+    let main_index = solutions.iter().position(|(me, o, _)| *me == request.method && *o == order).ok_or_else(|| Error::Internal("the main solve is missing".into()))?;
+    let main = match &solutions[main_index].2 {
+        Ok(sol) => sol.clone(),
+        Err(e) => return Err(diagnosed(e.clone())),
+    };
+    let main_theta = {
+        let mut t = DMatrix::zeros(n, n + m);
+        t.view_mut((0, 0), (n, n)).copy_from(&main.a);
+        t.view_mut((0, n), (n, m)).copy_from(&main.b);
+        t
+    };
+    let estimators: Vec<EstimatorResult> = solutions
+        .iter()
+        .enumerate()
+        .map(|(idx, (method, o, result))| {
+            let (error, outcome) = match result {
+                Err(e) => (Some(e.to_string()), None),
+                Ok(sol) => {
+                    let e = residual_matrix(&x0, &u0, &sol.a, &sol.b, *o);
+                    let mut theta = DMatrix::zeros(n, n + m);
+                    theta.view_mut((0, 0), (n, n)).copy_from(&sol.a);
+                    theta.view_mut((0, n), (n, m)).copy_from(&sol.b);
+                    let difference = (&theta - &main_theta).norm() / main_theta.norm().max(f64::MIN_POSITIVE);
+                    (
+                        None,
+                        Some(EstimatorOutcome {
+                            f: rows_of(&sol.f),
+                            t: rows_of(&sol.t),
+                            a: rows_of(&sol.a),
+                            b: rows_of(&sol.b),
+                            closed_loop_poles: poles_of(&(&sol.a + &sol.b * &sol.f)),
+                            model_poles: poles_of(&sol.a),
+                            residual_rms: rms_rows(&e),
+                            condition_x: sol.diagnostics.condition_x.min(f64::MAX),
+                            condition_t: if sol.diagnostics.condition_t.is_finite() { sol.diagnostics.condition_t } else { f64::MAX },
+                            model_difference: if difference.is_finite() { difference } else { f64::MAX },
+                        }),
+                    )
+                }
+            };
+            EstimatorResult { label: label(*method, *o), method: *method, prefilter_order: *o, selected: idx == main_index, error, outcome }
+        })
+        .collect();
+
+    let e = residual_matrix(&x0, &u0, &main.a, &main.b, order);
+    let time_of = |k: usize| match &times {
+        Some(t) => t.get(k).copied().unwrap_or(f64::NAN),
+        None => (start + k) as f64 * h,
+    };
+    let residuals = Residuals {
+        time: (0..e.ncols()).map(|j| time_of(j + order - 1)).collect(),
+        values: (0..e.ncols()).map(|j| e.column(j).iter().copied().collect()).collect(),
+        rms: rms_rows(&e),
+        prefilter_order: order,
+    };
+    if let Some(info) = &informativity {
+        warnings.extend(info.warnings.iter().cloned());
+    }
+    if let Some(info) = &informativity_prefiltered {
+        warnings.extend(info.warnings.iter().filter(|w| !warnings.contains(w)).cloned().collect::<Vec<_>>());
+    }
     Ok(IdentifyOutput {
-        f: rows_of(&sol.f),
-        t: rows_of(&sol.t),
-        a: rows_of(&sol.a),
-        b: rows_of(&sol.b),
+        f: rows_of(&main.f),
+        t: rows_of(&main.t),
+        a: rows_of(&main.a),
+        b: rows_of(&main.b),
         target: TargetPair { kind, ad: rows_of(&ad), bd: rows_of(&bd) },
-        singular_values: sol.diagnostics.singular_values.clone(),
-        diagnostics: sol.diagnostics,
+        singular_values: main.diagnostics.singular_values.clone(),
+        label: label(request.method, order),
+        method: request.method,
+        prefilter_order: order,
+        target_poles: pairs(&target_poles),
+        closed_loop_poles: poles_of(&(&main.a + &main.b * &main.f)),
+        model_poles: poles_of(&main.a),
+        diagnostics: main.diagnostics,
+        residuals,
+        estimators,
+        noise,
+        informativity,
+        informativity_prefiltered,
+        data: DataReport {
+            name: data.name.clone(),
+            rows,
+            states: request.states.clone(),
+            inputs: request.inputs.clone(),
+            time: request.time.clone(),
+            start,
+            length,
+            sampling_period: h,
+            sampling_period_source: h_source,
+        },
+        warnings,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn column_names_are_recognised_as_time_and_inputs() {
+        for t in ["t", "t_s", "time", "Time (s)", "time [s]"] {
+            assert!(is_time_name(t), "{t}");
+        }
+        for t in ["theta", "x1", "temperature"] {
+            assert!(!is_time_name(t), "{t}");
+        }
+        for u in ["u", "u1", "u_2", "U3", "input voltage"] {
+            assert!(is_input_name(u), "{u}");
+        }
+        for u in ["ux", "theta_w", "v1"] {
+            assert!(!is_input_name(u), "{u}");
+        }
+    }
+
+    #[test]
+    fn default_poles_are_distinct_stable_and_n_of_them() {
+        for n in 1..=12 {
+            let p: Vec<C64> = default_poles(n).iter().map(|q| q.to_complex()).collect();
+            assert!(validate_poles(&p, n, "poles").is_ok());
+        }
+    }
 }

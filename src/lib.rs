@@ -59,6 +59,7 @@ pub mod linalg;
 pub mod metrics;
 pub mod rng;
 pub mod robot;
+pub mod samples;
 pub mod solver;
 pub mod studies;
 pub mod urlstate;

@@ -250,7 +250,7 @@ prop_compose! {
             3 => (None, None, Some(poles), Some(ddpp::identify::IdentifyTarget::Canonical)),
             _ => (Some(ad), None, Some(poles), Some(ddpp::identify::IdentifyTarget::Explicit)),
         };
-        ddpp::identify::IdentifyInput { x0, u0, ad, bd, poles, target: kind, method, prefilter_order: order }
+        ddpp::identify::IdentifyInput { x0, u0, ad, bd, poles, target: kind, method, prefilter_order: order, ..Default::default() }
     }
 }
 
@@ -297,7 +297,7 @@ proptest! {
             0 => (Some(random(n, n, &mut rng).into_iter().map(|r| r.into_iter().map(|v| 0.3 * v).collect()).collect()), Some(random(n, m, &mut rng)), None),
             _ => (None, None, Some(poles)),
         };
-        let input = ddpp::identify::IdentifyInput { x0, u0, ad, bd, poles: p, target: None, method, prefilter_order: order };
+        let input = ddpp::identify::IdentifyInput { x0, u0, ad, bd, poles: p, target: None, method, prefilter_order: order, ..Default::default() };
         match ddpp::identify::identify(&input) {
             Ok(out) => assert_finite_json(&out, "identify"),
             Err(e) => prop_assert!(!e.to_string().is_empty()),
