@@ -281,8 +281,8 @@ pub struct Residuals {
     /// Time of x(k) of each residual, in s (sample numbers when there is no sampling period);
     /// with the prefilter, the last sample of its averaging window.
     pub time: Vec<f64>,
-    /// `e(k)`, one array of n per residual.
-    pub values: Vec<Vec<f64>>,
+    /// `e(k)`, n values per residual (serialised as one array of n per residual).
+    pub values: crate::experiment::Series,
     /// RMS per state.
     pub rms: Vec<f64>,
     /// The prefilter order they were computed with.
@@ -397,7 +397,8 @@ pub fn load(text: &str, name: &str, options: CsvOptions) -> Result<Loaded> {
 /// `n` distinct real poles spread over 0.35 … 0.65, a stable starting point for a data set with
 /// nothing better to suggest.
 pub fn default_poles(n: usize) -> Vec<Pole> {
-    (0..n).map(|j| Pole::Real(if n == 1 { 0.5 } else { 0.35 + 0.3 * j as f64 / (n - 1) as f64 })).collect()
+    // Rounded to four decimals, so that the pole field shows 0.45, not 0.44999999999999996.
+    (0..n).map(|j| Pole::Real(if n == 1 { 0.5 } else { ((0.35 + 0.3 * j as f64 / (n - 1) as f64) * 1e4).round() / 1e4 })).collect()
 }
 
 /// Whether a column name reads as time (`t`, `t_s`, `time`, `time (s)`, …).
@@ -877,7 +878,8 @@ pub fn identify_dataset(data: &Dataset, request: &DatasetRequest) -> Result<Iden
     };
     let residuals = Residuals {
         time: (0..e.ncols()).map(|j| time_of(j + order - 1)).collect(),
-        values: (0..e.ncols()).map(|j| e.column(j).iter().copied().collect()).collect(),
+        // Column-major n × L is already residual-major: one copy.
+        values: crate::experiment::Series { width: n, data: e.as_slice().to_vec() },
         rms: rms_rows(&e),
         prefilter_order: order,
     };
