@@ -10,6 +10,7 @@
 //! | one metric along a sweep (median and 10–90 % band per solve) | [`sweep`] | sweeps of M and of the noise |
 //! | θb(t) of each gain on the nonlinear robot | [`responses`] | validation on the plant |
 //! | one frame of the robot animation (side and top view) | [`robot_frame`] | validation, the page's animation |
+//! | own data: pole map and residuals over time | [`polemap`], [`timeseries`] via [`from_identify`] | the "Own data" tab |
 //!
 //! Layers, dependencies pointing one way:
 //! - the charts ([`polemap::draw`], [`timeseries::draw`]) take plain slices and the small structs
@@ -44,6 +45,7 @@
 pub mod cloud;
 pub mod compose;
 pub mod distribution;
+pub mod from_identify;
 pub mod from_run;
 pub mod from_studies;
 pub mod palette;

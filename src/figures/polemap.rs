@@ -127,7 +127,10 @@ fn entries(map: &PoleMap<'_>) -> Vec<Entry> {
     for s in map.solves.iter().filter(|s| s.selected && !s.poles.is_empty()) {
         out.push((palette::SELECTED.0, palette::SELECTED.1, SELECTED_SIZE, format!("{} (selected)", s.label)));
     }
-    out.push((palette::INITIAL.0, palette::INITIAL.1, OTHER_SIZE, "initial gain F₀".to_string()));
+    // No entry for a set that is not drawn (own data have no initial gain).
+    if !map.initial.is_empty() {
+        out.push((palette::INITIAL.0, palette::INITIAL.1, OTHER_SIZE, "initial gain F₀".to_string()));
+    }
     for s in map.solves.iter().filter(|s| !s.selected && !s.poles.is_empty()) {
         out.push((s.marker, s.color, OTHER_SIZE, s.label.clone()));
     }
@@ -318,9 +321,13 @@ mod tests {
         let poles = [[0.5, 0.0]];
         let m = PoleMap {
             solves: vec![PoleSet::new("LS", &poles, false), PoleSet::new("TLS", &[], false), PoleSet::new("TLS+PF", &poles, true)],
+            initial: &poles,
             ..map(&poles, false)
         };
         let names: Vec<String> = entries(&m).into_iter().map(|e| e.3).collect();
         assert_eq!(names, vec!["desired Λ", "TLS+PF (selected)", "initial gain F₀", "LS"]);
+        // Without initial poles (own data) there is no entry for them.
+        let names: Vec<String> = entries(&PoleMap { initial: &[], ..m }).into_iter().map(|e| e.3).collect();
+        assert_eq!(names, vec!["desired Λ", "TLS+PF (selected)", "LS"]);
     }
 }
