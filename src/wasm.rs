@@ -490,3 +490,163 @@ impl Default for Lab {
         Lab::new()
     }
 }
+
+// ---- own data ----
+// The "Own data" tab: a file is parsed once into a `Dataset` that stays in the module (the page
+// never sends the numbers back); each identification keeps its result there for the figures and
+// the exports.
+
+/// The limits of an own-data file, for the page to check a file's size before reading it:
+/// `{maxBytes, maxRows, maxColumns, maxCells, maxStates}`.
+#[wasm_bindgen(js_name = datasetLimits)]
+pub fn dataset_limits() -> Result<JsValue, JsError> {
+    use crate::dataset::{MAX_BYTES, MAX_CELLS, MAX_COLUMNS, MAX_ROWS};
+    #[derive(Serialize)]
+    #[serde(rename_all = "camelCase")]
+    struct Limits {
+        max_bytes: usize,
+        max_rows: usize,
+        max_columns: usize,
+        max_cells: usize,
+        max_states: usize,
+    }
+    to_js(&Limits { max_bytes: MAX_BYTES, max_rows: MAX_ROWS, max_columns: MAX_COLUMNS, max_cells: MAX_CELLS, max_states: crate::solver::MAX_STATES })
+}
+
+/// `n` default desired poles as `[[re, im], …]` (distinct, real, inside the unit circle).
+#[wasm_bindgen(js_name = defaultPoles)]
+pub fn default_poles(n: u32) -> Result<JsValue, JsError> {
+    let n = (n as usize).min(crate::solver::MAX_STATES);
+    let poles: Vec<crate::linalg::C64> = crate::identify::default_poles(n).iter().map(|p| p.to_complex()).collect();
+    to_js(&crate::experiment::pairs(&poles))
+}
+
+/// Parses a CSV text (or the CLI's JSON) named `name` into a [`Dataset`]; `delimiter` is
+/// `comma`, `semicolon` or `tab` to override the detection (empty: detect). Errors name the
+/// line and column.
+#[wasm_bindgen(js_name = parseDataset)]
+pub fn parse_dataset(text: &str, name: &str, delimiter: Option<String>) -> Result<Dataset, JsError> {
+    let delimiter = match delimiter.as_deref() {
+        None | Some("") | Some("auto") => None,
+        Some(d) => Some(crate::dataset::Delimiter::parse(d, "delimiter").map_err(js_err)?),
+    };
+    let loaded = crate::identify::load(text, name, crate::dataset::CsvOptions { delimiter }).map_err(js_err)?;
+    Ok(Dataset { loaded, last: None })
+}
+
+/// A recorded data set and its last identification.
+#[wasm_bindgen]
+pub struct Dataset {
+    loaded: crate::identify::Loaded,
+    last: Option<crate::identify::IdentifyOutput>,
+}
+
+#[wasm_bindgen]
+impl Dataset {
+    /// `{name, format, rows, columns: [{name, missing}], delimiter, decimalComma,
+    /// commentSamplingPeriod, warnings, suggestion}`; `suggestion` is a request (see
+    /// [`crate::identify::DatasetRequest`]) to fill the form from.
+    pub fn summary(&self) -> Result<JsValue, JsError> {
+        #[derive(Serialize)]
+        #[serde(rename_all = "camelCase")]
+        struct Column {
+            name: String,
+            missing: usize,
+        }
+        #[derive(Serialize)]
+        #[serde(rename_all = "camelCase")]
+        struct Summary<'a> {
+            name: &'a str,
+            format: &'a str,
+            rows: usize,
+            columns: Vec<Column>,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            delimiter: Option<&'static str>,
+            decimal_comma: bool,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            comment_sampling_period: Option<f64>,
+            warnings: &'a [String],
+            suggestion: &'a crate::identify::DatasetRequest,
+        }
+        let d = &self.loaded.dataset;
+        to_js(&Summary {
+            name: &d.name,
+            format: self.loaded.format,
+            rows: d.rows(),
+            columns: d.columns.iter().enumerate().map(|(i, c)| Column { name: c.clone(), missing: d.missing(i) }).collect(),
+            delimiter: d.delimiter.map(|x| x.name()),
+            decimal_comma: d.decimal_comma,
+            comment_sampling_period: d.comment_sampling_period,
+            warnings: &d.warnings,
+            suggestion: &self.loaded.suggestion,
+        })
+    }
+
+    /// Runs every estimator for `request` (a [`crate::identify::DatasetRequest`]; unknown fields
+    /// are refused) and keeps the result for the figures. Returns the CLI's `identify --json`
+    /// shape without the residual series (drawn here; in [`Dataset::result_json`]). On an error
+    /// the previous result is kept.
+    pub fn identify(&mut self, request: JsValue) -> Result<JsValue, JsError> {
+        let r: crate::identify::DatasetRequest = crate::config::from_value_with_path(value_from_js(request, "request")?, "request").map_err(js_err)?;
+        let out = crate::identify::identify_dataset(&self.loaded.dataset, &r).map_err(js_err)?;
+        let mut light = out.clone();
+        light.residuals.values = crate::experiment::Series::default();
+        let obj = to_js(&light)?;
+        self.last = Some(out);
+        Ok(obj)
+    }
+
+    fn last(&self) -> Result<&crate::identify::IdentifyOutput, JsError> {
+        self.last.as_ref().ok_or_else(|| JsError::new("no result yet: identify first"))
+    }
+
+    /// The last result in the CLI's `identify --json` shape, residuals included.
+    #[wasm_bindgen(js_name = resultJson)]
+    pub fn result_json(&self) -> Result<String, JsError> {
+        serde_json::to_string(self.last()?).map_err(internal)
+    }
+
+    /// Draws the pole map of the last result on `canvas` (backing store sized for `dpr`);
+    /// returns the layout.
+    #[wasm_bindgen(js_name = drawPoleMap)]
+    pub fn draw_pole_map(&self, canvas: web_sys::HtmlCanvasElement, zoom: bool, dpr: f64) -> Result<JsValue, JsError> {
+        let mut map = crate::figures::from_identify::pole_map(self.last()?);
+        map.zoom = zoom;
+        to_js(&crate::figures::polemap::draw(&canvas_area(canvas)?, &map, &crate::figures::Style::canvas(dpr)).map_err(figure_err)?)
+    }
+
+    /// Draws the residuals of state `state` (an index into the chosen states) of the last result;
+    /// returns the layout.
+    #[wasm_bindgen(js_name = drawResiduals)]
+    pub fn draw_residuals(&self, canvas: web_sys::HtmlCanvasElement, state: u32, dpr: f64) -> Result<JsValue, JsError> {
+        let figure = crate::figures::from_identify::residuals(self.last()?, state as usize);
+        to_js(&crate::figures::timeseries::draw(&canvas_area(canvas)?, &figure, &crate::figures::Style::canvas(dpr)).map_err(figure_err)?)
+    }
+
+    /// The pole map (`kind` = `poles`) or the residuals of state `index` (`kind` = `residuals`)
+    /// as SVG of `width` × `height` CSS pixels, from the same drawing code.
+    pub fn svg(&self, kind: &str, index: u32, width: u32, height: u32, zoom: bool) -> Result<String, JsError> {
+        use plotters::prelude::IntoDrawingArea;
+        let out = self.last()?;
+        let (w, h) = (width.clamp(100, 4000), height.clamp(100, 4000));
+        let mut text = String::new();
+        {
+            let area = plotters::prelude::SVGBackend::with_string(&mut text, (w, h)).into_drawing_area();
+            area.fill(&crate::figures::palette::BACKGROUND).map_err(|e| internal(e.to_string()))?;
+            let style = crate::figures::Style::svg();
+            match kind {
+                "poles" => {
+                    let mut map = crate::figures::from_identify::pole_map(out);
+                    map.zoom = zoom;
+                    crate::figures::polemap::draw(&area, &map, &style).map_err(figure_err)?;
+                }
+                "residuals" => {
+                    crate::figures::timeseries::draw(&area, &crate::figures::from_identify::residuals(out, index as usize), &style).map_err(figure_err)?;
+                }
+                other => return Err(JsError::new(&format!("no own-data figure {}", crate::dataset::shorten(other)))),
+            }
+            area.present().map_err(|e| internal(e.to_string()))?;
+        }
+        Ok(text)
+    }
+}
