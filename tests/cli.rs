@@ -96,7 +96,7 @@ fn simulate_then_identify_reproduces_the_pipeline() {
         "x0": x0, "u0": u0, "method": "tls", "prefilterOrder": 6,
         "poles": [6.0355e-5, 0.5253, 0.5745, 0.7630]
     });
-    let (code, out, err) = ddpp(&["identify", "-"], Some(&input.to_string()));
+    let (code, out, err) = ddpp(&["identify", "-", "--json"], Some(&input.to_string()));
     assert_eq!(code, 0, "{err}");
     let id: Value = serde_json::from_str(&out).unwrap();
     assert_eq!(id["singularValues"].as_array().unwrap().len(), 21);
@@ -109,7 +109,7 @@ fn simulate_then_identify_reproduces_the_pipeline() {
     // Explicit ad/bd give the same answer as the canonical poles.
     let t = &r.subsystems[0].target;
     let input2 = serde_json::json!({"x0": input["x0"], "u0": input["u0"], "ad": t.a, "bd": t.b, "prefilterOrder": 6});
-    let (code, out2, _) = ddpp(&["identify", "-"], Some(&input2.to_string()));
+    let (code, out2, _) = ddpp(&["identify", "-", "--json"], Some(&input2.to_string()));
     assert_eq!(code, 0);
     let id2: Value = serde_json::from_str(&out2).unwrap();
     assert_eq!(id["f"], id2["f"]);
@@ -251,4 +251,83 @@ fn a_reader_that_closes_the_pipe_early_is_not_a_panic() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(out.status.code(), Some(0), "{err}");
+}
+
+const TWO_MASS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/www/samples/two-mass.csv");
+
+#[test]
+fn identify_reads_a_csv_by_column_names_and_reports_every_estimator() {
+    let (code, out, err) = ddpp(
+        &[
+            "identify", TWO_MASS, "--states", "p1_m,p2_m,v1_m_s,v2_m_s", "--inputs", "u1_N,u2_N", "--poles", "0.3,0.4+0.1i,0.4-0.1i,0.6", "--method", "bcls",
+            "--prefilter-order", "3", "--start", "10", "--length", "500", "--noise-std", "5e-4,?,2e-3,?", "--json",
+        ],
+        None,
+    );
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["label"], "BC-LS+PF");
+    assert_eq!((v["data"]["start"].as_u64(), v["data"]["length"].as_u64()), (Some(10), Some(500)));
+    assert_eq!(v["estimators"].as_array().unwrap().len(), 12);
+    assert_eq!(v["noise"]["estimated"], serde_json::json!([false, true, false, true]));
+    assert_eq!(v["residuals"]["values"].as_array().unwrap().len(), 500 - 3 + 1);
+    assert_eq!(v["informativity"]["regressorRank"], 6);
+    let truth: Value = serde_json::from_str(&std::fs::read_to_string(TWO_MASS.replace(".csv", ".json")).unwrap()).unwrap();
+    let err_a: f64 = (0..4).flat_map(|i| (0..4).map(move |j| (i, j))).map(|(i, j)| (v["a"][i][j].as_f64().unwrap() - truth["a"][i][j].as_f64().unwrap()).powi(2)).sum::<f64>().sqrt();
+    assert!(err_a < 0.02, "ΔA = {err_a}");
+    // The text report by default.
+    let (code, out, err) = ddpp(&["identify", TWO_MASS], None);
+    assert_eq!(code, 0, "{err}");
+    for part in ["states p1_m, p2_m, v1_m_s, v2_m_s; inputs u1_N, u2_N", "main solve TLS", "informativity: rank [X0P2; U0] = 6 of the n + m = 6", "every estimator", "2-step", "(estimated)"] {
+        assert!(out.contains(part), "missing {part:?} in\n{out}");
+    }
+}
+
+#[test]
+fn identify_errors_name_the_flag_the_column_or_the_line() {
+    let (code, _, err) = ddpp(&["identify", TWO_MASS, "--states", "p1_m,nope", "--poles", "0.5,0.6"], None);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: states names \"nope\", which is not a column"), "{err}");
+    let (code, _, err) = ddpp(&["identify", TWO_MASS, "--states", "p1_m,p2_m"], None);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: --poles is needed: 2 states are chosen"), "{err}");
+    let (code, _, err) = ddpp(&["identify", TWO_MASS, "--method", "magic"], None);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: --method must be one of ls, tls, bcls, mixed, wtls, twostep"), "{err}");
+    let (code, _, err) = ddpp(&["identify", "-"], Some("t,x,u\n0,1,2\n1,abc,3\n"));
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: standard input line 3, column 2 (x): \"abc\" is not a number"), "{err}");
+    let (code, _, err) = ddpp(&["identify", "-", "--delimiter", "pipe"], Some("a|b\n"));
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: --delimiter must be comma, semicolon or tab"), "{err}");
+    let (code, _, err) = ddpp(&["identify", TWO_MASS, "--bogus"], None);
+    assert_eq!(code, 2);
+    assert!(err.contains("--bogus"), "{err}");
+}
+
+#[test]
+fn compare_lists_every_estimator_with_and_without_the_prefilter() {
+    let (code, out, err) = ddpp(&["compare", "--seeds", "3", "--threads", "2", "--json"], None);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let labels: Vec<&str> = v["solves"].as_array().unwrap().iter().map(|s| s["label"].as_str().unwrap()).collect();
+    assert_eq!(labels, ["LS", "TLS", "BC-LS", "Mixed", "W-TLS", "2-step", "LS+PF", "TLS+PF", "BC-LS+PF", "Mixed+PF", "W-TLS+PF", "2-step+PF"]);
+    assert_eq!(v["seeds"], 3);
+    assert_eq!(v["vary"], "both");
+    let (code, out, err) = ddpp(&["compare", "--preset", "d", "--seeds", "2"], None);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("subsystem 1") && out.contains("BC-LS+PF") && out.contains("smallest median"), "{out}");
+    let (code, _, err) = ddpp(&["compare", "--seeds", "0"], None);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: --seeds"), "{err}");
+}
+
+#[test]
+fn sample_writes_the_shipped_records() {
+    let (code, out, err) = ddpp(&["sample", "two-mass"], None);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.trim_end(), std::fs::read_to_string(TWO_MASS).unwrap().trim_end());
+    let (code, out, _) = ddpp(&["simulate", "--csv"], None);
+    assert_eq!(code, 0);
+    assert!(out.starts_with("# ddpp") && out.lines().count() == 2 + 461, "{}", &out[..200]);
 }
