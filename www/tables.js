@@ -210,6 +210,8 @@ const DIAG_ROWS = [
   { label: 'cond(Χ)', get: (o) => o.diagnostics.conditionX },
   { label: 'cond(T)', get: (o) => o.diagnostics.conditionT },
   { label: 'equations × unknowns', get: (o) => `${o.diagnostics.equations} × ${o.diagnostics.unknowns}`, text: true },
+  { label: 'rank [X0P2; U0] (n + m needed)', get: (o) => (o.diagnostics.informativity ? `${o.diagnostics.informativity.regressorRank} of ${o.diagnostics.informativity.regressorRankNeeded}` : undefined), text: true },
+  { label: 'order of persistent excitation of u', get: (o) => (o.diagnostics.informativity ? `${o.diagnostics.informativity.excitationOrder} (depth ${o.diagnostics.informativity.excitationDepthTested})` : undefined), text: true },
 ];
 
 /** Renders singular values, condition numbers and the eq. (46) ratio per subsystem and solve. */
