@@ -9,6 +9,7 @@ import { spawn } from 'node:child_process';
 import { startServer, launchBrowser, waitForRender, renderCount, ROOT, results, check, assert, openPage, columnTexts, setValue, setAndRender, canvasPixels, settle } from './lib.mjs';
 import { runHostile } from './hostile.mjs';
 import { runFigures } from './figures.mjs';
+import { runOwnData } from './owndata.mjs';
 
 const OUT = path.join(ROOT, 'tests', 'e2e', 'out');
 const METRIC_KEYS = ['dlAd1', 'dA1', 'dB1', 'dlA1', 'dG1', 'dlAd2', 'dA2', 'dB2', 'dlA2', 'dG2'];
@@ -298,6 +299,7 @@ try {
   await run(browser, server.url);
   await runFigures(browser, server.url);
   await runHostile(browser, server.url);
+  await runOwnData(browser, server.url);
 } catch (e) {
   results.failed += 1;
   console.log(`FAILED setup: ${e?.message ?? e}`);

@@ -160,7 +160,7 @@ export async function runFigures(browser, url) {
     assert((await page.getAttribute('#tab-signals', 'aria-selected')) === 'true', 'ArrowRight did not select the next tab');
     assert(await page.isVisible('#panel-signals') && !(await page.isVisible('#panel-overview')), 'panels do not follow the tab');
     await page.keyboard.press('End');
-    assert((await page.getAttribute('#tab-plant', 'aria-selected')) === 'true', 'End did not select the last tab');
+    assert((await page.getAttribute('#tab-owndata', 'aria-selected')) === 'true', 'End did not select the last tab');
     await page.keyboard.press('Home');
     assert(await page.isVisible('#panel-overview'), 'Home did not come back');
     await page.close();
