@@ -2,6 +2,47 @@
 /* eslint-disable */
 
 /**
+ * A recorded data set and its last identification.
+ */
+export class Dataset {
+    private constructor();
+    free(): void;
+    [Symbol.dispose](): void;
+    /**
+     * Draws the pole map of the last result on `canvas` (backing store sized for `dpr`);
+     * returns the layout.
+     */
+    drawPoleMap(canvas: HTMLCanvasElement, zoom: boolean, dpr: number): any;
+    /**
+     * Draws the residuals of state `state` (an index into the chosen states) of the last result;
+     * returns the layout.
+     */
+    drawResiduals(canvas: HTMLCanvasElement, state: number, dpr: number): any;
+    /**
+     * Runs every estimator for `request` (a [`crate::identify::DatasetRequest`]; unknown fields
+     * are refused) and keeps the result for the figures. Returns the CLI's `identify --json`
+     * shape without the residual series (drawn here; in [`Dataset::result_json`]). On an error
+     * the previous result is kept.
+     */
+    identify(request: any): any;
+    /**
+     * The last result in the CLI's `identify --json` shape, residuals included.
+     */
+    resultJson(): string;
+    /**
+     * `{name, format, rows, columns: [{name, missing}], delimiter, decimalComma,
+     * commentSamplingPeriod, warnings, suggestion}`; `suggestion` is a request (see
+     * [`crate::identify::DatasetRequest`]) to fill the form from.
+     */
+    summary(): any;
+    /**
+     * The pole map (`kind` = `poles`) or the residuals of state `index` (`kind` = `residuals`)
+     * as SVG of `width` × `height` CSS pixels, from the same drawing code.
+     */
+    svg(kind: string, index: number, width: number, height: number, zoom: boolean): string;
+}
+
+/**
  * A stateful lab that caches the pipeline's stages between runs, and keeps the last result for
  * the figures, the exports and the validation on the plant.
  */
@@ -109,10 +150,21 @@ export class Sweep {
 }
 
 /**
+ * The limits of an own-data file, for the page to check a file's size before reading it:
+ * `{maxBytes, maxRows, maxColumns, maxCells, maxStates}`.
+ */
+export function datasetLimits(): any;
+
+/**
  * Decodes a location hash into `{config, presetId}` against the configuration's allow-list
  * (see [`crate::urlstate`]); throws an `Error` naming the link or the setting.
  */
 export function decodeHash(hash: string): any;
+
+/**
+ * `n` default desired poles as `[[re, im], …]` (distinct, real, inside the unit circle).
+ */
+export function defaultPoles(n: number): any;
 
 /**
  * The default configuration (Table 2 column (d)).
@@ -147,6 +199,13 @@ export function noiseValues(low: number, high: number, steps: number): Float64Ar
  * `metrics[k]` (the order of [`crate::studies::METRICS`]) of column `columns[c]`.
  */
 export function paperTable(): any;
+
+/**
+ * Parses a CSV text (or the CLI's JSON) named `name` into a [`Dataset`]; `delimiter` is
+ * `comma`, `semicolon` or `tab` to override the detection (empty: detect). Errors name the
+ * line and column.
+ */
+export function parseDataset(text: string, name: string, delimiter?: string | null): Dataset;
 
 /**
  * Parses a typed pole list (`0.5, 0.3+0.2i, 0.3-0.2i`) into `[[re, im], …]`, checking that it
@@ -197,10 +256,19 @@ export type InitInput = RequestInfo | URL | Response | BufferSource | WebAssembl
 
 export interface InitOutput {
     readonly memory: WebAssembly.Memory;
+    readonly __wbg_dataset_free: (a: number, b: number) => void;
     readonly __wbg_lab_free: (a: number, b: number) => void;
     readonly __wbg_montecarlo_free: (a: number, b: number) => void;
     readonly __wbg_sweep_free: (a: number, b: number) => void;
+    readonly datasetLimits: () => [number, number, number];
+    readonly dataset_drawPoleMap: (a: number, b: any, c: number, d: number) => [number, number, number];
+    readonly dataset_drawResiduals: (a: number, b: any, c: number, d: number) => [number, number, number];
+    readonly dataset_identify: (a: number, b: any) => [number, number, number];
+    readonly dataset_resultJson: (a: number) => [number, number, number, number];
+    readonly dataset_summary: (a: number) => [number, number, number];
+    readonly dataset_svg: (a: number, b: number, c: number, d: number, e: number, f: number, g: number) => [number, number, number, number];
     readonly decodeHash: (a: number, b: number) => [number, number, number];
+    readonly defaultPoles: (a: number) => [number, number, number];
     readonly defaults: () => [number, number, number];
     readonly encodeHash: (a: any, b: number, c: number) => [number, number, number, number];
     readonly freshSeed: () => [number, number, number];
@@ -221,6 +289,7 @@ export interface InitOutput {
     readonly montecarlo_summary: (a: number) => [number, number, number];
     readonly noiseValues: (a: number, b: number, c: number) => [number, number, number, number];
     readonly paperTable: () => [number, number, number];
+    readonly parseDataset: (a: number, b: number, c: number, d: number, e: number, f: number) => [number, number, number];
     readonly parsePoles: (a: number, b: number, c: number, d: number, e: number) => [number, number, number];
     readonly presets: () => [number, number, number];
     readonly runSeeds: (a: any, b: number, c: number, d: number, e: number) => [number, number, number];
