@@ -716,9 +716,12 @@ fn matrix_text(name: &str, rows: &[Vec<f64>]) -> String {
 }
 
 fn poles_text(p: &[[f64; 2]]) -> String {
-    let one = |z: &[f64; 2]| match z[1] {
-        im if im == 0.0 => fmt4(z[0]),
-        im => format!("{}{}{}i", fmt4(z[0]), if im < 0.0 { "-" } else { "+" }, fmt4(im.abs())),
+    let one = |z: &[f64; 2]| {
+        if z[1] == 0.0 {
+            fmt4(z[0])
+        } else {
+            format!("{}{}{}i", fmt4(z[0]), if z[1] < 0.0 { "-" } else { "+" }, fmt4(z[1].abs()))
+        }
     };
     p.iter().map(one).collect::<Vec<_>>().join(", ")
 }

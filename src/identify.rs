@@ -661,7 +661,7 @@ fn sampling_period(data: &Dataset, request: &DatasetRequest, time_index: Option<
         let median = steps[steps.len() / 2];
         let name = request.time.as_deref().unwrap_or("time");
         let (lo, hi) = (steps[0], steps[steps.len() - 1]);
-        if !(lo > 0.0) {
+        if lo.is_nan() || lo <= 0.0 {
             warnings.push(format!("the time column {} does not increase everywhere in the window (smallest step {} s)", shorten(name), Sig(lo, 3)));
         } else if (hi - lo) > UNIFORM_TOLERANCE * median.abs() {
             warnings.push(format!(
