@@ -376,3 +376,71 @@ proptest! {
         }
     }
 }
+
+/// A CSV-like text from pieces that reach every branch of the parser.
+fn csv_text() -> impl Strategy<Value = String> {
+    let cell = prop_oneof![
+        3 => (-1e3f64..1e3).prop_map(|x| x.to_string()),
+        1 => Just(String::new()),
+        1 => Just("abc".to_string()),
+        1 => Just("nan".to_string()),
+        1 => Just("1e999".to_string()),
+        1 => Just("\"1,5\"".to_string()),
+        1 => Just("\"open".to_string()),
+        1 => Just("2,5".to_string()),
+        1 => "\\PC{0,6}",
+    ];
+    let line = (prop::collection::vec(cell, 0..6), prop::sample::select(vec![",", ";", "\t"])).prop_map(|(cells, d)| cells.join(d));
+    let header = prop_oneof![Just("t,x,u".to_string()), Just("a;b;c".to_string()), Just("x1\tx2\tu".to_string()), Just("\"q,r\",s".to_string()), Just("x,x".to_string()), "\\PC{0,12}"];
+    (prop::collection::vec(prop_oneof![Just("# c".to_string()), Just(String::new())], 0..3), header, prop::collection::vec(line, 0..12), prop::sample::select(vec!["\n", "\r\n", "\r"]))
+        .prop_map(|(pre, h, rows, nl)| pre.into_iter().chain(std::iter::once(h)).chain(rows).collect::<Vec<_>>().join(nl))
+}
+
+proptest! {
+    #![proptest_config(cases(300))]
+
+    #[test]
+    fn any_csv_text_is_read_or_refused_naming_the_file_and_a_line(text in csv_text()) {
+        match ddpp::dataset::Dataset::from_csv(&text, "f.csv", Default::default()) {
+            Ok(d) => {
+                prop_assert!(d.rows() >= 1 && !d.columns.is_empty());
+                // Whatever was read, identifying it is answered or refused, never a panic.
+                let loaded = ddpp::identify::load(&text, "f.csv", Default::default()).unwrap();
+                match ddpp::identify::identify_dataset(&loaded.dataset, &loaded.suggestion) {
+                    Ok(out) => assert_finite_json(&out, "identify_dataset"),
+                    Err(e) => prop_assert!(!e.to_string().is_empty()),
+                }
+            }
+            Err(e) => {
+                let m = e.to_string();
+                prop_assert!(m.starts_with("f.csv ") && m.contains("line "), "{}", m);
+            }
+        }
+    }
+
+    #[test]
+    fn any_request_on_a_real_record_is_answered_or_refused_naming_a_field(
+        states in prop::collection::vec(prop::sample::select(vec!["p1_m", "p2_m", "v1_m_s", "v2_m_s", "t_s", "u1_N", "nope"]), 0..5),
+        inputs in prop::collection::vec(prop::sample::select(vec!["u1_N", "u2_N", "p1_m", "t_s"]), 0..3),
+        start in prop_oneof![Just(0usize), 0usize..700, Just(usize::MAX)],
+        length in prop::option::of(prop_oneof![0usize..700, Just(usize::MAX)]),
+        order in prop_oneof![Just(1usize), 0usize..40, Just(usize::MAX)],
+        method in prop::sample::select(ddpp::solver::METHODS.to_vec()),
+        noise in prop::option::of(prop::collection::vec(prop::option::of(prop_oneof![Just(0.0), 1e-6f64..1.0, Just(-1.0), Just(f64::INFINITY)]), 0..5)),
+        h in prop::option::of(prop_oneof![Just(0.05), Just(0.0), Just(f64::NAN), 1e-3f64..10.0]),
+    ) {
+        let loaded = ddpp::identify::load(include_str!("../www/samples/two-mass.csv"), "two-mass.csv", Default::default()).unwrap();
+        let poles = Some(ddpp::identify::default_poles(states.len()));
+        let request = ddpp::identify::DatasetRequest {
+            states: states.iter().map(|s| s.to_string()).collect(),
+            inputs: inputs.iter().map(|s| s.to_string()).collect(),
+            start, length, prefilter_order: order, method, noise_std: noise, sampling_period: h, poles,
+            ..loaded.suggestion.clone()
+        };
+        match ddpp::identify::identify_dataset(&loaded.dataset, &request) {
+            Ok(out) => assert_finite_json(&out, "identify_dataset"),
+            Err(Error::Invalid { field, .. }) => prop_assert!(["states", "inputs", "start", "length", "prefilterOrder", "samplingPeriod", "poles", "noiseStd", "target", "two-mass.csv"].iter().any(|f| field.starts_with(f)), "{}", field),
+            Err(e) => prop_assert!(!e.to_string().is_empty()),
+        }
+    }
+}

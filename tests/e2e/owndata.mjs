@@ -120,13 +120,12 @@ export async function runOwnData(browser, url) {
     r = await page.evaluate(() => window.ddppOwnData.result);
     const placed = r.closedLoopPoles.map(([re, im]) => `${re.toFixed(4)}${im.toFixed(4)}`).sort().join();
     assert(placed === ['0.2000'.concat('0.0000'), '0.5000-0.1000', '0.50000.1000'].sort().join(), `placed ${placed}`);
-    // Another main method and a prefilter.
-    n = await ownCount(page);
+    // Another main method and a prefilter (two edits: each reruns, the last one wins).
     await page.selectOption('#own-method', 'twostep');
     await page.fill('#own-order', '4');
-    await waitForOwn(page, n);
+    await page.waitForFunction(() => window.ddppOwnData.result.label === '2-step+PF', null, { timeout: 10000 });
     r = await page.evaluate(() => window.ddppOwnData.result);
-    assert(r.label === '2-step+PF', r.label);
+    assert(r.prefilterOrder === 4 && r.estimators.length === 12, `${r.prefilterOrder} ${r.estimators.length}`);
     await page.close();
   });
 
