@@ -24,7 +24,7 @@
 //! [`montecarlo_figures`] returns the two Monte Carlo figures as `(file name, SVG)`.
 
 use plotters::coord::Shift;
-use plotters::prelude::{DrawingArea, DrawingAreaErrorKind, DrawingBackend, IntoDrawingArea, SVGBackend};
+use plotters::prelude::{DrawingArea, DrawingAreaErrorKind, DrawingBackend, SVGBackend};
 use plotters::style::text_anchor::{HPos, VPos};
 
 use crate::config::{Config, ExcitationKind};
@@ -34,6 +34,7 @@ use crate::studies::{MonteCarloResult, SweepAxis, SweepResult, ValidationResult}
 
 use super::marks::fill_rect;
 use super::text::{self, Label};
+use super::surface::{area_over, DynBackend};
 use super::{cloud, distribution, from_run, from_studies, palette, polemap, responses, robot_frame, sweep, timeseries, FigureError, PixelRect, Style};
 
 /// Width of every figure (SVG user units = CSS px).
@@ -80,14 +81,15 @@ fn draw_header<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, sheet: &Sheet,
 /// Renders `sheet`, calling `panel(i, area, style)` for panel i (row-major).
 fn render<F>(sheet: &Sheet, mut panel: F) -> Result<String, FigureError>
 where
-    F: FnMut(usize, &DrawingArea<SVGBackend<'_>, Shift>, &Style) -> Result<(), FigureError>,
+    F: FnMut(usize, &DrawingArea<DynBackend<'_>, Shift>, &Style) -> Result<(), FigureError>,
 {
     let style = Style::svg();
     let header = sheet.header_height().ceil() as u32;
     let height = header + sheet.rows as u32 * sheet.panel_height + MARGIN as u32;
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
+        let mut backend = SVGBackend::with_string(&mut svg, (WIDTH, height));
+        let root = area_over(&mut backend);
         draw_header(&root, sheet, &style, height).map_err(FigureError::from_drawing)?;
         let body = root.margin(header, MARGIN as u32, 0, 0);
         for (i, area) in body.split_evenly((sheet.rows, sheet.cols)).iter().enumerate() {
@@ -102,14 +104,15 @@ where
 /// `panel(i, area, style)` for panel i (row-major over all rows).
 fn render_rows<F>(sheet: &Sheet, rows: &[(u32, usize)], mut panel: F) -> Result<String, FigureError>
 where
-    F: FnMut(usize, &DrawingArea<SVGBackend<'_>, Shift>, &Style) -> Result<(), FigureError>,
+    F: FnMut(usize, &DrawingArea<DynBackend<'_>, Shift>, &Style) -> Result<(), FigureError>,
 {
     let style = Style::svg();
     let header = sheet.header_height().ceil() as u32;
     let height = header + rows.iter().map(|r| r.0).sum::<u32>() + MARGIN as u32;
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
+        let mut backend = SVGBackend::with_string(&mut svg, (WIDTH, height));
+        let root = area_over(&mut backend);
         draw_header(&root, sheet, &style, height).map_err(FigureError::from_drawing)?;
         let mut rest = root.margin(header, MARGIN as u32, 0, 0);
         let mut i = 0;
@@ -246,7 +249,7 @@ pub const STUDY_METRICS: [usize; 3] = [0, 1, 4];
 ///
 /// # Errors
 /// [`FigureError`] if the SVG backend fails.
-pub fn montecarlo_figure(mc: &MonteCarloResult, this_seed: Option<&RunResult>, paper_solve: Option<&str>) -> Result<String, FigureError> {
+pub fn montecarlo_figure(mc: &MonteCarloResult, this_seed: Option<&RunResult>, paper: bool) -> Result<String, FigureError> {
     let failed = if mc.failed_runs.is_empty() { String::new() } else { format!(" {} of the runs failed as a whole (counted as failures of every solve).", mc.failed_runs.len()) };
     let sheet = Sheet {
         title: "Monte Carlo — error metrics over the seeds".into(),
@@ -255,7 +258,7 @@ pub fn montecarlo_figure(mc: &MonteCarloResult, this_seed: Option<&RunResult>, p
             mc.seeds,
             vary_words(mc.vary),
             if this_seed.is_some() { " Blue dot: the current run." } else { "" },
-            if paper_solve.is_some() { " ×: the value Table 2 of the paper prints." } else { "" },
+            if paper { " ×: the value Table 2 of the paper prints (LS: column b, TLS: c, TLS+PF: d)." } else { "" },
             failed
         ),
         rows: STUDY_METRICS.len(),
@@ -264,7 +267,6 @@ pub fn montecarlo_figure(mc: &MonteCarloResult, this_seed: Option<&RunResult>, p
     };
     render(&sheet, |i, area, style| {
         let (k, sub) = (STUDY_METRICS.get(i / 2).copied().unwrap_or(usize::MAX), i % 2);
-        let paper = paper_solve.and_then(|l| from_studies::paper_value(l, sub, k).map(|v| (l, v)));
         let mut d = from_studies::distribution(mc, sub, k, this_seed, paper);
         d.title = format!("Subsystem {}: {}, {}", sub + 1, from_studies::metric_name(k, sub), from_studies::METRIC_DESCRIPTIONS.get(k).copied().unwrap_or(""));
         distribution::draw(area, &d, style).map(|_| ())
@@ -308,8 +310,8 @@ pub fn montecarlo_poles_figure(mc: &MonteCarloResult) -> Result<String, FigureEr
 ///
 /// # Errors
 /// The first [`FigureError`].
-pub fn montecarlo_figures(mc: &MonteCarloResult, this_seed: Option<&RunResult>, paper_solve: Option<&str>) -> Result<Vec<(&'static str, String)>, FigureError> {
-    Ok(vec![("montecarlo.svg", montecarlo_figure(mc, this_seed, paper_solve)?), ("montecarlo-poles.svg", montecarlo_poles_figure(mc)?)])
+pub fn montecarlo_figures(mc: &MonteCarloResult, this_seed: Option<&RunResult>, paper: bool) -> Result<Vec<(&'static str, String)>, FigureError> {
+    Ok(vec![("montecarlo.svg", montecarlo_figure(mc, this_seed, paper)?), ("montecarlo-poles.svg", montecarlo_poles_figure(mc)?)])
 }
 
 /// `sweep-prefilter.svg` or `sweep-noise.svg`.

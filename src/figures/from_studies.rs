@@ -16,7 +16,7 @@
 
 use crate::experiment::{RunResult, Series, SolveId};
 use crate::robot::RobotParams;
-use crate::studies::{GainKind, MonteCarloResult, Quantiles, SweepAxis, SweepResult, ValidationResult, Vary, CURVES, PAPER};
+use crate::studies::{GainKind, MonteCarloResult, Quantiles, SweepAxis, SweepResult, ValidationResult, Vary, PAPER};
 
 use super::cloud::{CloudSet, PoleCloud};
 use super::distribution::{Distribution, DistributionRow, PaperMark, Spread};
@@ -93,9 +93,10 @@ fn vary_words(v: Vary) -> &'static str {
 }
 
 /// The distribution of metric `k` of subsystem `sub` over the seeds of `mc`: a row per solve,
-/// this seed's values from `this_seed` (the current run, matched by solve), and the paper's
-/// printed value on the row of the solve named by `paper` (`(label, value)`).
-pub fn distribution(mc: &MonteCarloResult, sub: usize, k: usize, this_seed: Option<&RunResult>, paper: Option<(&str, f64)>) -> Distribution {
+/// this seed's values from `this_seed` (the current run, matched by solve), and with `paper`
+/// the value Table 2 prints on every row that has one (LS, TLS, TLS+PF: see [`paper_value`];
+/// whether the configuration is the paper's is the caller's to judge).
+pub fn distribution(mc: &MonteCarloResult, sub: usize, k: usize, this_seed: Option<&RunResult>, paper: bool) -> Distribution {
     let rows: Vec<DistributionRow> = mc
         .solves
         .iter()
@@ -107,7 +108,7 @@ pub fn distribution(mc: &MonteCarloResult, sub: usize, k: usize, this_seed: Opti
             row
         })
         .collect();
-    let paper = paper.and_then(|(label, value)| rows.iter().position(|r| r.label == label).map(|row| PaperMark { row, value }));
+    let paper = if paper { rows.iter().enumerate().filter_map(|(row, r)| paper_value(&r.label, sub, k).map(|value| PaperMark { row, value })).collect() } else { Vec::new() };
     let what = METRIC_DESCRIPTIONS.get(k).copied().unwrap_or("no such metric");
     Distribution {
         title: format!("{} ({what}), {} seeds, {}", metric_name(k, sub), mc.seeds, vary_words(mc.vary)),
@@ -138,15 +139,15 @@ fn setting_words(axis: SweepAxis, v: f64) -> String {
 }
 
 /// Metric `k` of subsystem `sub` along the sweep `sw`: a curve per solve (LS, TLS, TLS+PF,
-/// 2-step, 2-step+PF) of the median with its 10–90 % band, the current setting and the best one
+/// 2-step, 2-step+PF, and the selected estimator beyond the paper) of the median with its 10–90 % band, the current setting and the best one
 /// marked.
 pub fn sweep_chart(sw: &SweepResult, sub: usize, k: usize) -> SweepChart {
-    let curves: Vec<SweepCurve> = CURVES
-        .iter()
-        .filter_map(|label| {
+    let curves: Vec<SweepCurve> = sw
+        .labels()
+        .into_iter()
+        .map(|label| {
             let samples: Vec<SweepSample> = sw.curve(label, sub, k).iter().zip(&sw.points).filter_map(|(q, p)| q.map(|q| SweepSample { x: p.value, median: q.median, p10: q.p10, p90: q.p90 })).collect();
-            let present = sw.points.iter().any(|p| p.curves.iter().any(|c| c.label == *label));
-            present.then(|| SweepCurve::new(*label, samples))
+            SweepCurve::new(label, samples)
         })
         .collect();
     let (x_name, x_scale) = match sw.axis {
@@ -262,6 +263,20 @@ fn frame_at(states: &Series, time: &[f64], row: usize, geometry: RobotGeometry, 
     }
     let t = time.get(row).or_else(|| shown.and_then(|k| time.get(k))).copied().unwrap_or(0.0);
     RobotFrame { state, time: t, geometry, x_range, note }
+}
+
+/// The frame a fraction `f` (0 … 1) of the way from `a` to `b` (consecutive samples): states and
+/// time interpolated linearly, so that an animation between samples moves smoothly (the samples
+/// are h = 0.1 s apart); `a`'s note. A fraction outside 0 … 1 or a non-finite one gives `a`.
+pub fn between(a: &RobotFrame, b: &RobotFrame, f: f64) -> RobotFrame {
+    let mut out = a.clone();
+    if f.is_finite() && f > 0.0 && f <= 1.0 {
+        for (x, y) in out.state.iter_mut().zip(b.state) {
+            *x += f * (y - *x);
+        }
+        out.time += f * (b.time - a.time);
+    }
+    out
 }
 
 /// Frame `row` of run `run` of a validation (the robot under one gain), its caption noting a

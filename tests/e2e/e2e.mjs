@@ -9,6 +9,8 @@ import { spawn } from 'node:child_process';
 import { startServer, launchBrowser, waitForRender, renderCount, ROOT, results, check, assert, openPage, columnTexts, setValue, setAndRender, canvasPixels, settle } from './lib.mjs';
 import { runHostile } from './hostile.mjs';
 import { runFigures } from './figures.mjs';
+import { runStudies } from './studies.mjs';
+import { runWhatIf } from './whatif.mjs';
 import { runOwnData } from './owndata.mjs';
 
 const OUT = path.join(ROOT, 'tests', 'e2e', 'out');
@@ -299,6 +301,8 @@ try {
   await run(browser, server.url);
   await runFigures(browser, server.url);
   await runHostile(browser, server.url);
+  await runStudies(browser, server.url);
+  await runWhatIf(browser, server.url);
   await runOwnData(browser, server.url);
 } catch (e) {
   results.failed += 1;
