@@ -157,6 +157,48 @@ fn lab_reuses_the_simulation_unless_what_it_depends_on_changes() {
 }
 
 #[test]
+fn a_chirp_trajectory_is_integrated_once_whatever_the_excitation_seed() {
+    // The chirp draws nothing, so its seed must not force a new integration (Table 2's column
+    // (e) relies on it); a random excitation's seed must.
+    let mut c = preset("e").unwrap().config;
+    let mut lab = Lab::new();
+    let first = lab.run(&c).unwrap();
+    c.experiment.seeds.excitation = 12345;
+    c.experiment.seeds.noise = 9;
+    let second = lab.run(&c).unwrap();
+    assert_eq!(lab.simulations, 1);
+    assert_eq!(first.states, second.states);
+    assert_eq!(second, ddpp::run(&c).unwrap(), "the cached chirp run differs from a fresh one");
+    c.experiment.excitation.kind = ExcitationKind::Random;
+    lab.run(&c).unwrap();
+    c.experiment.seeds.excitation = 1;
+    lab.run(&c).unwrap();
+    assert_eq!(lab.simulations, 3);
+}
+
+#[test]
+fn a_selected_only_lab_gives_the_full_labs_selected_solve_bit_for_bit() {
+    // Table 2 runs on Lab::selected_only(), in its own order of columns; each column's selected
+    // metrics must be those of a full analysis, whatever was cached before.
+    let mut lean = Lab::selected_only();
+    for seed in [0, 3] {
+        for id in ["b", "c", "initial", "d", "a", "e"] {
+            let mut c = preset(id).unwrap().config;
+            c.experiment.seeds = seeds_for(seed);
+            let full = Lab::new().analyse(&c).unwrap();
+            let only = lean.analyse(&c).unwrap();
+            for s in 0..2 {
+                assert_eq!(only.subsystems[s].solves.len(), 1, "{id}: more than the selected solve");
+                assert_eq!(only.selected_metrics(s), full.selected_metrics(s), "{id} seed {seed} sub{}", s + 1);
+                assert!(only.selected_metrics(s).is_some(), "{id}: selected solve failed");
+                assert_eq!(only.subsystems[s].initial, full.subsystems[s].initial);
+            }
+            assert_eq!(only.warnings, full.warnings);
+        }
+    }
+}
+
+#[test]
 fn every_run_reports_ls_tls_tls_pf_and_the_two_step_baseline_with_finite_metrics() {
     let r = ddpp::run(&Config::default()).unwrap();
     assert_eq!(r.selected, "TLS+PF");

@@ -80,6 +80,7 @@ struct CachedFactorization {
     used: bool,
 }
 
+#[allow(clippy::too_many_arguments)]
 fn analyse(
     v: &ValidConfig,
     models: &Models,
@@ -88,6 +89,7 @@ fn analyse(
     exc: &DMatrix<f64>,
     cache: &mut Vec<CachedFactorization>,
     reports: &mut Vec<CachedReport>,
+    selected_only: bool,
 ) -> Result<(Vec<SubsystemResult>, String, SolveId, Vec<String>)> {
     let c = &v.config;
     let h = c.sampling_period;
@@ -95,7 +97,8 @@ fn analyse(
     let m_sel = v.selected_order;
     let pf_order = c.solver.prefilter.order;
     let selected = solve_label(c.solver.method, m_sel);
-    let variants: Vec<(Method, usize)> = solve_ids(v).into_iter().map(|(id, _)| (id.method, id.prefilter_order)).collect();
+    let variants: Vec<(Method, usize)> =
+        if selected_only { vec![(c.solver.method, m_sel)] } else { solve_ids(v).into_iter().map(|(id, _)| (id.method, id.prefilter_order)).collect() };
     let mut warnings = Vec::new();
     let mut subs = Vec::new();
     for s in 0..2 {
@@ -297,7 +300,8 @@ fn simulation_inputs(v: &ValidConfig) -> SimulationInputs {
         samples: e.samples,
         substeps: e.substeps,
         excitation: e.excitation.clone(),
-        excitation_seed: e.seeds.excitation,
+        // A chirp draws nothing: its trajectory does not depend on the excitation seed.
+        excitation_seed: if e.excitation.kind == crate::config::ExcitationKind::Random { e.seeds.excitation } else { 0 },
         measured_noise: (e.feedback == Feedback::Measured).then_some((v.noise_std, e.seeds.noise)),
     }
 }
@@ -314,6 +318,9 @@ pub struct Lab {
     factorizations: Vec<CachedFactorization>,
     /// Solve reports of the current data used by the last run.
     reports: Vec<CachedReport>,
+    /// Solve only the selected (method, order), not every solve of [`solve_ids`] (for studies
+    /// that read the selected solve alone, such as Table 2).
+    selected_only: bool,
     /// How many times the robot has been integrated (for tests of the cache).
     pub simulations: usize,
 }
@@ -322,6 +329,12 @@ impl Lab {
     /// A lab with empty caches.
     pub fn new() -> Self {
         Lab::default()
+    }
+
+    /// A lab whose analyses carry the selected solve only (with its metrics, the initial
+    /// column and the warnings, as [`Lab::analyse`]); the other solves are not computed.
+    pub fn selected_only() -> Self {
+        Lab { selected_only: true, ..Lab::default() }
     }
 
     fn standard_noise(&mut self, samples: usize, seed: u32) -> DMatrix<f64> {
@@ -385,7 +398,7 @@ impl Lab {
             self.reports.clear();
             self.data_key = Some(data_key);
         }
-        let (subsystems, selected, selected_solve, warnings) = analyse(v, &models, &measured, traj, exc, &mut self.factorizations, &mut self.reports)?;
+        let (subsystems, selected, selected_solve, warnings) = analyse(v, &models, &measured, traj, exc, &mut self.factorizations, &mut self.reports, self.selected_only)?;
         // Keep only what this run used, so the caches stay small.
         self.factorizations.retain(|f| f.used);
         for f in &mut self.factorizations {

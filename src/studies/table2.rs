@@ -90,9 +90,19 @@ pub fn table2(seeds: usize, target: TargetKind, threads: Option<usize>) -> Resul
     let parts = super::parallel::map_chunks(seeds, threads, |range| -> Result<Cells> {
         let mut values: Vec<Vec<Vec<f64>>> = (0..6).map(|_| (0..10).map(|_| Vec::with_capacity(range.len())).collect()).collect();
         let mut failures = vec![[0usize; 10]; 6];
-        let mut lab = Lab::new();
+        // One lab for the random excitation, one for the chirp (whose trajectory is the same
+        // for every seed, so it is integrated once per chunk).
+        let mut random = Lab::selected_only();
+        let mut chirp = Lab::selected_only();
         for j in range {
-            for (col, p) in presets.iter().enumerate() {
+            // In an order that lets the lab reuse what it cached: (b) and (c) share the order-1
+            // factorisation, (initial) and (d) the TLS+PF solve on the same noisy record, (a) the
+            // trajectory.
+            for col in [2, 3, 0, 4, 1, 5] {
+                let lab = if col == 5 { &mut chirp } else { &mut random };
+                let Some(p) = presets.get(col) else {
+                    return Err(Error::Internal("missing Table 2 preset".into()));
+                };
                 let mut c: Config = p.config.clone();
                 c.target.kind = target;
                 c.experiment.seeds = seeds_for(j);
