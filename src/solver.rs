@@ -425,6 +425,12 @@ impl Factorization {
         &self.full.s
     }
 
+    /// The informativity of the factorised window (see [`crate::informativity::assess`]), if
+    /// it could be assessed.
+    pub fn informativity(&self) -> Option<&crate::informativity::Informativity> {
+        self.informativity.as_ref()
+    }
+
     /// The reachability check of the target, for several inputs with a positive structural
     /// freedom (see [`reachability`]).
     pub fn reachability(&self) -> Option<Reachability> {
@@ -1006,6 +1012,21 @@ pub struct LeastSquaresModel {
 /// As [`least_squares_model`]; [`Error::NoSolution`] when the identified model is not
 /// controllable or the placement fails its check.
 pub fn two_step(x0: &DMatrix<f64>, u0: &DMatrix<f64>, poles: &[crate::linalg::C64], order: usize) -> Result<Solution> {
+    two_step_informed(x0, u0, poles, order, None)
+}
+
+/// [`two_step`] with the informativity of `(x0, u0, order)` already assessed (the pipeline's
+/// factorisation of the same window holds it); `None` assesses it here.
+///
+/// # Errors
+/// As [`two_step`].
+pub fn two_step_informed(
+    x0: &DMatrix<f64>,
+    u0: &DMatrix<f64>,
+    poles: &[crate::linalg::C64],
+    order: usize,
+    informativity: Option<&crate::informativity::Informativity>,
+) -> Result<Solution> {
     let model = least_squares_model(x0, u0, order)?;
     let n = x0.nrows();
     let m = u0.nrows();
@@ -1027,7 +1048,10 @@ pub fn two_step(x0: &DMatrix<f64>, u0: &DMatrix<f64>, poles: &[crate::linalg::C6
         structural_freedom: 0,
         reachability: None,
         warnings: Vec::new(),
-        informativity: crate::informativity::assess(x0, u0, order, &[]).ok(),
+        informativity: match informativity {
+            Some(known) => Some(known.clone()),
+            None => crate::informativity::assess(x0, u0, order, &[]).ok(),
+        },
     };
     Ok(Solution { f, t: DMatrix::identity(n, n), a: model.a, b: model.b, diagnostics })
 }

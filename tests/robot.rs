@@ -177,6 +177,28 @@ fn a_chirp_trajectory_is_integrated_once_whatever_the_excitation_seed() {
 }
 
 #[test]
+fn the_two_step_solves_report_the_informativity_of_their_own_window_and_order() {
+    // The pipeline hands the 2-step solves the assessment of the factorisation of the same
+    // window and order; it must be what assessing their own data gives.
+    let c = Config::default();
+    let r = ddpp::run(&c).unwrap();
+    let measured = nalgebra::DMatrix::from_column_slice(6, r.measured.len(), &r.measured.data);
+    let inputs = nalgebra::DMatrix::from_column_slice(2, r.inputs.len(), &r.inputs.data);
+    let w = &c.experiment.window;
+    for (s, sub) in r.subsystems.iter().enumerate() {
+        let (x0, u0) = ddpp::experiment::window_data(&measured, &inputs, s, w.start, w.length);
+        let mut seen = 0;
+        for solve in sub.solves.iter().filter(|x| x.method == ddpp::Method::TwoStep) {
+            let got = solve.outcome.as_ref().unwrap().diagnostics.informativity.clone().unwrap();
+            let want = ddpp::informativity::assess(&x0, &u0, solve.prefilter_order, &[]).unwrap();
+            assert_eq!(got, want, "{} of sub{}", solve.label, s + 1);
+            seen += 1;
+        }
+        assert_eq!(seen, 2);
+    }
+}
+
+#[test]
 fn a_selected_only_lab_gives_the_full_labs_selected_solve_bit_for_bit() {
     // Table 2 runs on Lab::selected_only(), in its own order of columns; each column's selected
     // metrics must be those of a full analysis, whatever was cached before.

@@ -195,7 +195,13 @@ fn solve_once(
 ) -> SolveReport {
     let w = &v.config.experiment.window;
     if method == Method::TwoStep {
-        let result = crate::solver::two_step(x0, u0, &v.poles[s], order).and_then(|sol| {
+        // The same window and order were assessed by their factorisation (LS, TLS, TLS+PF
+        // come first); the assessment does not depend on the target.
+        let known = cache
+            .iter()
+            .filter(|e| e.sub == s && e.order == order && e.start == w.start && e.length == w.length)
+            .find_map(|e| e.factorization.as_ref().ok().and_then(Factorization::informativity));
+        let result = crate::solver::two_step_informed(x0, u0, &v.poles[s], order, known).and_then(|sol| {
             let met = metrics_and_poles(&truth.a, &truth.b, &sol.f, &sol.a, &sol.b, &v.poles[s], h)?;
             Ok((sol, met))
         });
