@@ -129,6 +129,12 @@ fn main() {
                     bench(&format!("factorization sub{} M=6", s + 1), budget, || {
                         black_box(ddpp::Factorization::new(&x0, &u0, ad, bd, 6).ok());
                     });
+                    bench(&format!("informativity of the window sub{} M=6 (inside the factorisation)", s + 1), budget, || {
+                        black_box(ddpp::informativity::assess(&x0, &u0, 6, &[]).ok());
+                    });
+                    bench(&format!("2-step baseline sub{} M=6 (LS model, placement, informativity)", s + 1), budget, || {
+                        black_box(ddpp::solver::two_step(&x0, &u0, &v.poles[s], 6).ok());
+                    });
                     let f = ddpp::Factorization::new(&x0, &u0, ad, bd, 6).ok();
                     bench(&format!("tls solve sub{} (from factorization)", s + 1), budget, || {
                         black_box(f.as_ref().map(|f| f.solve(ddpp::Method::Tls).ok()));
