@@ -357,6 +357,15 @@ impl Factorization {
     /// [`Error::Data`] when there are too few samples, [`Error::Numerical`] if a decomposition
     /// fails its checks.
     pub fn new(x0: &DMatrix<f64>, u0: &DMatrix<f64>, ad: &DMatrix<f64>, bd: &DMatrix<f64>, order: usize) -> Result<Self> {
+        Self::assessed(x0, u0, ad, bd, order, true)
+    }
+
+    /// [`Factorization::new`], with the informativity of the window assessed (`assess`) or
+    /// left out (studies over many seeds read the metrics only; the solves do not use it).
+    ///
+    /// # Errors
+    /// As [`Factorization::new`].
+    pub fn assessed(x0: &DMatrix<f64>, u0: &DMatrix<f64>, ad: &DMatrix<f64>, bd: &DMatrix<f64>, order: usize, assess: bool) -> Result<Self> {
         let sizes = check(x0, u0, ad, bd, order)?;
         let Sizes { n, m, samples, order, rows } = sizes;
         let p = 2 * n + m;
@@ -416,7 +425,7 @@ impl Factorization {
         };
         let rhs = rf.view((0, k), (k, 1)).column(0).into_owned();
         let factor = rf.rows(0, k + 1).into_owned();
-        let informativity = crate::informativity::assess(x0, u0, order, &[]).ok();
+        let informativity = if assess { crate::informativity::assess(x0, u0, order, &[]).ok() } else { None };
         Ok(Factorization { sizes, ad: ad.clone(), bd: bd.clone(), full, chi_singular_values, chi_factor, rhs, freedom, chi_svd, reachability, factor, informativity })
     }
 
@@ -1012,21 +1021,25 @@ pub struct LeastSquaresModel {
 /// As [`least_squares_model`]; [`Error::NoSolution`] when the identified model is not
 /// controllable or the placement fails its check.
 pub fn two_step(x0: &DMatrix<f64>, u0: &DMatrix<f64>, poles: &[crate::linalg::C64], order: usize) -> Result<Solution> {
-    two_step_informed(x0, u0, poles, order, None)
+    two_step_informed(x0, u0, poles, order, Informed::Assess)
 }
 
-/// [`two_step`] with the informativity of `(x0, u0, order)` already assessed (the pipeline's
-/// factorisation of the same window holds it); `None` assesses it here.
+/// Where a solve's informativity diagnostics come from.
+#[derive(Debug, Clone, Copy)]
+pub enum Informed<'a> {
+    /// Assess the window here.
+    Assess,
+    /// Already assessed (the pipeline's factorisation of the same window and order holds it).
+    Known(&'a crate::informativity::Informativity),
+    /// Left out (studies over many seeds read the metrics only).
+    Skip,
+}
+
+/// [`two_step`] with the informativity of `(x0, u0, order)` taken from `informativity`.
 ///
 /// # Errors
 /// As [`two_step`].
-pub fn two_step_informed(
-    x0: &DMatrix<f64>,
-    u0: &DMatrix<f64>,
-    poles: &[crate::linalg::C64],
-    order: usize,
-    informativity: Option<&crate::informativity::Informativity>,
-) -> Result<Solution> {
+pub fn two_step_informed(x0: &DMatrix<f64>, u0: &DMatrix<f64>, poles: &[crate::linalg::C64], order: usize, informativity: Informed) -> Result<Solution> {
     let model = least_squares_model(x0, u0, order)?;
     let n = x0.nrows();
     let m = u0.nrows();
@@ -1049,8 +1062,9 @@ pub fn two_step_informed(
         reachability: None,
         warnings: Vec::new(),
         informativity: match informativity {
-            Some(known) => Some(known.clone()),
-            None => crate::informativity::assess(x0, u0, order, &[]).ok(),
+            Informed::Known(known) => Some(known.clone()),
+            Informed::Assess => crate::informativity::assess(x0, u0, order, &[]).ok(),
+            Informed::Skip => None,
         },
     };
     Ok(Solution { f, t: DMatrix::identity(n, n), a: model.a, b: model.b, diagnostics })

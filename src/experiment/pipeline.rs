@@ -14,7 +14,7 @@ use crate::error::{Error, Result, Sig};
 use crate::linalg::eigenvalues;
 use crate::metrics::{metrics, metrics_and_poles, Metrics};
 use crate::robot::{discrete_models, LinearModel, SUBSYSTEM_STATES};
-use crate::solver::{excitation_ratio, moving_average, Factorization, Method, Solution};
+use crate::solver::{excitation_ratio, moving_average, Factorization, Informed, Method, Solution};
 
 /// The models a run compares against.
 #[derive(Debug, Clone)]
@@ -89,7 +89,7 @@ fn analyse(
     exc: &DMatrix<f64>,
     cache: &mut Vec<CachedFactorization>,
     reports: &mut Vec<CachedReport>,
-    selected_only: bool,
+    lean: Lean,
 ) -> Result<(Vec<SubsystemResult>, String, SolveId, Vec<String>)> {
     let c = &v.config;
     let h = c.sampling_period;
@@ -98,7 +98,7 @@ fn analyse(
     let pf_order = c.solver.prefilter.order;
     let selected = solve_label(c.solver.method, m_sel);
     let variants: Vec<(Method, usize)> =
-        if selected_only { vec![(c.solver.method, m_sel)] } else { solve_ids(v).into_iter().map(|(id, _)| (id.method, id.prefilter_order)).collect() };
+        if lean.selected_only { vec![(c.solver.method, m_sel)] } else { solve_ids(v).into_iter().map(|(id, _)| (id.method, id.prefilter_order)).collect() };
     let mut warnings = Vec::new();
     let mut subs = Vec::new();
     for s in 0..2 {
@@ -121,7 +121,7 @@ fn analyse(
                 solves.push(hit.report.clone());
                 continue;
             }
-            let report = solve_once(v, s, method, order, (&x0, &u0), (ad, bd), truth, h, cache);
+            let report = solve_once(v, s, method, order, (&x0, &u0), (ad, bd), truth, h, cache, !lean.metrics_only);
             reports.push(CachedReport { key, report: report.clone(), used: true });
             solves.push(report);
         }
@@ -192,6 +192,7 @@ fn solve_once(
     truth: &LinearModel,
     h: f64,
     cache: &mut Vec<CachedFactorization>,
+    assess: bool,
 ) -> SolveReport {
     let w = &v.config.experiment.window;
     if method == Method::TwoStep {
@@ -201,7 +202,12 @@ fn solve_once(
             .iter()
             .filter(|e| e.sub == s && e.order == order && e.start == w.start && e.length == w.length)
             .find_map(|e| e.factorization.as_ref().ok().and_then(Factorization::informativity));
-        let result = crate::solver::two_step_informed(x0, u0, &v.poles[s], order, known).and_then(|sol| {
+        let informed = match (assess, known) {
+            (false, _) => Informed::Skip,
+            (true, Some(k)) => Informed::Known(k),
+            (true, None) => Informed::Assess,
+        };
+        let result = crate::solver::two_step_informed(x0, u0, &v.poles[s], order, informed).and_then(|sol| {
             let met = metrics_and_poles(&truth.a, &truth.b, &sol.f, &sol.a, &sol.b, &v.poles[s], h)?;
             Ok((sol, met))
         });
@@ -216,7 +222,7 @@ fn solve_once(
             length: w.length,
             ad: ad.clone(),
             bd: bd.clone(),
-            factorization: Factorization::new(x0, u0, ad, bd, order),
+            factorization: Factorization::assessed(x0, u0, ad, bd, order, assess),
             used: false,
         });
     }
@@ -312,6 +318,15 @@ fn simulation_inputs(v: &ValidConfig) -> SimulationInputs {
     }
 }
 
+/// What a study's lab leaves out of its analyses.
+#[derive(Debug, Default, Clone, Copy)]
+struct Lean {
+    /// No informativity diagnostics in the solves.
+    metrics_only: bool,
+    /// The selected solve only.
+    selected_only: bool,
+}
+
 /// A stateful handle that caches the pipeline's stages between runs.
 #[derive(Debug, Default)]
 pub struct Lab {
@@ -324,9 +339,8 @@ pub struct Lab {
     factorizations: Vec<CachedFactorization>,
     /// Solve reports of the current data used by the last run.
     reports: Vec<CachedReport>,
-    /// Solve only the selected (method, order), not every solve of [`solve_ids`] (for studies
-    /// that read the selected solve alone, such as Table 2).
-    selected_only: bool,
+    /// What the studies leave out.
+    lean: Lean,
     /// How many times the robot has been integrated (for tests of the cache).
     pub simulations: usize,
 }
@@ -337,10 +351,16 @@ impl Lab {
         Lab::default()
     }
 
-    /// A lab whose analyses carry the selected solve only (with its metrics, the initial
-    /// column and the warnings, as [`Lab::analyse`]); the other solves are not computed.
+    /// A lab for studies over many seeds: its solves leave out the informativity diagnostics
+    /// (`diagnostics.informativity` is `None`); everything else is as [`Lab::new`]'s.
+    pub fn metrics_only() -> Self {
+        Lab { lean: Lean { metrics_only: true, selected_only: false }, ..Lab::default() }
+    }
+
+    /// A [`Lab::metrics_only`] whose analyses carry the selected solve only (with its metrics,
+    /// the initial column and the warnings); the other solves are not computed (Table 2).
     pub fn selected_only() -> Self {
-        Lab { selected_only: true, ..Lab::default() }
+        Lab { lean: Lean { metrics_only: true, selected_only: true }, ..Lab::default() }
     }
 
     fn standard_noise(&mut self, samples: usize, seed: u32) -> DMatrix<f64> {
@@ -404,7 +424,7 @@ impl Lab {
             self.reports.clear();
             self.data_key = Some(data_key);
         }
-        let (subsystems, selected, selected_solve, warnings) = analyse(v, &models, &measured, traj, exc, &mut self.factorizations, &mut self.reports, self.selected_only)?;
+        let (subsystems, selected, selected_solve, warnings) = analyse(v, &models, &measured, traj, exc, &mut self.factorizations, &mut self.reports, self.lean)?;
         // Keep only what this run used, so the caches stay small.
         self.factorizations.retain(|f| f.used);
         for f in &mut self.factorizations {

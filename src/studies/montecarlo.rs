@@ -166,7 +166,7 @@ impl Outcomes {
 /// an error.
 pub fn run_seeds(config: &Config, vary: Vary, range: Range<usize>) -> Result<Outcomes> {
     let v = config.validate()?;
-    let mut lab = Lab::new();
+    let mut lab = Lab::metrics_only();
     let mut out = Outcomes::new(&v);
     for j in range {
         out.record(&mut lab, config, seeds_of(config.experiment.seeds, vary, j), j);

@@ -130,7 +130,7 @@ fn with_value(config: &Config, axis: SweepAxis, value: f64) -> Config {
 pub fn sweep_chunk(config: &Config, axis: SweepAxis, values: &[f64], range: std::ops::Range<usize>) -> Result<Vec<Outcomes>> {
     let configs: Vec<Config> = values.iter().map(|&x| with_value(config, axis, x)).collect();
     let mut per_value: Vec<Outcomes> = configs.iter().map(|c| c.validate().map(|v| Outcomes::new(&v))).collect::<Result<_>>()?;
-    let mut lab = crate::experiment::Lab::new();
+    let mut lab = crate::experiment::Lab::metrics_only();
     for j in range {
         let s = seeds_of(config.experiment.seeds, Vary::Both, j);
         for (o, c) in per_value.iter_mut().zip(&configs) {
