@@ -50,6 +50,15 @@ const SHOTS = [
       await page.$eval('#anim-scrub', (s) => { s.value = '2'; s.dispatchEvent(new Event('input', { bubbles: true })); });
     },
   },
+  {
+    file: 'owndata.png', width: 1400, height: 900, scale: 1, element: '#panel-owndata', hash: '',
+    async prepare(page) {
+      await page.click('#tab-owndata');
+      await page.selectOption('#own-sample', 'two-mass.csv');
+      await page.click('#own-load-sample');
+      await page.waitForFunction(() => !document.querySelector('#card-own-result').hidden, null, { timeout: 20000 });
+    },
+  },
 ];
 
 const server = await startServer();
