@@ -356,3 +356,27 @@ fn the_studies_write_their_figures_with_svg_and_keep_json_on_stdout() {
     assert!(err.starts_with("error: --svg"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn an_oversized_or_binary_file_is_refused_by_name_without_being_read_whole() {
+    let dir = std::env::temp_dir().join(format!("ddpp-cli-limits-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // One byte over the CSV reader's limit: refused naming the file and the limit.
+    let big = dir.join("big.csv");
+    let f = std::fs::File::create(&big).unwrap();
+    f.set_len(ddpp::dataset::MAX_BYTES as u64 + 1).unwrap();
+    let (code, out, err) = ddpp(&["identify", big.to_str().unwrap()], None);
+    assert_eq!(code, 2, "{out}");
+    assert!(err.contains("big.csv cannot be read") && err.contains("20 MiB") && err.contains("MAX_BYTES"), "{err}");
+    // The same limit on standard input.
+    let (code, _, err) = ddpp(&["identify", "-"], Some(&"1,2\n".repeat(ddpp::dataset::MAX_BYTES / 4 + 1)));
+    assert_eq!(code, 2);
+    assert!(err.contains("- cannot be read") && err.contains("20 MiB"), "{err}");
+    // Not text: the byte offset where it stops being UTF-8.
+    let bin = dir.join("bin.csv");
+    std::fs::write(&bin, b"a,b\n1,\xff\n").unwrap();
+    let (code, _, err) = ddpp(&["identify", bin.to_str().unwrap()], None);
+    assert_eq!(code, 2);
+    assert!(err.contains("bin.csv cannot be read: it is not UTF-8 text (byte 6)"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

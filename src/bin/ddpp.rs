@@ -2,14 +2,20 @@
 
 use std::io::{Read, Write};
 
+/// Reads a file (or standard input for `-`), refusing one larger than the CSV reader's limit
+/// without reading it all (`ddpp::dataset::MAX_BYTES`, which is far above any configuration).
 fn read(path: &str) -> std::io::Result<String> {
-    if path == "-" {
-        let mut s = String::new();
-        std::io::stdin().read_to_string(&mut s)?;
-        Ok(s)
-    } else {
-        std::fs::read_to_string(path)
+    let limit = ddpp::dataset::MAX_BYTES;
+    let source: Box<dyn Read> = if path == "-" { Box::new(std::io::stdin()) } else { Box::new(std::fs::File::open(path)?) };
+    let mut bytes = Vec::new();
+    source.take(limit as u64 + 1).read_to_end(&mut bytes)?;
+    if bytes.len() > limit {
+        return Err(std::io::Error::other(format!(
+            "it is larger than the limit of {} MiB (MAX_BYTES); use a shorter record",
+            limit / (1024 * 1024)
+        )));
     }
+    String::from_utf8(bytes).map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, format!("it is not UTF-8 text (byte {})", e.utf8_error().valid_up_to())))
 }
 
 fn main() {
