@@ -166,7 +166,7 @@ fn sine(n: usize) -> (Vec<f64>, Vec<f64>) {
 }
 
 fn series<'a>(lines: Vec<Line<'a>>, band: Option<[f64; 2]>, log_y: bool) -> TimeSeries<'a> {
-    TimeSeries { title: "test panel".into(), quantity: "v1".into(), unit: "V".into(), lines, band, log_y }
+    TimeSeries { title: "test panel".into(), quantity: "v1".into(), unit: "V".into(), lines, band, log_y, x_in_samples: false }
 }
 
 // ---------------------------------------------------------------- the paper figures

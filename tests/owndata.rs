@@ -313,3 +313,29 @@ fn the_clis_json_input_loads_like_a_file() {
     let e = load("{\"x0\": [[1]], \"u0\": [], \"poles\": [0.5], \"methd\": 1}", "in.json", CsvOptions::default()).unwrap_err().to_string();
     assert!(e.contains("methd"), "{e}");
 }
+
+/// The residual panel of state 0 of `out`, as SVG text.
+fn residual_svg(out: &IdentifyOutput) -> String {
+    use plotters::prelude::{IntoDrawingArea, SVGBackend};
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (500, 220)).into_drawing_area();
+        let style = ddpp::figures::Style::svg();
+        ddpp::figures::timeseries::draw(&root, &ddpp::figures::from_identify::residuals(out, 0), &style).unwrap();
+        root.present().unwrap();
+    }
+    svg
+}
+
+#[test]
+fn without_a_sampling_period_the_residuals_are_drawn_against_sample_numbers() {
+    let (text, _, _) = linear_csv(2, 1, 60, 5);
+    let out = run(&text, |_| {}).unwrap();
+    assert!(out.data.sampling_period_source.starts_with("none"), "{}", out.data.sampling_period_source);
+    let svg = residual_svg(&out);
+    assert!(svg.contains("\nsample k\n</text>") && !svg.contains("time (s)"), "x axis of a record without h");
+    // With h the axis is time in seconds.
+    let out = run(&text, |r| r.sampling_period = Some(0.05)).unwrap();
+    let svg = residual_svg(&out);
+    assert!(svg.contains("\ntime (s)\n</text>") && !svg.contains("sample k"), "x axis of a record with h");
+}

@@ -43,7 +43,8 @@ pub fn pole_map(out: &IdentifyOutput) -> PoleMap<'_> {
 pub fn residuals(out: &IdentifyOutput, state: usize) -> TimeSeries<'_> {
     let r = &out.residuals;
     let name = out.data.states.get(state).cloned().unwrap_or_else(|| format!("x{}", state + 1));
-    let unit_note = if out.data.sampling_period_source.starts_with("none") { " (no sampling period: time in samples)" } else { "" };
+    let in_samples = out.data.sampling_period_source.starts_with("none");
+    let unit_note = if in_samples { " (no sampling period: x in samples)" } else { "" };
     let prefilter = if r.prefilter_order > 1 { format!(", prefilter M = {}", r.prefilter_order) } else { String::new() };
     TimeSeries {
         title: format!("Residual of {name}: x(k+1) − Âx(k) − B̂u(k), {}{prefilter}{unit_note}", out.label),
@@ -52,5 +53,6 @@ pub fn residuals(out: &IdentifyOutput, state: usize) -> TimeSeries<'_> {
         lines: vec![Line::new(format!("{} (RMS {})", out.label, crate::error::Sig(r.rms.get(state).copied().unwrap_or(f64::NAN), 3)), &r.time, Samples::channel(&r.values.data, r.values.width, state), palette::BLUE).width(1.2)],
         band: None,
         log_y: false,
+        x_in_samples: in_samples,
     }
 }

@@ -63,6 +63,7 @@ pub fn noise<'a>(run: &'a RunResult, config: &Config, state_index: usize) -> Tim
         ],
         band: window_band(config),
         log_y: false,
+        x_in_samples: false,
     }
 }
 
@@ -81,6 +82,7 @@ pub fn excitation<'a>(run: &'a RunResult, config: &Config, input: usize) -> Time
         ],
         band: window_band(config),
         log_y: false,
+        x_in_samples: false,
     }
 }
 
@@ -94,7 +96,7 @@ pub fn response<'a>(run: &'a RunResult, config: &Config, state_index: usize) -> 
         lines.push(Line::new("measured", &run.time, channel(&run.measured, state_index), palette::LIGHT_GREY).width(1.0));
     }
     lines.push(Line::new("true", &run.time, channel(&run.states, state_index), palette::GREEN).width(1.6));
-    TimeSeries { title: format!("{name} ({what})"), quantity: name, unit: unit.to_string(), lines, band: window_band(config), log_y: false }
+    TimeSeries { title: format!("{name} ({what})"), quantity: name, unit: unit.to_string(), lines, band: window_band(config), log_y: false, x_in_samples: false }
 }
 
 /// Fig. 5: the pole map of subsystem `subsystem` (0 or 1): its desired poles, the initial gain's

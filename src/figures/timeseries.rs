@@ -138,6 +138,8 @@ pub struct TimeSeries<'a> {
     pub band: Option<[f64; 2]>,
     /// Logarithmic y axis (non-positive values are skipped).
     pub log_y: bool,
+    /// The x values count samples k, not seconds (a record without a sampling period).
+    pub x_in_samples: bool,
 }
 
 /// Draws the panel on `area` and returns where the data went.
@@ -288,7 +290,7 @@ fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, figure: &TimeSerie
     draw_band_edges(&screen, style, &layout, figure.band)?;
     draw_lines(&screen, style, &layout, figure)?;
     axes::draw_frame(&screen, style, &layout, &x_ticks, &y_ticks)?;
-    let x_title = axes::axis_title("time", "s", x_ticks.exponent);
+    let x_title = if figure.x_in_samples { axes::axis_title("sample k", "", x_ticks.exponent) } else { axes::axis_title("time", "s", x_ticks.exponent) };
     let y_title = axes::axis_title(&figure.quantity, &figure.unit, y_ticks.exponent);
     // The y title is centred on the plot area and may use the panel's height around it.
     let centre = (plot.top + plot.bottom) / 2.0;
@@ -407,6 +409,7 @@ mod tests {
             lines: vec![Line::new("sin", &t, &v, palette::BLUE)],
             band: Some([2.0, 8.0]),
             log_y: false,
+            x_in_samples: false,
         };
         let (svg, layout) = render(&fig, (600, 300));
         let p = layout.plot;
