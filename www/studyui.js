@@ -329,12 +329,39 @@ export function attachStudies(host) {
       if (!study.summary) placeholders(SWEEP_METRICS.flatMap((k) => [1, 2].map((s) => `fig-sweep-${k}-sub${s}`)), 'press “Run sweep” to fill this', force);
       return;
     }
+    renderSweepTable(study);
     for (const k of SWEEP_METRICS) {
       for (const s of [0, 1]) {
         const canvas = byId(`fig-sweep-${k}-sub${s + 1}`);
         drawStudyCanvas(canvas, `${study.version}`, force, (dpr) => ({ layout: study.acc.draw(canvas, s, k, dpr), kind: `sweep-${METRICS[k]}-`, index: s + 1 }));
       }
     }
+  }
+
+  /** The medians behind the sweep's δλ(Ad) curves, one row per value (the figures' text alternative). */
+  function renderSweepTable(study) {
+    const table = byId('sweep-table');
+    const summary = study.summary;
+    const key = `${study.version}`;
+    if (!table || table.dataset.key === key || !summary || !Array.isArray(summary.points)) return;
+    table.dataset.key = key;
+    const byM = summary.axis === 'prefilterOrder';
+    const labels = summary.points[0]?.curves?.map((c) => String(c.label)) ?? [];
+    const median = (curve, s) => curve?.subsystems?.[s]?.metrics?.[0]?.median;
+    const value = (p) => {
+      const v = byM ? `M = ${p.value}` : `${fmt(p.value)}×`;
+      const marks = [byM && p.value === summary.best ? 'best' : null, p.value === summary.current ? 'current' : null].filter(Boolean);
+      return marks.length ? `${v} (${marks.join(', ')})` : v;
+    };
+    const cell = (curve) => {
+      const [a, b] = [median(curve, 0), median(curve, 1)];
+      return el('td', { text: `${typeof a === 'number' ? fmt(a) : '–'} · ${typeof b === 'number' ? fmt(b) : '–'}` });
+    };
+    table.replaceChildren(
+      el('caption', { text: `δλ(Ad), median over ${summary.seeds} seeds at each ${byM ? 'prefilter order' : 'noise factor'}: subsystem 1 · subsystem 2` }),
+      el('thead', {}, [el('tr', {}, [el('th', { text: byM ? 'prefilter order' : 'noise factor', attrs: { scope: 'col' } }), ...labels.map((l) => el('th', { text: l, attrs: { scope: 'col' } }))])]),
+      el('tbody', {}, summary.points.map((p) => el('tr', {}, [el('th', { text: value(p), attrs: { scope: 'row' } }), ...labels.map((l) => cell(p.curves?.find((c) => c.label === l)))]))),
+    );
   }
 
   // ---- shared ----

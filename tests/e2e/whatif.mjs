@@ -156,6 +156,17 @@ export async function runWhatIf(browser, url) {
     const best = await page.textContent('#sweep-best');
     assert(best.includes(`M = ${cliSweep.best}`), `"${best}"`);
     assert(await painted(page, 'fig-sweep-0-sub1'), 'the sweep figure is blank');
+    // The text alternative: one row per M, the CLI's TLS+PF median of δλ(Ad1), the best M marked.
+    const rows = await page.$$eval('#sweep-table tbody tr', (trs) => trs.map((tr) => [...tr.children].map((c) => c.textContent)));
+    const heads = await page.$$eval('#sweep-table thead th', (ths) => ths.map((t) => t.textContent));
+    assert(rows.length === 8, `${rows.length} table rows for 8 values`);
+    const col = heads.indexOf('TLS+PF');
+    assert(col > 0, `no TLS+PF column: ${heads}`);
+    const bestRow = rows.find((r) => r[0].includes('(best'));
+    assert(bestRow && bestRow[0].startsWith(`M = ${cliSweep.best} `), `best row ${bestRow?.[0]}`);
+    const cliMedian = cliSweep.points[cliSweep.best - 1].curves.find((c) => c.label === 'TLS+PF').subsystems[0].metrics[0].median;
+    const shown = Number(bestRow[col].split(' · ')[0]);
+    assert(Math.abs(shown - cliMedian) <= 1e-2 * cliMedian, `table ${bestRow[col]} vs the CLI's ${cliMedian}`);
     const n = await renderCount(page);
     await page.click('#sweep-use-best');
     await waitForRender(page, n);
