@@ -1,8 +1,9 @@
-//! Speed benchmarks (`cargo bench`): the targets of issue 2, measured as the median of many
-//! timed batches (machines here are shared and noisy, so these are not tests).
+//! Speed benchmarks (`cargo bench`), measured as the median of many timed batches (machines
+//! here are shared and noisy, so these are not tests).
 //!
-//! Targets (2-core machine, release): full experiment ≤ 2 ms; solve-and-metrics ≤ 0.3 ms;
-//! `ddpp table2 --seeds 100` ≤ 1 s.
+//! Targets (2-core machine, release): full experiment ≤ 2 ms and the solve-and-metrics stage
+//! ≤ 0.3 ms (set in issue 2 for LS, TLS and TLS+PF; a run now also solves the 2-step baseline
+//! and assesses informativity); `ddpp table2 --seeds 100` ≤ 0.25 s on every core (issue 8).
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -44,7 +45,7 @@ fn main() {
     let cfg = Config::default();
 
     if want("experiment") {
-        bench("full experiment (simulate + LS/TLS/TLS+PF ×2 + metrics)", budget, || {
+        bench("full experiment (simulate + LS/TLS/TLS+PF/2-step/2-step+PF ×2 + metrics)", budget, || {
             let mut lab = Lab::new();
             black_box(lab.run(black_box(&cfg)).ok());
         });
@@ -79,7 +80,7 @@ fn main() {
         let b = cfg.clone();
         let mut flip = false;
         // A new noise draw keeps the trajectory (feedback from the true state) but changes the
-        // data, so all four factorisations, six solves and the metrics are recomputed.
+        // data, so all four factorisations, the ten solves and the metrics are recomputed.
         bench("solve-and-metrics, new noise (nothing cached but the trajectory)", budget, || {
             flip = !flip;
             black_box(lab.run(if flip { &a } else { &b }).ok());

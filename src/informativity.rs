@@ -169,7 +169,7 @@ pub fn assess(x0: &DMatrix<f64>, u0: &DMatrix<f64>, order: usize, input_names: &
     }
 
     // Block Hankel test of U0Φ to depth n + 1 (or as deep as the window allows).
-    let uf = filtered_columns(&inputs, order); // L × m
+    let uf = z.columns(n, m); // U0Φ, L × m: the last m columns of [X0P2Φ; U0Φ]ᵀ
     let wanted = n + 1;
     let feasible = (length + 1) / (m + 1); // L − d + 1 ≥ m d
     let depth = wanted.min(feasible);
@@ -184,17 +184,24 @@ pub fn assess(x0: &DMatrix<f64>, u0: &DMatrix<f64>, order: usize, input_names: &
         let ht = DMatrix::from_fn(columns, rows, |k, c| uf[(k + c / m, c % m)]);
         let r = ht.qr().r();
         // One tolerance for every depth, from the whole Hankel matrix.
-        let top = svd(&r)?.s.first().copied().unwrap_or(0.0);
+        let whole = svd(&r)?.s;
+        let top = whole.first().copied().unwrap_or(0.0);
         let tol = rows.max(columns) as f64 * f64::EPSILON * top;
         // H_d over the same columns is the first m d rows of H, whose triangular factor is the
-        // leading m d × m d block of R.
-        for d in 1..=depth {
-            let lead = r.view((0, 0), (m * d, m * d)).into_owned();
-            let s = svd(&lead)?.s;
-            if top > 0.0 && s.iter().all(|&x| x > tol) {
-                excitation_order = d;
-            } else {
-                break;
+        // leading m d × m d block of R. Its smallest singular value is at least that of the
+        // whole (a subset of the columns of Hᵀ), so when the whole has full rank every depth
+        // does and only a rank-deficient whole is searched depth by depth.
+        if top > 0.0 && whole.len() == rows && whole.iter().all(|&x| x > tol) {
+            excitation_order = depth;
+        } else {
+            for d in 1..=depth {
+                let lead = r.view((0, 0), (m * d, m * d)).into_owned();
+                let s = svd(&lead)?.s;
+                if top > 0.0 && s.iter().all(|&x| x > tol) {
+                    excitation_order = d;
+                } else {
+                    break;
+                }
             }
         }
         if columns < available {

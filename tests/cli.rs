@@ -368,8 +368,9 @@ fn an_oversized_or_binary_file_is_refused_by_name_without_being_read_whole() {
     let (code, out, err) = ddpp(&["identify", big.to_str().unwrap()], None);
     assert_eq!(code, 2, "{out}");
     assert!(err.contains("big.csv cannot be read") && err.contains("20 MiB") && err.contains("MAX_BYTES"), "{err}");
-    // The same limit on standard input.
-    let (code, _, err) = ddpp(&["identify", "-"], Some(&"1,2\n".repeat(ddpp::dataset::MAX_BYTES / 4 + 1)));
+    // The same limit on standard input (exactly one byte over, so the child reads all of it
+    // and the writer never meets a closed pipe).
+    let (code, _, err) = ddpp(&["identify", "-"], Some(&"1".repeat(ddpp::dataset::MAX_BYTES + 1)));
     assert_eq!(code, 2);
     assert!(err.contains("- cannot be read") && err.contains("20 MiB"), "{err}");
     // Not text: the byte offset where it stops being UTF-8.
@@ -377,6 +378,6 @@ fn an_oversized_or_binary_file_is_refused_by_name_without_being_read_whole() {
     std::fs::write(&bin, b"a,b\n1,\xff\n").unwrap();
     let (code, _, err) = ddpp(&["identify", bin.to_str().unwrap()], None);
     assert_eq!(code, 2);
-    assert!(err.contains("bin.csv cannot be read: it is not UTF-8 text (byte 6)"), "{err}");
+    assert!(err.contains("bin.csv cannot be read: it is not UTF-8 text (at byte offset 6)"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }

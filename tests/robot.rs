@@ -196,6 +196,13 @@ fn the_two_step_solves_report_the_informativity_of_their_own_window_and_order() 
         }
         assert_eq!(seen, 2);
     }
+    // A lab that ran another window first must not hand that window's assessment on.
+    let mut lab = Lab::new();
+    lab.run(&c).unwrap();
+    let mut moved = c.clone();
+    moved.experiment.window.start = 20;
+    moved.experiment.window.length = 300;
+    assert_eq!(lab.run(&moved).unwrap(), ddpp::run(&moved).unwrap(), "a cached assessment of another window was reused");
 }
 
 #[test]

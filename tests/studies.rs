@@ -136,3 +136,39 @@ fn the_paper_marks_only_the_papers_setting() {
     m.solver.prefilter.order = 8;
     assert!(!ddpp::studies::is_paper_setting(&m), "TLS+PF at M = 8 is not column (d)");
 }
+
+#[test]
+fn table2_equals_a_plain_loop_of_full_runs_over_its_columns() {
+    // table2 runs lean labs in its own column order, with the chirp's trajectory cached across
+    // seeds; every cell must be what plain runs of the presets give.
+    let seeds = 4;
+    let t = ddpp::studies::table2(seeds, ddpp::config::TargetKind::Canonical, None).unwrap();
+    let presets = ddpp::config::presets();
+    for (col, p) in presets.iter().enumerate() {
+        let mut per_metric: Vec<Vec<f64>> = vec![Vec::new(); 10];
+        for j in 0..seeds {
+            let mut c = p.config.clone();
+            c.experiment.seeds = ddpp::studies::seeds_for(j);
+            let r = ddpp::run(&c).unwrap();
+            let (s1, s2) = (&r.subsystems[0], &r.subsystems[1]);
+            let row = if col == 0 {
+                ddpp::studies::metric_values(&s1.initial, &s2.initial)
+            } else {
+                let (a, b) = (r.selected_metrics(0).unwrap(), r.selected_metrics(1).unwrap());
+                let (x, y) = (ddpp::studies::metric_values(&a, &a), ddpp::studies::metric_values(&b, &b));
+                std::array::from_fn(|k| if k < 5 { x[k] } else { y[k] })
+            };
+            for (k, v) in row.iter().enumerate() {
+                per_metric[k].push(*v);
+            }
+        }
+        for (k, metric) in ddpp::studies::METRICS.iter().enumerate() {
+            let v = &mut per_metric[k];
+            v.sort_by(f64::total_cmp);
+            let cell = t.rows.iter().find(|r| r.column == ddpp::config::COLUMNS[col] && r.metric == *metric).unwrap();
+            assert_eq!(cell.median, ddpp::studies::percentile(v, 0.5), "{} {metric}", p.id);
+            assert_eq!(cell.p10, ddpp::studies::percentile(v, 0.1), "{} {metric}", p.id);
+            assert_eq!(cell.p90, ddpp::studies::percentile(v, 0.9), "{} {metric}", p.id);
+        }
+    }
+}

@@ -11,11 +11,11 @@ fn read(path: &str) -> std::io::Result<String> {
     source.take(limit as u64 + 1).read_to_end(&mut bytes)?;
     if bytes.len() > limit {
         return Err(std::io::Error::other(format!(
-            "it is larger than the limit of {} MiB (MAX_BYTES); use a shorter record",
+            "it is larger than the limit of {} MiB (MAX_BYTES); use a smaller file",
             limit / (1024 * 1024)
         )));
     }
-    String::from_utf8(bytes).map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, format!("it is not UTF-8 text (byte {})", e.utf8_error().valid_up_to())))
+    String::from_utf8(bytes).map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, format!("it is not UTF-8 text (at byte offset {})", e.utf8_error().valid_up_to())))
 }
 
 fn main() {

@@ -66,7 +66,6 @@ pub fn window_data(measured: &DMatrix<f64>, inputs: &DMatrix<f64>, sub: usize, s
     (x0, u0)
 }
 
-/// Per-subsystem solves and metrics (the part of a run after the data exist).
 /// A factorisation kept between runs of a [`Lab`], valid while the data do not change.
 #[derive(Debug, Clone)]
 struct CachedFactorization {
@@ -313,7 +312,10 @@ fn simulation_inputs(v: &ValidConfig) -> SimulationInputs {
         substeps: e.substeps,
         excitation: e.excitation.clone(),
         // A chirp draws nothing: its trajectory does not depend on the excitation seed.
-        excitation_seed: if e.excitation.kind == crate::config::ExcitationKind::Random { e.seeds.excitation } else { 0 },
+        excitation_seed: match e.excitation.kind {
+            crate::config::ExcitationKind::Random => e.seeds.excitation,
+            crate::config::ExcitationKind::Chirp => 0,
+        },
         measured_noise: (e.feedback == Feedback::Measured).then_some((v.noise_std, e.seeds.noise)),
     }
 }

@@ -44,7 +44,7 @@ pub fn residuals(out: &IdentifyOutput, state: usize) -> TimeSeries<'_> {
     let r = &out.residuals;
     let name = out.data.states.get(state).cloned().unwrap_or_else(|| format!("x{}", state + 1));
     let in_samples = out.data.sampling_period_source.starts_with("none");
-    let unit_note = if in_samples { " (no sampling period: x in samples)" } else { "" };
+    let unit_note = if in_samples { " (no sampling period: time axis in samples)" } else { "" };
     let prefilter = if r.prefilter_order > 1 { format!(", prefilter M = {}", r.prefilter_order) } else { String::new() };
     TimeSeries {
         title: format!("Residual of {name}: x(k+1) − Âx(k) − B̂u(k), {}{prefilter}{unit_note}", out.label),
