@@ -17,6 +17,7 @@ let failure = '';
 const ready = loadEngine()
   .then(studyApi)
   .then((api) => {
+    warmUp(api);
     post({ type: 'ready' });
     return api;
   }, (e) => {
@@ -24,6 +25,23 @@ const ready = loadEngine()
     post({ type: 'unavailable', message: failure });
     return null;
   });
+
+/**
+ * Seeds of the warm-up run (noise only: one simulation, then a solve stage per seed, ~0.1 s).
+ * The engine first runs WebAssembly through a quick baseline compiler and optimises a function
+ * only once it has run for a while; without this, the first study on a page spends much of its
+ * time in baseline code (a 1000-seed Monte Carlo took 1.04 s instead of 0.6 s).
+ */
+const WARM_UP_SEEDS = 150;
+
+/** Runs the default configuration over a few seeds before the first study; the result is dropped. */
+function warmUp(api) {
+  try {
+    api.runSeeds({}, 'noise', 0, WARM_UP_SEEDS);
+  } catch {
+    // A failure here is reported by the first real request instead.
+  }
+}
 
 /** True once the module has trapped in this worker. */
 let trapped = false;
