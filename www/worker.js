@@ -27,7 +27,7 @@ const ready = loadEngine()
   });
 
 /**
- * Seeds of the warm-up run (noise only: one simulation, then a solve stage per seed, ~0.1 s).
+ * Seeds of the warm-up run (noise only: one simulation, then a solve stage per seed: 0.1–0.3 s).
  * The engine first runs WebAssembly through a quick baseline compiler and optimises a function
  * only once it has run for a while; without this, the first study on a page spends much of its
  * time in baseline code (a 1000-seed Monte Carlo took 1.04 s instead of 0.6 s).
