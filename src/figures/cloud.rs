@@ -27,7 +27,7 @@ use plotters::style::text_anchor::{HPos, VPos};
 
 use super::axes;
 use super::legend::{self, Entry, Swatch};
-use super::marks::{self, fill_rect, Marker};
+use super::marks::{self, Marker};
 use super::palette;
 use super::polemap::{draw_reference, DISC_HALF, DISC_HALF_MAX};
 use super::text::{self, Label};
@@ -138,10 +138,7 @@ fn domain(figure: &PoleCloud<'_>) -> (f64, f64, f64) {
 const DESIRED_SIZE: f64 = 12.0;
 
 fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, figure: &PoleCloud<'_>, style: &Style) -> Result<Layout, DrawingAreaErrorKind<DB::ErrorType>> {
-    let (xr, yr) = area.get_pixel_range();
-    let bounds = PixelRect { left: f64::from(xr.start), top: f64::from(yr.start), right: f64::from(xr.end), bottom: f64::from(yr.end) };
-    let screen = area.use_screen_coord();
-    fill_rect(&screen, &bounds, palette::BACKGROUND, 1.0)?;
+    let (bounds, screen) = marks::cleared(area)?;
 
     let pad = style.px(6.0);
     let small = style.small_px();

@@ -168,10 +168,7 @@ const LABEL_SWATCH: f64 = 14.0;
 const LABEL_GAP: f64 = 5.0;
 
 fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, figure: &Distribution, style: &Style) -> Result<Layout, DrawingAreaErrorKind<DB::ErrorType>> {
-    let (xr, yr) = area.get_pixel_range();
-    let bounds = PixelRect { left: f64::from(xr.start), top: f64::from(yr.start), right: f64::from(xr.end), bottom: f64::from(yr.end) };
-    let screen = area.use_screen_coord();
-    fill_rect(&screen, &bounds, palette::BACKGROUND, 1.0)?;
+    let (bounds, screen) = marks::cleared(area)?;
 
     let pad = style.px(6.0);
     let small = style.small_px();

@@ -383,6 +383,19 @@ pub(crate) fn ring<DB: DrawingBackend>(screen: &DrawingArea<DB, Shift>, style: &
     screen.draw(&Circle::new(to_backend(c), style.px(radius).round().max(2.0) as i32, shape))
 }
 
+/// The pixel bounds of a chart's area and its screen-coordinate view.
+pub(crate) type Cleared<DB> = (PixelRect, DrawingArea<DB, Shift>);
+
+/// The start of every chart: the pixel bounds of `area` and a screen-coordinate view of it,
+/// filled with the background.
+pub(crate) fn cleared<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>) -> Result<Cleared<DB>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let (xr, yr) = area.get_pixel_range();
+    let bounds = PixelRect { left: f64::from(xr.start), top: f64::from(yr.start), right: f64::from(xr.end), bottom: f64::from(yr.end) };
+    let screen = area.use_screen_coord();
+    fill_rect(&screen, &bounds, super::palette::BACKGROUND, 1.0)?;
+    Ok((bounds, screen))
+}
+
 /// Fills the rectangle `r` (backend pixels) with `color` at `opacity`.
 pub(crate) fn fill_rect<DB: DrawingBackend>(screen: &DrawingArea<DB, Shift>, r: &PixelRect, color: Color, opacity: f64) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     if r.is_empty() {

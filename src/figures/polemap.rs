@@ -23,7 +23,7 @@ use plotters::prelude::{DrawingArea, DrawingAreaErrorKind, DrawingBackend};
 use plotters::style::text_anchor::{HPos, VPos};
 
 use super::axes;
-use super::marks::{self, fill_rect, Dash, Marker, Pen, Stroke};
+use super::marks::{self, Dash, Marker, Pen, Stroke};
 use super::palette;
 use super::text::{self, Label};
 use super::{Color, FigureError, Layout, PixelRect, Style};
@@ -156,10 +156,7 @@ fn legend_columns(style: &Style, items: &[Entry], avail: f64) -> (usize, [f64; 2
 }
 
 fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, map: &PoleMap<'_>, style: &Style) -> Result<Layout, DrawingAreaErrorKind<DB::ErrorType>> {
-    let (xr, yr) = area.get_pixel_range();
-    let bounds = PixelRect { left: f64::from(xr.start), top: f64::from(yr.start), right: f64::from(xr.end), bottom: f64::from(yr.end) };
-    let screen = area.use_screen_coord();
-    fill_rect(&screen, &bounds, palette::BACKGROUND, 1.0)?;
+    let (bounds, screen) = marks::cleared(area)?;
 
     let pad = style.px(6.0);
     let small = style.small_px();

@@ -137,10 +137,7 @@ fn signed(v: f64, decimals: usize) -> String {
 }
 
 fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, frame: &RobotFrame, style: &Style) -> Result<Layout, DrawingAreaErrorKind<DB::ErrorType>> {
-    let (xr, yr) = area.get_pixel_range();
-    let bounds = PixelRect { left: f64::from(xr.start), top: f64::from(yr.start), right: f64::from(xr.end), bottom: f64::from(yr.end) };
-    let screen = area.use_screen_coord();
-    fill_rect(&screen, &bounds, palette::BACKGROUND, 1.0)?;
+    let (bounds, screen) = marks::cleared(area)?;
 
     let g = frame.geometry.usable();
     let finite = frame.state.iter().all(|v| v.is_finite());

@@ -21,7 +21,7 @@ use plotters::style::text_anchor::{HPos, VPos};
 
 use super::axes;
 use super::legend::{self, Entry, Swatch};
-use super::marks::{self, fill_polygon, fill_rect, Dash, Marker, Pen, Stroke};
+use super::marks::{self, fill_polygon, Dash, Marker, Pen, Stroke};
 use super::palette;
 use super::text::{self, Label};
 use super::{Color, FigureError, Layout, PixelRect, Style};
@@ -173,10 +173,7 @@ fn entries(figure: &SweepChart) -> Vec<Entry> {
 }
 
 fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, figure: &SweepChart, style: &Style) -> Result<Layout, DrawingAreaErrorKind<DB::ErrorType>> {
-    let (xr, yr) = area.get_pixel_range();
-    let bounds = PixelRect { left: f64::from(xr.start), top: f64::from(yr.start), right: f64::from(xr.end), bottom: f64::from(yr.end) };
-    let screen = area.use_screen_coord();
-    fill_rect(&screen, &bounds, palette::BACKGROUND, 1.0)?;
+    let (bounds, screen) = marks::cleared(area)?;
 
     let pad = style.px(6.0);
     let small = style.small_px();

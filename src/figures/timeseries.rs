@@ -235,10 +235,7 @@ fn plan_header(figure: &TimeSeries<'_>, style: &Style, bounds: &PixelRect) -> Le
 }
 
 fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, figure: &TimeSeries<'_>, style: &Style) -> Result<Layout, DrawingAreaErrorKind<DB::ErrorType>> {
-    let (xr, yr) = area.get_pixel_range();
-    let bounds = PixelRect { left: f64::from(xr.start), top: f64::from(yr.start), right: f64::from(xr.end), bottom: f64::from(yr.end) };
-    let screen = area.use_screen_coord();
-    fill_rect(&screen, &bounds, palette::BACKGROUND, 1.0)?;
+    let (bounds, screen) = super::marks::cleared(area)?;
 
     let pad = style.px(6.0);
     let small = style.small_px();
