@@ -127,11 +127,7 @@ export function attachStudies(host) {
       keepAccumulator: true,
       onProgress: (p) => progress('mc', p, runner),
       onSummary: host.guarded((summary, info) => {
-        adopt(study, info.accumulator);
-        study.summary = summary;
-        study.config = started.config;
-        study.started = started;
-        study.version += 1;
+        takeSummary(study, summary, info, started);
         drawMonteCarlo(true);
         refresh();
       }),
@@ -280,11 +276,7 @@ export function attachStudies(host) {
       keepAccumulator: true,
       onProgress: (p) => progress('sweep', p, runner),
       onSummary: host.guarded((summary, info) => {
-        adopt(study, info.accumulator);
-        study.summary = summary;
-        study.config = started.config;
-        study.started = started;
-        study.version += 1;
+        takeSummary(study, summary, info, started);
         showBest(summary);
         drawSweep(true);
         refresh();
@@ -376,6 +368,15 @@ export function attachStudies(host) {
     if (d.layout) drawn.set(canvas, { ...d, dpr });
     else drawn.delete(canvas);
     drawnVersion.set(canvas, full);
+  }
+
+  /** Takes a partial or final summary of a running study, with the accumulator it draws from. */
+  function takeSummary(study, summary, info, started) {
+    adopt(study, info.accumulator);
+    study.summary = summary;
+    study.config = started.config;
+    study.started = started;
+    study.version += 1;
   }
 
   /** Takes a study's outcome: its last summary (every merged seed) and the accumulator it kept, or none after the page's module trapped. */
