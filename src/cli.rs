@@ -699,8 +699,15 @@ fn identify_request(args: &[String], mut r: crate::identify::DatasetRequest) -> 
         r.ad = None;
         r.bd = None;
     } else if r.states.len() != r.poles.as_ref().map(Vec::len).unwrap_or(r.states.len()) && r.ad.is_none() {
-        // Columns chosen on the command line: the suggested poles no longer fit.
-        return Err(Error::invalid("--poles", format!("is needed: {} states are chosen, so {} desired poles (e.g. --poles {})", r.states.len(), r.states.len(), crate::identify::default_poles(r.states.len()).iter().map(|p| crate::design::format_complex(p.to_complex())).collect::<Vec<_>>().join(","))));
+        // The suggested (or the file's own) poles do not fit the states.
+        let n = r.states.len();
+        let example = crate::identify::default_poles(n).iter().map(|p| crate::design::format_complex(p.to_complex())).collect::<Vec<_>>().join(",");
+        let given = r.poles.as_ref().map(Vec::len).unwrap_or(0);
+        return Err(if flag_value(args, "--states")?.is_some() {
+            Error::invalid("--poles", format!("is needed: {n} states are chosen, so {n} desired poles (e.g. --poles {example})"))
+        } else {
+            Error::invalid("poles", format!("lists {given} desired poles but the data have {n} states: give {n} (e.g. --poles {example})"))
+        });
     }
     if let Some(t) = flag_value(args, "--target")? {
         r.target = Some(match t.trim() {

@@ -34,7 +34,7 @@ use serde::{Deserialize, Serialize};
 use crate::config::{from_value_with_path, matrix_from_ragged, matrix_from_rows, parse_json, rows_of};
 use crate::dataset::{shorten, CsvOptions, Dataset};
 use crate::design::{canonical_pair, place_multi, validate_poles, Pole};
-use crate::error::{Error, Result, Sig};
+use crate::error::{Error, Num, Result, Sig};
 use crate::experiment::pairs;
 use crate::informativity::{assess, Informativity};
 use crate::linalg::{eigenvalues, matlab_sort, C64};
@@ -628,6 +628,29 @@ fn rms_rows(e: &DMatrix<f64>) -> Vec<f64> {
     (0..e.nrows()).map(|i| (e.row(i).norm_squared() / count).sqrt()).collect()
 }
 
+/// Largest magnitude of a recorded value: the decompositions square sums of up to
+/// [`crate::dataset::MAX_ROWS`] values, which overflow well before `f64::MAX`.
+pub const MAX_MAGNITUDE: f64 = 1e100;
+
+/// Refuses a value of the window (`channels × samples`, rows of the record from `start`)
+/// beyond [`MAX_MAGNITUDE`], naming its column and row.
+fn check_magnitude(window: &DMatrix<f64>, names: &[String], start: usize) -> Result<()> {
+    if let Some(pos) = window.iter().position(|x| x.abs() > MAX_MAGNITUDE) {
+        let (channel, k) = (pos % window.nrows(), pos / window.nrows());
+        let name = names.get(channel).map(String::as_str).unwrap_or("?");
+        return Err(Error::invalid(
+            name,
+            format!(
+                "row {}: {} is too large to compute with (at most {} in magnitude); rescale the column",
+                start + k,
+                Num(window[(channel, k)]),
+                Sig(MAX_MAGNITUDE, 1)
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Appends the informativity warnings to an error about data that do not determine the answer.
 fn with_diagnosis(e: Error, info: Option<&Informativity>) -> Error {
     let Some(info) = info.filter(|i| !i.warnings.is_empty()) else { return e };
@@ -788,6 +811,8 @@ pub fn identify_dataset(data: &Dataset, request: &DatasetRequest) -> Result<Iden
             u0[(j, k)] = *v;
         }
     }
+    check_magnitude(&x0, &request.states, start)?;
+    check_magnitude(&u0, &request.inputs, start)?;
     let order = request.prefilter_order;
     if order < 1 || order > length {
         return Err(Error::invalid("prefilterOrder", format!("must be between 1 and N = {length} (got {order})")));

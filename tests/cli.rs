@@ -291,6 +291,10 @@ fn identify_errors_name_the_flag_the_column_or_the_line() {
     let (code, _, err) = ddpp(&["identify", TWO_MASS, "--states", "p1_m,p2_m"], None);
     assert_eq!(code, 2);
     assert!(err.starts_with("error: --poles is needed: 2 states are chosen"), "{err}");
+    // A JSON record whose own poles do not fit its states is told so, not asked for a flag.
+    let (code, _, err) = ddpp(&["identify", "-"], Some(r#"{"x0": [[1, 1], [1, 2], [2, 1]], "u0": [[1], [2]], "poles": [0.5]}"#));
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: poles lists 1 desired poles but the data have 2 states: give 2"), "{err}");
     let (code, _, err) = ddpp(&["identify", TWO_MASS, "--method", "magic"], None);
     assert_eq!(code, 2);
     assert!(err.starts_with("error: --method must be one of ls, tls, bcls, mixed, wtls, twostep"), "{err}");

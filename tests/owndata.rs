@@ -339,3 +339,24 @@ fn without_a_sampling_period_the_residuals_are_drawn_against_sample_numbers() {
     let svg = residual_svg(&out);
     assert!(svg.contains("\ntime (s)\n</text>") && !svg.contains("sample k"), "x axis of a record with h");
 }
+
+#[test]
+fn a_value_too_large_to_compute_with_is_refused_naming_its_column_and_row() {
+    // 1e300 is finite, but sums of squares of it overflow inside the decompositions: refused
+    // in words before any of them runs (it used to end in "singular value decomposition of
+    // non-finite data", naming nothing).
+    let (text, _, _) = linear_csv(2, 1, 60, 5);
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let header: Vec<String> = lines[0].split(';').map(String::from).collect();
+    let mut cells: Vec<String> = lines[4].split(';').map(String::from).collect();
+    cells[1] = "-2e300".into();
+    lines[4] = cells.join(";");
+    let e = run(&lines.join("\n"), |_| {}).unwrap_err();
+    assert!(e.starts_with(&format!("{} row 3: -2e+300 is too large to compute with (at most 1e100 in magnitude)", header[1])), "{e}");
+    // Below the limit the limit does not refuse it: one huge cell swamps the record, and the
+    // solver says so in words (rank of [X0P2; U0]) instead of overflowing.
+    cells[1] = "1e99".into();
+    lines[4] = cells.join(";");
+    let e = run(&lines.join("\n"), |_| {}).unwrap_err();
+    assert!(!e.contains("too large") && e.contains("cannot determine the answer"), "{e}");
+}
