@@ -169,10 +169,13 @@ function readControl(field, input, parsePoles) {
     case 'int': {
       if (raw === '') throw new Error(emptyMessage(field, input));
       const v = Number(raw);
-      const max = field.max ?? Number.MAX_SAFE_INTEGER;
-      if (!Number.isInteger(v) || v < field.min || v > max) {
-        throw new Error(`${field.path} must be a whole number between ${field.min} and ${max} (got "${raw}")`);
+      if (field.max !== undefined) {
+        if (!Number.isInteger(v) || v < field.min || v > field.max) throw new Error(`${field.path} must be a whole number between ${field.min} and ${field.max} (got "${raw}")`);
+        return v;
       }
+      // The setting's own range is checked by the module; here only what a number can hold.
+      if (!Number.isInteger(v) || v < field.min) throw new Error(`${field.path} must be a whole number of at least ${field.min} (got "${raw}")`);
+      if (v > Number.MAX_SAFE_INTEGER) throw new Error(`${field.path} is far too large (got "${raw}")`);
       return v;
     }
     default: {

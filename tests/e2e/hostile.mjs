@@ -116,6 +116,17 @@ export async function runHostile(browser, url) {
     const n0 = await renderCount(page);
     await setValue(page, '#noise-scale', '1');
     await waitForRender(page, n0);
+    // A count's message states no range it does not have: beyond what a number holds it is
+    // "far too large"; within it, the module gives the setting's own range.
+    for (const [value, want] of [['18446744073709551615', 'experiment.samples is far too large'], ['200000', 'experiment.samples must be between 10 and 100000']]) {
+      await setValue(page, '#samples', value);
+      await settle(page);
+      const text = `${await page.textContent('#samples-error')} ${await page.textContent('#status')}`;
+      assert(text.includes(want), `#samples = ${value}: "${text.slice(0, 300)}"`);
+    }
+    const n1 = await renderCount(page);
+    await setValue(page, '#samples', '460');
+    await waitForRender(page, n1);
     await typeHostileValues(page, CONTROLS);
     for (const [id, value] of [['exc-kind', 'chirp'], ['target-kind', 'explicit']]) {
       const n = await renderCount(page);
