@@ -232,7 +232,7 @@ export function renderDiagnostics(table, list, result) {
     }
     body.append(el('tr', {}, [
       el('th', { text: 'eq. (46): RMS(VΦ) / RMS(V)', attrs: { scope: 'row' } }),
-      el('td', { cls: 'num', text: fmt(sub.excitationRatio, 3), attrs: { colspan: String(labels.length) } }),
+      el('td', { cls: 'num spanning', text: fmt(sub.excitationRatio, 3), attrs: { colspan: String(labels.length) } }),
     ]));
   });
   setChildren(table, [head, body]);
