@@ -45,4 +45,6 @@ node -e '
   fs.writeFileSync("pkg/package.json", JSON.stringify(p, null, 2) + "\n");
 '
 node scripts/pkg-stamp.mjs --write
+# The service worker's manifest names the new stamp (docs/deploy.md, "Offline use").
+node scripts/precache.mjs --write
 bash scripts/wasm-size.sh "$([ -x "$opt" ] || echo 'without wasm-opt')"
