@@ -1,8 +1,8 @@
 #!/usr/bin/env node
 // The offline manifest of the page: www/precache.js lists every file the page needs (path and
 // SHA-256), and the version the service worker (www/sw.js) caches them under. The version is a
-// SHA-256 of pkg/stamp.json and of every listed file, so a new pkg/ (a new stamp) or any changed
-// page file gives a new version, and www/precache.js changes with it: that byte change is what
+// SHA-256 of pkg/stamp.json, of www/sw.js and of every listed file, so a new pkg/ (a new stamp)
+// or any changed page file gives a new version, and www/precache.js changes with it: that byte change is what
 // makes the browser install the new service worker (docs/deploy.md, "Offline use").
 //
 //   node scripts/precache.mjs --write   (after changing www/ or pkg/; scripts/build.sh runs it)
@@ -49,6 +49,8 @@ export function manifest(root = ROOT) {
   const stamp = JSON.parse(stampBytes.toString('utf8')).inputs;
   const h = crypto.createHash('sha256');
   h.update(stampBytes);
+  // The worker's own code too: a new sw.js caches under a name of its own.
+  h.update(fs.readFileSync(path.join(root, 'www', 'sw.js')));
   for (const [f, d] of [...files, ...lazy]) h.update(`${f}\0${d}\n`);
   return { version: h.digest('hex').slice(0, 16), stamp: String(stamp).slice(0, 16), files, lazy };
 }

@@ -42,7 +42,9 @@ export function snippet(pageUrl, hash, panels, height) {
   const src = `${pageUrl}#${hash ? `${hash}&` : ''}${embed}`;
   const h = Math.max(200, Math.min(3000, Math.round(Number(height) || 700)));
   const attr = (s) => s.replace(/&/g, '&amp;').replace(/"/g, '&quot;').replace(/</g, '&lt;');
-  return `<iframe src="${attr(src)}" title="Data-driven pole placement lab" width="100%" height="${h}" style="border:0" loading="lazy"></iframe>`;
+  // The script (optional) sizes the iframe to its content (www/embed-parent.js); without it the height stays.
+  const sizer = new URL('embed-parent.js', pageUrl).href;
+  return `<iframe src="${attr(src)}" title="Data-driven pole placement lab" width="100%" height="${h}" style="border:0" loading="lazy" data-ddpp-autosize></iframe>\n<script src="${attr(sizer)}" defer></script>`;
 }
 
 /** Builds the snippet tool inside `box`: panel checkboxes, a height, the iframe text and a copy button. */

@@ -66,10 +66,17 @@ async function apply(worker) {
   return false;
 }
 
-/** Shows the state of `reg` once a worker controls the page or a new one waits. */
+/** Shows the state of `reg`: the version the page runs under, and whether a new one waits. */
 async function describe(reg) {
+  const worker = navigator.serviceWorker.controller ?? reg.active;
+  const p = statusLine();
+  let info = null;
+  if (worker) {
+    info = await ask(worker, 'version');
+    if (info && typeof info.version === 'string') p.dataset.version = info.version;
+  }
   if (reg.waiting && navigator.serviceWorker.controller) {
-    if (statusLine().dataset.state === 'update-waiting') return;
+    if (p.dataset.state === 'update-waiting') return;
     show('update-ready', 'An update of this page is ready: it is used from the next load.', {
       label: 'Reload now',
       onClick: async () => {
@@ -78,12 +85,7 @@ async function describe(reg) {
     });
     return;
   }
-  const worker = navigator.serviceWorker.controller ?? reg.active;
-  if (!worker) return;
-  const info = await ask(worker, 'version');
-  const p = statusLine();
-  if (info && typeof info.version === 'string') p.dataset.version = info.version;
-  if (['update-ready', 'update-waiting', 'update-failed'].includes(p.dataset.state)) return;
+  if (!worker || ['update-ready', 'update-waiting', 'update-failed'].includes(p.dataset.state)) return;
   show('ready', `Saved for offline use (version ${info?.version ?? '?'}).`);
 }
 

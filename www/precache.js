@@ -1,7 +1,7 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "07fc9b69cca0fffe",
+  version: "5b0499f88faaa510",
   stamp: "75dafb5877962c23",
   files: [
     ["www/app.js", "0c78cb67e8f6714b6b3acb22255f8ae96458617b88c20e9c249752a7e3d1bf1d"],
@@ -19,7 +19,7 @@ self.DDPP_PRECACHE = {
     ["www/interact.js", "d52621449ba9a58cbf284c0764b8f517cbd3765e063a92621ae43e5d16995bb5"],
     ["www/main.js", "ca14d5bc15fe081f115a3cea66a6a965893d1eb081048ec7a74707e7a118deb8"],
     ["www/manifest.webmanifest", "598206bd50d82e293c38fd154eee1b7488085bf6072bcf95e34fb68eb7741a32"],
-    ["www/offline.js", "f8e9ce19434dcbab6ab1b1c14c3bca300616f6eafa55c124074d12ea423d2e9a"],
+    ["www/offline.js", "14f7add9242b0b9434cf060af95d20e3e7c71018190a24ed99e179a33c363698"],
     ["www/owndata.css", "a1f4d3d9b9f29fdb719e13cb381d8436bbe57192c7433710ceba0eac549fc1be"],
     ["www/owndata.js", "12ec191633df98c8758ac4626f231fe4692f68c6f6911e572740001ada570473"],
     ["www/ownprotocol.js", "55d7de6f121a562dc28c59392c995f2685926417235290501e7458f546405137"],

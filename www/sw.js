@@ -75,15 +75,21 @@ async function precache() {
   const cache = await caches.open(CACHE);
   const others = await otherCaches();
   const unique = [...new Set(ENTRIES.values())];
-  await Promise.all(unique.map(async (entry) => {
-    const have = await cache.match(entry.url);
-    if (have && have.headers.get(DIGEST_HEADER) === entry.sha) return;
-    const old = await fromOtherVersion(entry, others);
-    if (old) return cache.put(entry.url, old);
-    if (entry.lazy) return undefined;
-    const res = await fetch(entry.url, { cache: 'reload', credentials: 'same-origin' });
-    return cache.put(entry.url, await verified(res, entry));
-  }));
+  try {
+    await Promise.all(unique.map(async (entry) => {
+      const have = await cache.match(entry.url);
+      if (have && have.headers.get(DIGEST_HEADER) === entry.sha) return;
+      const old = await fromOtherVersion(entry, others);
+      if (old) return cache.put(entry.url, old);
+      if (entry.lazy) return undefined;
+      const res = await fetch(entry.url, { cache: 'reload', credentials: 'same-origin' });
+      return cache.put(entry.url, await verified(res, entry));
+    }));
+  } catch (e) {
+    // The name is this worker's alone (the version covers sw.js), so no other worker uses it.
+    await caches.delete(CACHE);
+    throw e;
+  }
 }
 
 self.addEventListener('install', (event) => event.waitUntil(precache()));

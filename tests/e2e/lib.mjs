@@ -20,10 +20,14 @@ export const CHROMIUM_ARGS = [
   '--disable-component-update', '--disable-sync', '--disable-dev-shm-usage',
 ];
 
-/** Starts scripts/serve.mjs with PORT=0 (any free port) and resolves to {url, stop}. */
-export function startServer() {
+/**
+ * Starts scripts/serve.mjs with PORT=0 (any free port) and resolves to {url, stop}. It serves
+ * the tree its copy of the script sits in: `root` (default the checkout) must hold
+ * scripts/serve.mjs.
+ */
+export function startServer(root = ROOT) {
   return new Promise((resolve, reject) => {
-    const child = spawn(process.execPath, [path.join(ROOT, 'scripts', 'serve.mjs')], {
+    const child = spawn(process.execPath, [path.join(root, 'scripts', 'serve.mjs')], {
       env: { ...process.env, PORT: '0' },
       stdio: ['ignore', 'pipe', 'inherit'],
     });
@@ -84,7 +88,7 @@ export function renderCount(page) {
  * Runs in every page before its scripts: records Content-Security-Policy violations and the
  * own property names of Object.prototype at start, so tests can tell whether either changed.
  */
-const WATCH = () => {
+export const WATCH = () => {
   window.__csp = [];
   window.__protoBaseline = Object.getOwnPropertyNames(Object.prototype).sort().join(',');
   document.addEventListener('securitypolicyviolation', (e) => window.__csp.push(`${e.violatedDirective} ${e.blockedURI}`));

@@ -1,0 +1,184 @@
+// Browser checks of offline use (www/sw.js, www/offline.js, www/precache.js): after one visit
+// the page starts without the network and draws Table 2, and runs a Monte Carlo on its workers;
+// a new version on the server (a new pkg/stamp.json, the manifest rewritten as a deploy does) is
+// downloaded at the next online visit, used from the load after it, and the old cache deleted; a
+// deploy whose files do not match its manifest is not cached at all. They run on a copy of the
+// site in a temporary directory (www/, pkg/ and the two scripts), served by its own copy of
+// scripts/serve.mjs, so that the copy can be changed. e2e.mjs calls runOffline(browser);
+// `node run-offline.mjs` runs these checks alone.
+
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { execFileSync } from 'node:child_process';
+import { ROOT, TIMEOUT, WATCH, startServer, check, assert, until, waitForRender } from './lib.mjs';
+
+/** A copy of the site that can be served and changed: {dir, manifest(), write(), remove()}. */
+export function copySite() {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'ddpp-offline-'));
+  for (const d of ['www', 'pkg']) fs.cpSync(path.join(ROOT, d), path.join(dir, d), { recursive: true });
+  fs.mkdirSync(path.join(dir, 'scripts'));
+  for (const f of ['serve.mjs', 'precache.mjs']) fs.copyFileSync(path.join(ROOT, 'scripts', f), path.join(dir, 'scripts', f));
+  const script = path.join(dir, 'scripts', 'precache.mjs');
+  return {
+    dir,
+    /** Rewrites the copy's www/precache.js from its files, as a deploy does; returns the new version. */
+    write() {
+      execFileSync(process.execPath, [script, '--write'], { stdio: 'ignore' });
+      return this.version();
+    },
+    /** The version the copy's www/precache.js names. */
+    version() {
+      return /version: "([0-9a-f]+)"/.exec(fs.readFileSync(path.join(dir, 'www', 'precache.js'), 'utf8'))[1];
+    },
+    /** The files the copy's manifest precaches (paths from the site root). */
+    files() {
+      const text = fs.readFileSync(path.join(dir, 'www', 'precache.js'), 'utf8');
+      return [...text.slice(text.indexOf('files: ['), text.indexOf('lazy: [')).matchAll(/^ {4}\["([^"]+)", "[0-9a-f]{64}"\],$/gm)].map((m) => m[1]);
+    },
+    remove() {
+      fs.rmSync(dir, { recursive: true, force: true });
+    },
+  };
+}
+
+/** A page in `context` at `url` with the suite's watchers; problems (console errors, failed requests) go to `problems`. */
+async function open(context, url, problems) {
+  const page = await context.newPage();
+  page.setDefaultTimeout(TIMEOUT);
+  await page.addInitScript(WATCH);
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
+  page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
+  // A reload cuts off the requests of the page it replaces (net::ERR_ABORTED); a file missing
+  // offline fails otherwise (ERR_INTERNET_DISCONNECTED from the network, ERR_FAILED from the worker).
+  page.on('requestfailed', (r) => {
+    const why = r.failure()?.errorText ?? '';
+    if (!why.includes('ERR_ABORTED')) problems.push(`request failed: ${r.url()} (${why})`);
+  });
+  await page.goto(url);
+  await waitForRender(page, 0);
+  return page;
+}
+
+/** Waits until the offline status line is in `state` (and names `version`, when given). */
+function untilState(page, state, version) {
+  return until(page, ([s, v]) => {
+    const p = document.getElementById('offline-status');
+    return p && p.dataset.state === s && (!v || p.dataset.version === v);
+  }, [state, version ?? null]);
+}
+
+/** The names of the page origin's caches. */
+function cacheNames(page) {
+  return page.evaluate(() => caches.keys());
+}
+
+/** The δλ(Ad1) cell of the TLS+PF column (the first Table 2 result). */
+function firstCell(page) {
+  return page.$eval('#metrics td[data-col="TLS+PF"][data-metric="dlAd1"]', (td) => td.textContent);
+}
+
+/** All offline checks. */
+export async function runOffline(browser) {
+  const site = copySite();
+  const server = await startServer(site.dir);
+  const url = server.url;
+  const problems = [];
+  const context = await browser.newContext({ viewport: { width: 1400, height: 900 } });
+  let page;
+  let online;
+  const v1 = site.version();
+  try {
+    await check('offline: the first visit saves every file of the manifest under its version, and the page says so', async () => {
+      page = await open(context, url, problems);
+      await untilState(page, 'ready', v1);
+      await until(page, () => navigator.serviceWorker.controller !== null);
+      online = await firstCell(page);
+      assert(Number.isFinite(Number(online)), `δλ(Ad1) shows "${online}"`);
+      const names = await cacheNames(page);
+      assert(names.length === 1 && names[0].endsWith(` ${v1}`), `caches ${JSON.stringify(names)}, expected one of version ${v1}`);
+      const cached = await page.evaluate(async (name) => (await (await caches.open(name)).keys()).map((r) => new URL(r.url).pathname.slice(1)).sort(), names[0]);
+      const want = site.files().sort();
+      assert(JSON.stringify(cached) === JSON.stringify(want), `cached ${cached.length} files, the manifest lists ${want.length}: ${want.filter((f) => !cached.includes(f)).join(', ')} missing`);
+      assert(!cached.includes('pkg/ddpp_own_bg.wasm'), 'the own-data module was precached (it is cached on first use)');
+      assert(problems.length === 0, problems.join('; '));
+    });
+    if (!page) return;
+
+    await check('offline: without the network, a reload draws the first Table 2 result from the cache, with no failed request', async () => {
+      await context.setOffline(true);
+      assert(await page.evaluate(() => fetch('../pkg/stamp.json', { cache: 'no-store' }).then(() => 'reached', () => 'offline')) === 'offline', 'the network is still reachable');
+      problems.length = 0;
+      await page.reload();
+      await waitForRender(page, 0);
+      assert(await page.evaluate(() => performance.getEntriesByName('ddpp:first-results').length === 1), 'no ddpp:first-results mark');
+      const cell = await firstCell(page);
+      assert(cell === online, `δλ(Ad1) shows "${cell}" offline, "${online}" online`);
+      await untilState(page, 'ready', v1);
+      assert(problems.length === 0, problems.join('; '));
+    });
+
+    await check('offline: without the network, a Monte Carlo runs on the workers (their scripts come from the cache)', async () => {
+      await page.click('#tab-studies');
+      await page.fill('#mc-seeds', '20');
+      await page.click('#mc-run');
+      await until(page, () => !document.querySelector('#mc-run').disabled && window.ddpp.studies.studies.montecarlo.summary);
+      const r = await page.evaluate(() => ({ seeds: window.ddpp.studies.studies.montecarlo.summary.seeds, workers: window.ddpp.studies.runner.workersWork }));
+      assert(r.seeds === 20, `the summary is over ${r.seeds} seeds`);
+      assert(r.workers === true, 'the study ran without workers (their scripts did not load offline)');
+      assert(problems.length === 0, problems.join('; '));
+    });
+
+    let v2;
+    await check('offline: a new pkg/ (a new stamp) is downloaded at the next online visit, which says an update is ready', async () => {
+      await context.setOffline(false);
+      const stampFile = path.join(site.dir, 'pkg', 'stamp.json');
+      const stamp = JSON.parse(fs.readFileSync(stampFile, 'utf8'));
+      stamp.inputs = stamp.inputs.replace(/^./, (c) => (c === '0' ? '1' : '0'));
+      fs.writeFileSync(stampFile, `${JSON.stringify(stamp, null, 2)}\n`);
+      v2 = site.write();
+      assert(v2 !== v1, 'the manifest kept its version after the stamp changed');
+      await page.reload();
+      await waitForRender(page, 0);
+      await untilState(page, 'update-ready');
+      assert((await page.$eval('#offline-status', (p) => p.dataset.version)) === v1, 'the visit that found the update switched version under the page');
+      const names = await cacheNames(page);
+      assert(names.length === 2 && names.some((n) => n.endsWith(` ${v2}`)) && names.some((n) => n.endsWith(` ${v1}`)), `caches ${JSON.stringify(names)}`);
+    });
+
+    await check('offline: the next load runs the new version, the old cache is deleted, and it starts offline too', async () => {
+      await page.reload();
+      await untilState(page, 'ready', v2);
+      await waitForRender(page, 0);
+      const names = await cacheNames(page);
+      assert(names.length === 1 && names[0].endsWith(` ${v2}`), `caches ${JSON.stringify(names)}, expected only version ${v2}`);
+      await context.setOffline(true);
+      problems.length = 0;
+      await page.reload();
+      await waitForRender(page, 0);
+      await untilState(page, 'ready', v2);
+      assert((await firstCell(page)) === online, 'the first result differs under the new version');
+      assert(problems.length === 0, problems.join('; '));
+      await context.setOffline(false);
+    });
+
+    await check('offline: a deploy whose files do not match its manifest is not cached (the page works online, says so)', async () => {
+      fs.appendFileSync(path.join(site.dir, 'www', 'format.js'), '\n// changed after the manifest was written\n');
+      const fresh = await browser.newContext({ viewport: { width: 1400, height: 900 } });
+      try {
+        const own = [];
+        const p = await open(fresh, url, own);
+        await untilState(p, 'failed');
+        assert((await cacheNames(p)).every((n) => !n.endsWith(` ${v2}`)), 'a cache of the mismatching version was kept');
+        assert(Number.isFinite(Number(await firstCell(p))), 'the page did not work online');
+        assert(own.length === 0, own.join('; '));
+      } finally {
+        await fresh.close();
+      }
+    });
+  } finally {
+    await context.close();
+    server.stop();
+    site.remove();
+  }
+}
