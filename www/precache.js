@@ -1,7 +1,7 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "5b0499f88faaa510",
+  version: "db6c4b438c19651f",
   stamp: "75dafb5877962c23",
   files: [
     ["www/app.js", "0c78cb67e8f6714b6b3acb22255f8ae96458617b88c20e9c249752a7e3d1bf1d"],
@@ -38,7 +38,7 @@ self.DDPP_PRECACHE = {
     ["www/samples/two-mass.json", "eb0684689cc39166ff148fe879d61385e314b1777444c3a4fdb55eed00106cca"],
     ["www/studies.js", "516844a3670a6d45e747b08d2de6d0d4eaeb519fcaeb52db06b0c7f3d689ae1f"],
     ["www/studyui.js", "9658827442a1e374f8b1d72ec93e2bfd135416b309ee6e59d62ff6988dcc2101"],
-    ["www/style.css", "aea77860b90988ee78f9f339583a77c6820a8b50c7567b0ca836c1d191c51fc5"],
+    ["www/style.css", "4ae32e4575f3001f38cd80e5a92ae19d5622fce2b2a23c730c6ea84451d8d063"],
     ["www/tables.js", "3535158376e459c21714ac455599985afc7c3ae382a72e9f5e6a54cadae18453"],
     ["www/tabs.js", "95d6d27589523baa1c2e06bb14be79dd7e10b0925aff188fbd39b410e3d3785f"],
     ["www/urlstate.js", "3fab8aa8b52adbd8889d5819448dae0013467200b53024169ea5dbc5de3d6efe"],

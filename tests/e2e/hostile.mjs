@@ -2,7 +2,9 @@
 // Content-Security-Policy, recovery from a trap of the WebAssembly module, and the
 // accessibility fixes. Part of e2e.mjs (same server, browser and "N passed" count).
 
-import { TIMEOUT, check, assert, openPage, settle, setValue, renderCount, waitForRender } from './lib.mjs';
+import fs from 'node:fs';
+import path from 'node:path';
+import { ROOT, TIMEOUT, check, assert, openPage, settle, setValue, renderCount, waitForRender } from './lib.mjs';
 
 /** Payload that would set window.__pwned if any markup or handler from it ever ran. */
 const XSS = '<img src=x onerror="window.__pwned=1">';
@@ -30,6 +32,9 @@ const HOSTILE_LINKS = [
 /** Values typed into every control. */
 const HOSTILE_VALUES = ['4294967295', '18446744073709551615', '1e308', '-1', 'NaN', XSS];
 
+/** The <script> elements of www/index.html: the page may hold no others. */
+const PAGE_SCRIPTS = (fs.readFileSync(path.join(ROOT, 'www', 'index.html'), 'utf8').match(/<script\b/g) ?? []).length;
+
 /** The state a hostile step must leave untouched: no script ran, no prototype changed, no trap. */
 async function assertUnharmed(page, what) {
   const s = await page.evaluate(() => ({
@@ -45,7 +50,7 @@ async function assertUnharmed(page, what) {
   assert(s.pwned === undefined, `${what}: injected script ran`);
   assert(s.protoNow === s.protoStart && s.attrs === undefined, `${what}: Object.prototype changed (${s.protoNow})`);
   assert(s.handlers.length === 0, `${what}: event-handler attributes appeared: ${s.handlers.join(', ')}`);
-  assert(s.images === 0 && s.scripts === 1, `${what}: ${s.images} injected elements, ${s.scripts} scripts`);
+  assert(s.images === 0 && s.scripts === PAGE_SCRIPTS, `${what}: ${s.images} injected elements, ${s.scripts} scripts (the page has ${PAGE_SCRIPTS})`);
   assert(s.restarts === 0, `${what}: the module trapped (${s.restarts} restarts)`);
 }
 

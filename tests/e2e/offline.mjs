@@ -1,7 +1,9 @@
 // Browser checks of offline use (www/sw.js, www/offline.js, www/precache.js): after one visit
-// the page starts without the network and draws Table 2, and runs a Monte Carlo on its workers;
+// the page starts without the network and draws Table 2, runs a Monte Carlo on its workers and
+// identifies an own-data sample (the own-data module cached when first used);
 // a new version on the server (a new pkg/stamp.json, the manifest rewritten as a deploy does) is
-// downloaded at the next online visit, used from the load after it, and the old cache deleted; a
+// downloaded at the next online visit, used from the load after it, and the old cache deleted,
+// but not while another tab still shows the old version; a
 // deploy whose files do not match its manifest is not cached at all. They run on a copy of the
 // site in a temporary directory (www/, pkg/ and the two scripts), served by its own copy of
 // scripts/serve.mjs, so that the copy can be changed. e2e.mjs calls runOffline(browser);
@@ -73,6 +75,24 @@ function cacheNames(page) {
   return page.evaluate(() => caches.keys());
 }
 
+/** The paths (from the site root) cached under the version `version`. */
+function cachedFiles(page, version) {
+  return page.evaluate(async (v) => {
+    const name = (await caches.keys()).find((n) => n.endsWith(` ${v}`));
+    return name ? (await (await caches.open(name)).keys()).map((r) => new URL(r.url).pathname.slice(1)).sort() : null;
+  }, version);
+}
+
+/** Opens the Own data tab, loads the sample `name` and waits for its validated result. */
+async function ownSample(page, name) {
+  await page.click('#tab-owndata');
+  await until(page, () => Boolean(window.ddppOwnData));
+  const n = await page.evaluate(() => window.ddppOwnData.finalCount);
+  await page.selectOption('#own-sample', name);
+  await page.click('#own-load-sample');
+  await until(page, (k) => window.ddppOwnData.finalCount > k && window.ddppOwnData.drawn, n);
+}
+
 /** The δλ(Ad1) cell of the TLS+PF column (the first Table 2 result). */
 function firstCell(page) {
   return page.$eval('#metrics td[data-col="TLS+PF"][data-metric="dlAd1"]', (td) => td.textContent);
@@ -105,6 +125,14 @@ export async function runOffline(browser) {
     });
     if (!page) return;
 
+    await check('offline: the own-data module is not precached, and is cached when the Own data tab first uses it', async () => {
+      assert(!(await cachedFiles(page, v1)).includes('pkg/ddpp_own_bg.wasm'), 'the own-data module was cached before its first use');
+      await ownSample(page, 'rig.csv');
+      const files = await cachedFiles(page, v1);
+      assert(files.includes('pkg/ddpp_own.js') && files.includes('pkg/ddpp_own_bg.wasm'), 'the own-data module was not cached on its first use');
+      assert(problems.length === 0, problems.join('; '));
+    });
+
     await check('offline: without the network, a reload draws the first Table 2 result from the cache, with no failed request', async () => {
       await context.setOffline(true);
       assert(await page.evaluate(() => fetch('../pkg/stamp.json', { cache: 'no-store' }).then(() => 'reached', () => 'offline')) === 'offline', 'the network is still reachable');
@@ -129,6 +157,11 @@ export async function runOffline(browser) {
       assert(problems.length === 0, problems.join('; '));
     });
 
+    await check('offline: without the network, the Own data tab identifies a sample (its module and worker from the cache)', async () => {
+      await ownSample(page, 'two-mass.csv');
+      assert(problems.length === 0, problems.join('; '));
+    });
+
     let v2;
     await check('offline: a new pkg/ (a new stamp) is downloaded at the next online visit, which says an update is ready', async () => {
       await context.setOffline(false);
@@ -144,6 +177,8 @@ export async function runOffline(browser) {
       assert((await page.$eval('#offline-status', (p) => p.dataset.version)) === v1, 'the visit that found the update switched version under the page');
       const names = await cacheNames(page);
       assert(names.length === 2 && names.some((n) => n.endsWith(` ${v2}`)) && names.some((n) => n.endsWith(` ${v1}`)), `caches ${JSON.stringify(names)}`);
+      const files = await cachedFiles(page, v2);
+      assert(JSON.stringify(files) === JSON.stringify([...site.files(), 'pkg/ddpp_own.js', 'pkg/ddpp_own_bg.wasm'].sort()), `the new version cached ${files.length} files`);
     });
 
     await check('offline: the next load runs the new version, the old cache is deleted, and it starts offline too', async () => {
@@ -162,6 +197,28 @@ export async function runOffline(browser) {
       await context.setOffline(false);
     });
 
+    await check('offline: while another tab shows the old version, the update waits and says so; once it is closed, the next load takes it', async () => {
+      const other = await open(context, url, problems);
+      await untilState(other, 'ready', v2);
+      const stampFile = path.join(site.dir, 'pkg', 'stamp.json');
+      fs.writeFileSync(stampFile, fs.readFileSync(stampFile, 'utf8').replace(/"inputs": "(.)/, (_, c) => `"inputs": "${c === '2' ? '3' : '2'}`));
+      const v3 = site.write();
+      assert(v3 !== v2, 'the manifest kept its version after the stamp changed');
+      await page.reload();
+      await waitForRender(page, 0);
+      await untilState(page, 'update-ready');
+      await page.reload();
+      await waitForRender(page, 0);
+      await untilState(page, 'update-waiting', v2);
+      assert((await cacheNames(page)).length === 2, 'the old cache was deleted while a tab uses it');
+      await other.close();
+      await page.reload();
+      await untilState(page, 'ready', v3);
+      const names = await cacheNames(page);
+      assert(names.length === 1 && names[0].endsWith(` ${v3}`), `caches ${JSON.stringify(names)}, expected only version ${v3}`);
+      assert(problems.length === 0, problems.join('; '));
+    });
+
     await check('offline: a deploy whose files do not match its manifest is not cached (the page works online, says so)', async () => {
       fs.appendFileSync(path.join(site.dir, 'www', 'format.js'), '\n// changed after the manifest was written\n');
       const fresh = await browser.newContext({ viewport: { width: 1400, height: 900 } });
@@ -169,7 +226,7 @@ export async function runOffline(browser) {
         const own = [];
         const p = await open(fresh, url, own);
         await untilState(p, 'failed');
-        assert((await cacheNames(p)).every((n) => !n.endsWith(` ${v2}`)), 'a cache of the mismatching version was kept');
+        assert((await cacheNames(p)).length === 0, 'a cache of the mismatching version was kept');
         assert(Number.isFinite(Number(await firstCell(p))), 'the page did not work online');
         assert(own.length === 0, own.join('; '));
       } finally {
