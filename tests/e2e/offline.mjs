@@ -125,6 +125,21 @@ export async function runOffline(browser) {
     });
     if (!page) return;
 
+    await check('offline: the web app manifest is read without errors, and Chromium reports no installability error but the test\'s incognito profile', async () => {
+      const cdp = await context.newCDPSession(page);
+      const m = await cdp.send('Page.getAppManifest');
+      assert(m.url.endsWith('/www/manifest.webmanifest'), `manifest URL ${m.url}`);
+      assert(m.errors.length === 0, `manifest errors: ${m.errors.map((e) => e.message).join('; ')}`);
+      const parsed = JSON.parse(m.data);
+      assert(parsed.display === 'standalone' && parsed.start_url === './' && /^#[0-9a-f]{6}$/.test(parsed.theme_color), `manifest ${m.data.slice(0, 200)}`);
+      // Playwright's contexts are incognito profiles, where Chromium installs nothing: that is
+      // the one error allowed (a missing icon, start_url or display would add its own).
+      const inst = await cdp.send('Page.getInstallabilityErrors');
+      const errors = inst.installabilityErrors.map((e) => e.errorId).filter((id) => id !== 'in-incognito');
+      assert(errors.length === 0, `not installable: ${errors.join(', ')}`);
+      await cdp.detach();
+    });
+
     await check('offline: the own-data module is not precached, and is cached when the Own data tab first uses it', async () => {
       assert(!(await cachedFiles(page, v1)).includes('pkg/ddpp_own_bg.wasm'), 'the own-data module was cached before its first use');
       await ownSample(page, 'rig.csv');
