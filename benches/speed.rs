@@ -109,7 +109,7 @@ fn main() {
         let b = cfg.clone();
         let mut flip = false;
         // Alternating the prefilter order keeps the cached simulation and redoes everything after it.
-        bench("solve-and-metrics, M changed (order-1 factorisations cached)", budget, || {
+        bench("solve-and-metrics, M changed (the order-1 solves cached)", budget, || {
             flip = !flip;
             black_box(lab.run(if flip { &a } else { &b }).ok());
         });

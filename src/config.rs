@@ -12,6 +12,7 @@ use crate::design::{is_controllable, validate_poles, Pole};
 use crate::error::{Error, Num, Result};
 use crate::integrator::Integrator;
 use crate::linalg::{eigenvalues, C64};
+use crate::records::check_prefilter_order;
 use crate::robot::RobotParams;
 use crate::solver::Method;
 
@@ -362,6 +363,18 @@ impl Default for PrefilterConfig {
     }
 }
 
+impl PrefilterConfig {
+    /// The prefilter order of the selected solve: `order` when the prefilter is enabled, else 1
+    /// (none).
+    pub fn selected_order(&self) -> usize {
+        if self.enabled {
+            self.order
+        } else {
+            1
+        }
+    }
+}
+
 /// Solver choice.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "camelCase", deny_unknown_fields, default)]
@@ -604,7 +617,7 @@ impl Config {
                 format!("plus window.length must not exceed experiment.samples = {} (got {} + {})", e.samples, w.start, w.length),
             ));
         }
-        check_count("solver.prefilter.order", self.solver.prefilter.order, 1, w.length)?;
+        check_prefilter_order("solver.prefilter.order", self.solver.prefilter.order, w.length)?;
         let mut noise_std = [0.0; 6];
         for (i, s) in e.noise_std.iter().enumerate() {
             noise_std[i] = s * e.noise_scale;
@@ -620,7 +633,7 @@ impl Config {
             poles: [p1, p2],
             explicit,
             noise_std,
-            selected_order: if self.solver.prefilter.enabled { self.solver.prefilter.order } else { 1 },
+            selected_order: self.solver.prefilter.selected_order(),
             integrator,
         })
     }

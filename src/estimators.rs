@@ -1,7 +1,10 @@
 //! Every estimator on one record: LS, TLS, BC-LS, mixed LS–TLS, W-TLS, IV and the two-step
 //! baseline, for each prefilter order, from the data factor of that order
 //! ([`crate::records::Chunk`]). The main solve, each cross-validation fold and each bootstrap
-//! resample go through this one loop.
+//! resample go through this one loop ([`Suite::solve`]); the solves of a whole record, order by
+//! order, go through [`Suite::solve_ids`], which the lab's run, the comparison of every
+//! estimator and own-data identification share. [`SolveOutcome`] is how each of them reports
+//! an answer.
 //!
 //! **Equilibration.** The TLS variants (TLS, mixed LS–TLS, W-TLS) are not invariant to the
 //! units of the data: TLS weighs an error of 1 rad/s like an error of 1 rad. With
@@ -10,11 +13,13 @@
 //! IV do not depend on it (the scaling is a change of variables of η for them).
 
 use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
 
+use crate::config::rows_of;
 use crate::error::{Error, Result};
 use crate::informativity::Informativity;
 use crate::linalg::C64;
-use crate::records::Chunk;
+use crate::records::{Chunk, RowData};
 use crate::solver::{least_squares_from_factor, two_step_on, Factorization, LeastSquaresModel, Method, Scaling, Sizes, Solution, METHODS};
 
 /// The estimators to run and what they share: target, poles, noise levels, scaling.
@@ -58,6 +63,84 @@ pub fn label(method: Method, order: usize) -> String {
         format!("{}+PF", method.label())
     } else {
         method.label().to_string()
+    }
+}
+
+/// Which solve: its method and prefilter order (1 = none).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SolveId {
+    /// The method.
+    pub method: Method,
+    /// Prefilter order M (1 = none).
+    pub prefilter_order: usize,
+}
+
+impl SolveId {
+    /// Its label, `TLS+PF` and the like ([`label`]).
+    pub fn label(self) -> String {
+        label(self.method, self.prefilter_order)
+    }
+}
+
+/// Every method of `methods` at each prefilter order of `orders`, order by order.
+pub fn every_solve(methods: &[Method], orders: &[usize]) -> Vec<SolveId> {
+    orders.iter().flat_map(|&prefilter_order| methods.iter().map(move |&method| SolveId { method, prefilter_order })).collect()
+}
+
+/// The data of one prefilter order of a record as the solves see it: its rows and, when it was
+/// assessed, its informativity (which the solves' diagnostics carry).
+#[derive(Debug, Clone, Copy)]
+pub struct OrderData<'r> {
+    /// The rows of eq. (15) after the prefilter, at their order.
+    pub rows: &'r RowData,
+    /// The informativity of the window at that order.
+    pub informativity: Option<&'r Informativity>,
+}
+
+/// The answer of one solve as it is reported: the gain, the transformation, the identified model
+/// and their poles, with `details` of the report that ran it (the lab's judgement against the
+/// true plant, [`crate::experiment::RunDetails`]; own data's fit to the record,
+/// [`crate::identify::FitDetails`]). Serialised flat: the fields of `details` sit beside `f`,
+/// `t`, `a`, `b`, and are read through the outcome (`outcome.metrics`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SolveOutcome<D> {
+    /// Gain F (m × n).
+    pub f: Vec<Vec<f64>>,
+    /// Transformation T (n × n; the identity for 2-step).
+    pub t: Vec<Vec<f64>>,
+    /// Identified Â (n × n).
+    pub a: Vec<Vec<f64>>,
+    /// Identified B̂ (n × m).
+    pub b: Vec<Vec<f64>>,
+    /// Closed-loop poles under F: the achieved `eig(A + B F)` with the true (A, B) in the lab,
+    /// `eig(Â + B̂ F)` on own data.
+    pub closed_loop_poles: Vec<[f64; 2]>,
+    /// Identified open-loop poles `eig(Â)`.
+    pub model_poles: Vec<[f64; 2]>,
+    /// What the report adds.
+    #[serde(flatten)]
+    pub details: D,
+}
+
+impl<D> SolveOutcome<D> {
+    /// The outcome of `solution` with the poles given as `[re, im]` pairs.
+    pub fn new(solution: &Solution, closed_loop_poles: Vec<[f64; 2]>, model_poles: Vec<[f64; 2]>, details: D) -> SolveOutcome<D> {
+        SolveOutcome { f: rows_of(&solution.f), t: rows_of(&solution.t), a: rows_of(&solution.a), b: rows_of(&solution.b), closed_loop_poles, model_poles, details }
+    }
+}
+
+impl<D> std::ops::Deref for SolveOutcome<D> {
+    type Target = D;
+    fn deref(&self) -> &D {
+        &self.details
+    }
+}
+
+impl<D> std::ops::DerefMut for SolveOutcome<D> {
+    fn deref_mut(&mut self) -> &mut D {
+        &mut self.details
     }
 }
 
@@ -111,6 +194,42 @@ impl Suite<'_> {
                     Method::Mixed => noisy(&tls_fact(&fact), self.mixed_std, method),
                 };
                 Solved { method, order, result }
+            })
+            .collect()
+    }
+
+    /// Runs the solves `ids`, in their order, on the data of one record with `transitions`
+    /// transitions: the rows of each prefilter order are factorised once for every method at
+    /// that order (`data` holds one [`OrderData`] per order). This is the loop behind the lab's
+    /// run ([`crate::experiment`]), the comparison of every estimator
+    /// ([`crate::studies::compare`]) and own-data identification ([`crate::identify`]).
+    /// `reach_model` is as for [`Suite::solve`]. A solve whose order has no data fails.
+    pub fn solve_ids(&self, data: &[OrderData], transitions: usize, ids: &[SolveId], reach_model: Option<&dyn Fn() -> Result<LeastSquaresModel>>) -> Vec<Solved> {
+        let mut orders: Vec<usize> = Vec::new();
+        for id in ids {
+            if !orders.contains(&id.prefilter_order) {
+                orders.push(id.prefilter_order);
+            }
+        }
+        let mut solved: Vec<Solved> = Vec::with_capacity(ids.len());
+        for order in orders {
+            let methods: Vec<Method> = ids.iter().filter(|id| id.prefilter_order == order).map(|id| id.method).collect();
+            match data.iter().find(|d| d.rows.order() == order) {
+                Some(d) => {
+                    let suite = Suite { methods: &methods, ..self.clone() };
+                    let chunk = d.rows.chunk(0..d.rows.rows(), Some(0));
+                    solved.extend(suite.solve(&chunk, order, transitions, d.informativity.cloned(), reach_model));
+                }
+                None => solved.extend(methods.iter().map(|&method| Solved { method, order, result: Err(Error::Internal(format!("no data rows of prefilter order {order}"))) })),
+            }
+        }
+        ids.iter()
+            .map(|id| {
+                let i = solved.iter().position(|s| s.method == id.method && s.order == id.prefilter_order);
+                match i {
+                    Some(i) => solved.swap_remove(i),
+                    None => Solved { method: id.method, order: id.prefilter_order, result: Err(Error::Internal("a solve went missing".into())) },
+                }
             })
             .collect()
     }

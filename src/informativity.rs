@@ -25,9 +25,10 @@
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result, Sig};
+use crate::error::{Result, Sig};
 use crate::linalg::svd;
 use crate::prefilter::moving_mean_into;
+use crate::records::RecordWindow;
 
 /// `cond([X0P2Φ; U0Φ])` above which the data count as barely informative (a warning).
 pub const ILL_CONDITIONED: f64 = 1e8;
@@ -102,23 +103,22 @@ fn filtered_columns(channels: &[Vec<f64>], order: usize) -> DMatrix<f64> {
 /// block Hankel rank of `U0Φ` \[WRMD05\] and the size condition of eq. (18).
 ///
 /// # Errors
-/// [`Error::Invalid`] for mis-shaped data or an order outside `1 … N`; [`Error::Numerical`]
-/// when a decomposition fails its checks (non-finite data are refused by the caller's checks
-/// first).
+/// [`crate::error::Error::Invalid`] for mis-shaped or non-finite data or an order outside `1 … N` (see
+/// [`RecordWindow::new`]); [`crate::error::Error::Numerical`] when a decomposition fails its checks.
 pub fn assess(x0: &DMatrix<f64>, u0: &DMatrix<f64>, order: usize, input_names: &[String]) -> Result<Informativity> {
-    let n = x0.nrows();
-    let m = u0.nrows();
-    if n == 0 || x0.ncols() < 2 {
-        return Err(Error::invalid("x0", format!("must have at least one state and two samples (got {}×{})", n, x0.ncols())));
-    }
-    let samples = x0.ncols() - 1;
-    if m == 0 || u0.ncols() != samples {
-        return Err(Error::invalid("u0", format!("must be m×N with N = {samples} one fewer than the samples in x0 (got {}×{})", m, u0.ncols())));
-    }
-    if order < 1 || order > samples {
-        return Err(Error::invalid("prefilterOrder", format!("must be between 1 and N = {samples} (got {order})")));
-    }
-    let length = samples - order + 1;
+    assess_window(&RecordWindow::new(x0, u0, order)?, input_names)
+}
+
+/// [`assess`] on a checked window at its prefilter order.
+///
+/// # Errors
+/// [`crate::error::Error::Numerical`] when a decomposition fails its checks.
+pub fn assess_window(window: &RecordWindow, input_names: &[String]) -> Result<Informativity> {
+    let (x0, u0, order) = (window.x0(), window.u0(), window.order());
+    let n = window.states();
+    let m = window.inputs();
+    let samples = window.transitions();
+    let length = window.rows();
     let mut warnings = Vec::new();
     let minimum_length = n + m + order;
     let minimum_length_excitation = (m + 1) * (n + 1) - 1 + order - 1;

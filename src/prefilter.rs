@@ -31,12 +31,19 @@ pub fn moving_mean_into(x: &[f64], order: usize, out: &mut Vec<f64>) {
     }
 }
 
+/// Whether `order` is a prefilter order for a window of `transitions` N: `1 ≤ M ≤ N` (the
+/// order-M moving average of eq. (33) needs M samples and leaves `N − M + 1`). Every check of a
+/// prefilter order applies this rule.
+pub fn order_fits(order: usize, transitions: usize) -> bool {
+    (1..=transitions).contains(&order)
+}
+
 /// RMS ratio of the prefiltered to the raw exciting signal, `(‖VΦ‖_F/√(N−M+1)) / (‖V‖_F/√N)`:
 /// the check of eq. (46) that the prefilter does not remove the excitation. `v` is `m × N`.
 /// Returns 1 for `order = 1` and 0 for a zero signal.
 pub fn excitation_ratio(v: &DMatrix<f64>, order: usize) -> f64 {
     let samples = v.ncols();
-    if order <= 1 || samples == 0 || order > samples {
+    if order == 1 || !order_fits(order, samples) {
         return if v.norm() > 0.0 { 1.0 } else { 0.0 };
     }
     let raw = v.norm() / (samples as f64).sqrt();
@@ -52,7 +59,7 @@ pub fn excitation_ratio(v: &DMatrix<f64>, order: usize) -> f64 {
 /// `Y = X Φ` (eq. (33)): `samples − order + 1` output columns.
 pub fn moving_average(x: &DMatrix<f64>, order: usize) -> DMatrix<f64> {
     let samples = x.ncols();
-    if order == 0 || order > samples {
+    if !order_fits(order, samples) {
         return DMatrix::zeros(x.nrows(), 0);
     }
     let rows = samples - order + 1;

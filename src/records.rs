@@ -17,8 +17,114 @@
 
 use nalgebra::DMatrix;
 
-use crate::error::{Error, Result};
-use crate::prefilter::moving_mean_into;
+use crate::error::{Error, Num, Result};
+use crate::prefilter::{moving_mean_into, order_fits};
+
+/// A record window checked once: states `x0` (n × (N+1), columns the samples `i … i+N`), inputs
+/// `u0` (m × N), every value finite, and a prefilter order `1 ≤ M ≤ N` (eqs. (31)–(35); 1 = no
+/// prefilter). The estimators, the informativity checks and the data rows take a window of this
+/// type and do not check it again.
+#[derive(Debug, Clone, Copy)]
+pub struct RecordWindow<'a> {
+    x0: &'a DMatrix<f64>,
+    u0: &'a DMatrix<f64>,
+    order: usize,
+}
+
+impl<'a> RecordWindow<'a> {
+    /// Checks `x0`, `u0` and `order` as the type requires.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] naming `x0` or `u0` for a mis-shaped or non-finite matrix, and
+    /// `prefilterOrder` for an order outside `1 … N` (see [`check_prefilter_order`]).
+    pub fn new(x0: &'a DMatrix<f64>, u0: &'a DMatrix<f64>, order: usize) -> Result<RecordWindow<'a>> {
+        let (n, m) = (x0.nrows(), u0.nrows());
+        if n == 0 || x0.ncols() < 2 {
+            return Err(Error::invalid("x0", format!("must have at least one state and two samples (got {}×{})", n, x0.ncols())));
+        }
+        let samples = x0.ncols() - 1;
+        if m == 0 || u0.ncols() != samples {
+            return Err(Error::invalid("u0", format!("must be m×N with N = {samples} one fewer than the samples in x0 (got {}×{})", m, u0.ncols())));
+        }
+        check_finite(x0, "x0")?;
+        check_finite(u0, "u0")?;
+        check_prefilter_order("prefilterOrder", order, samples)?;
+        Ok(RecordWindow { x0, u0, order })
+    }
+
+    /// The same data with prefilter order `order`.
+    ///
+    /// # Errors
+    /// As [`check_prefilter_order`].
+    pub fn with_order(&self, order: usize) -> Result<RecordWindow<'a>> {
+        check_prefilter_order("prefilterOrder", order, self.transitions())?;
+        Ok(RecordWindow { order, ..*self })
+    }
+
+    /// The same data without the prefilter (M = 1, which every window admits).
+    pub fn unfiltered(&self) -> RecordWindow<'a> {
+        RecordWindow { order: 1, ..*self }
+    }
+
+    /// States, n × (N+1).
+    pub fn x0(&self) -> &'a DMatrix<f64> {
+        self.x0
+    }
+
+    /// Inputs, m × N.
+    pub fn u0(&self) -> &'a DMatrix<f64> {
+        self.u0
+    }
+
+    /// Prefilter order M.
+    pub fn order(&self) -> usize {
+        self.order
+    }
+
+    /// States n.
+    pub fn states(&self) -> usize {
+        self.x0.nrows()
+    }
+
+    /// Inputs m.
+    pub fn inputs(&self) -> usize {
+        self.u0.nrows()
+    }
+
+    /// Transitions N.
+    pub fn transitions(&self) -> usize {
+        self.u0.ncols()
+    }
+
+    /// Data rows after the prefilter, `L = N − M + 1` (at least 1).
+    pub fn rows(&self) -> usize {
+        self.transitions() - self.order + 1
+    }
+}
+
+/// Refuses a prefilter order that does not fit a window of `transitions` N ([`order_fits`]),
+/// naming `field` and the bad value.
+///
+/// # Errors
+/// [`Error::Invalid`] on `field`: `must be between 1 and N = … (got …)`.
+pub fn check_prefilter_order(field: &str, order: usize, transitions: usize) -> Result<()> {
+    if !order_fits(order, transitions) {
+        return Err(Error::invalid(field, format!("must be between 1 and N = {transitions} (got {order})")));
+    }
+    Ok(())
+}
+
+/// Refuses a matrix with a non-finite entry, naming `field`, the value and its place.
+///
+/// # Errors
+/// [`Error::Invalid`] on `field`.
+pub fn check_finite(a: &DMatrix<f64>, field: &str) -> Result<()> {
+    if let Some(pos) = a.iter().position(|x| !x.is_finite()) {
+        let (r, c) = (pos % a.nrows(), pos / a.nrows());
+        return Err(Error::invalid(field, format!("has a non-finite value ({}) at row {r}, column {c}", Num(a[(r, c)]))));
+    }
+    Ok(())
+}
 
 /// One contiguous stretch of a record: states `x0` (n × (N+1)) and inputs `u0` (m × N).
 #[derive(Debug, Clone, PartialEq)]
@@ -93,7 +199,7 @@ impl RowData {
     /// [`instrument_delay`]`(order, lag)`.
     ///
     /// # Errors
-    /// [`Error::Invalid`] for an order outside `1 … N` or mis-shaped data.
+    /// As [`RecordWindow::new`].
     pub fn new(segment: &Segment, order: usize, lag: usize) -> Result<RowData> {
         Self::from_data(&segment.x0, &segment.u0, order, lag)
     }
@@ -101,17 +207,18 @@ impl RowData {
     /// [`RowData::new`] for the states `x0` (n × (N+1)) and inputs `u0` (m × N) of one segment.
     ///
     /// # Errors
-    /// As [`RowData::new`].
+    /// As [`RecordWindow::new`].
     pub fn from_data(x0: &DMatrix<f64>, u0: &DMatrix<f64>, order: usize, lag: usize) -> Result<RowData> {
-        let n = x0.nrows();
-        let m = u0.nrows();
-        let samples = u0.ncols();
-        if x0.ncols() != samples + 1 {
-            return Err(Error::invalid("u0", format!("must be m×N with N = {} one fewer than the samples in x0 (got {}×{})", x0.ncols().saturating_sub(1), m, samples)));
-        }
-        if order < 1 || order > samples {
-            return Err(Error::invalid("prefilterOrder", format!("must be between 1 and N = {samples} (got {order})")));
-        }
+        Ok(Self::from_window(&RecordWindow::new(x0, u0, order)?, lag))
+    }
+
+    /// The rows of a checked window at its prefilter order, with instruments delayed by
+    /// [`instrument_delay`]`(order, lag)`.
+    pub fn from_window(window: &RecordWindow, lag: usize) -> RowData {
+        let (x0, u0, order) = (window.x0(), window.u0(), window.order());
+        let n = window.states();
+        let m = window.inputs();
+        let samples = window.transitions();
         let rows = samples - order + 1;
         let p = 2 * n + m;
         // Column-major: column c of D is the moving mean of one data channel (eq. (33)).
@@ -129,7 +236,7 @@ impl RowData {
             }
             moving_mean_into(&raw, order, &mut buf);
         }
-        Ok(RowData { d: DMatrix::from_vec(rows, p, buf), n, m, order, delay: instrument_delay(order, lag) })
+        RowData { d: DMatrix::from_vec(rows, p, buf), n, m, order, delay: instrument_delay(order, lag) }
     }
 
     /// Number of rows L.
@@ -280,6 +387,39 @@ mod tests {
         let x0 = DMatrix::from_fn(n, samples + 1, |_, _| rng.normal());
         let u0 = DMatrix::from_fn(m, samples, |_, _| rng.normal());
         Segment::new(x0, u0, 0)
+    }
+
+    #[test]
+    fn a_record_window_refuses_each_bad_part_naming_its_field_and_value() {
+        let seg = data(2, 1, 10, 5);
+        let err = |x0: &DMatrix<f64>, u0: &DMatrix<f64>, order: usize| RecordWindow::new(x0, u0, order).unwrap_err();
+        let invalid = |e: Error| match e {
+            Error::Invalid { field, message } => (field, message),
+            other => panic!("not an input error: {other}"),
+        };
+        // The order: 1 ≤ M ≤ N = 10, the bad value named.
+        assert_eq!(invalid(err(&seg.x0, &seg.u0, 0)), ("prefilterOrder".into(), "must be between 1 and N = 10 (got 0)".into()));
+        assert_eq!(invalid(err(&seg.x0, &seg.u0, 11)), ("prefilterOrder".into(), "must be between 1 and N = 10 (got 11)".into()));
+        // Shapes: no state or a single sample; inputs not one sample shorter, or none.
+        assert_eq!(invalid(err(&DMatrix::zeros(0, 11), &seg.u0, 1)).0, "x0");
+        assert_eq!(invalid(err(&DMatrix::zeros(2, 1), &DMatrix::zeros(1, 0), 1)).0, "x0");
+        let (field, message) = invalid(err(&seg.x0, &DMatrix::zeros(1, 9), 1));
+        assert!(field == "u0" && message.contains("N = 10") && message.contains("1×9"), "{message}");
+        assert_eq!(invalid(err(&seg.x0, &DMatrix::zeros(0, 10), 1)).0, "u0");
+        // Values: a non-finite entry, with its place.
+        let mut bad = seg.u0.clone();
+        bad[(0, 4)] = f64::INFINITY;
+        let (field, message) = invalid(err(&seg.x0, &bad, 1));
+        assert!(field == "u0" && message.contains("inf") && message.contains("row 0, column 4"), "{message}");
+        // An accepted window knows its sizes; another order is checked against the same N.
+        let w = RecordWindow::new(&seg.x0, &seg.u0, 4).unwrap();
+        assert_eq!((w.states(), w.inputs(), w.transitions(), w.order(), w.rows()), (2, 1, 10, 4, 7));
+        assert_eq!(w.unfiltered().rows(), 10);
+        assert_eq!(w.with_order(10).unwrap().rows(), 1);
+        assert_eq!(invalid(w.with_order(11).unwrap_err()).0, "prefilterOrder");
+        // The same rule names another field where the order is a configuration's.
+        assert!(check_prefilter_order("solver.prefilter.order", 0, 400).unwrap_err().to_string().starts_with("solver.prefilter.order must be between 1 and N = 400 (got 0)"));
+        assert!(check_prefilter_order("solver.prefilter.order", 400, 400).is_ok());
     }
 
     #[test]

@@ -38,6 +38,11 @@ pub struct Quantiles {
 }
 
 impl Quantiles {
+    /// The seven values, smallest first: min, p10, p25, median, p75, p90, max.
+    pub fn values(&self) -> [f64; 7] {
+        [self.min, self.p10, self.p25, self.median, self.p75, self.p90, self.max]
+    }
+
     /// The quantiles of the finite values of `values` (linear interpolation between order
     /// statistics); `None` when there are none.
     pub fn of(values: &mut Vec<f64>) -> Option<Quantiles> {

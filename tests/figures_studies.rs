@@ -8,7 +8,8 @@
 #![deny(clippy::float_cmp)]
 
 use ddpp::figures::cloud::{self, CloudSet, PoleCloud};
-use ddpp::figures::distribution::{self, Distribution, DistributionRow, PaperMark, Spread};
+use ddpp::figures::distribution::{self, Distribution, DistributionRow, PaperMark};
+use ddpp::stats::Quantiles;
 use ddpp::figures::responses::{self, Response, Responses};
 use ddpp::figures::robot_frame::{self, RobotFrame, RobotGeometry};
 use ddpp::figures::sweep::{self, SweepChart, SweepCurve, SweepSample, SweepScale};
@@ -250,8 +251,8 @@ fn every_axis_title_of_the_study_figures_carries_its_unit() {
 
 // ---------------------------------------------------------------- distributions
 
-fn spread(median: f64, n: usize) -> Spread {
-    Spread { n, min: median / 8.0, p10: median / 4.0, p25: median / 2.0, median, p75: median * 2.0, p90: median * 4.0, max: median * 8.0 }
+fn spread(median: f64, n: usize) -> Quantiles {
+    Quantiles { n, min: median / 8.0, p10: median / 4.0, p25: median / 2.0, median, p75: median * 2.0, p90: median * 4.0, max: median * 8.0 }
 }
 
 fn distribution_of(rows: Vec<DistributionRow>) -> Distribution {
@@ -336,10 +337,10 @@ fn the_monte_carlo_panels_from_the_adapter_have_a_row_per_solve_and_a_legend_out
 
 #[test]
 fn zeros_failures_and_empty_studies_draw_a_distribution_without_panicking() {
-    let zero = Spread { n: 5, min: 0.0, p10: 0.0, p25: 0.0, median: 0.0, p75: 1e-3, p90: 2e-3, max: 5e-3 };
-    let all_zero = Spread { n: 5, min: 0.0, p10: 0.0, p25: 0.0, median: 0.0, p75: 0.0, p90: 0.0, max: 0.0 };
-    let one = Spread { n: 1, min: 0.2, p10: 0.2, p25: 0.2, median: 0.2, p75: 0.2, p90: 0.2, max: 0.2 };
-    let wild = Spread { n: 3, min: f64::NAN, p10: -1.0, p25: 1e-300, median: 1.0, p75: 1e300, p90: f64::INFINITY, max: f64::INFINITY };
+    let zero = Quantiles { n: 5, min: 0.0, p10: 0.0, p25: 0.0, median: 0.0, p75: 1e-3, p90: 2e-3, max: 5e-3 };
+    let all_zero = Quantiles { n: 5, min: 0.0, p10: 0.0, p25: 0.0, median: 0.0, p75: 0.0, p90: 0.0, max: 0.0 };
+    let one = Quantiles { n: 1, min: 0.2, p10: 0.2, p25: 0.2, median: 0.2, p75: 0.2, p90: 0.2, max: 0.2 };
+    let wild = Quantiles { n: 3, min: f64::NAN, p10: -1.0, p25: 1e-300, median: 1.0, p75: 1e300, p90: f64::INFINITY, max: f64::INFINITY };
     let cases: Vec<(&str, Vec<DistributionRow>)> = vec![
         ("no rows", vec![]),
         ("every seed failed", vec![DistributionRow::new("LS", None, 50), DistributionRow::new("TLS", None, 50)]),

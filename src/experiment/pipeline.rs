@@ -1,12 +1,12 @@
 //! The whole pipeline: simulate, measure (ideally or as a rig, see [`crate::rig`]), solve LS / TLS / TLS+PF for both
 //! subsystems, compute the Table 2 metrics; and [`Lab`], which keeps the stages cached —
-//! clean simulation → measurement noise → factorisations → metrics — so that changing only the
+//! clean simulation → measurement noise → each solve with its metrics — so that changing only the
 //! solver, prefilter, target or poles does not re-simulate, and changing only a noise level does
 //! not re-integrate (with feedback from the true state).
 
 use nalgebra::DMatrix;
 
-use super::report::{columns_rows, pairs, solve_label, Analysis, MatrixPair, Prefiltered, RunResult, SolveId, SolveOutcome, SolveReport, SubsystemResult, Verdict};
+use super::report::{columns_rows, pairs, Analysis, MatrixPair, Prefiltered, RunDetails, RunResult, SolveId, SolveOutcome, SolveReport, SubsystemResult, Verdict};
 use super::simulation::{excitation_signal, simulate_with, standard_noise, FeedbackSignal, Trajectory};
 use crate::config::{rows_of, Config, ExcitationConfig, Feedback, MeasurementConfig, MeasurementKind, TargetKind, ValidConfig};
 use crate::design::place_multi;
@@ -14,8 +14,11 @@ use crate::error::{Error, Result, Sig};
 use crate::linalg::eigenvalues;
 use crate::metrics::{metrics, metrics_and_poles, Metrics};
 use crate::robot::{discrete_models, LinearModel, SUBSYSTEM_STATES};
+use crate::estimators::{label, OrderData, Suite};
+use crate::informativity::assess_window;
 use crate::prefilter::{excitation_ratio, moving_average};
-use crate::solver::{FactorOptions, Factorization, Informed, Method, Solution};
+use crate::records::{RecordWindow, RowData, DEFAULT_INSTRUMENT_LAG};
+use crate::solver::{least_squares_window, Method, Solution};
 
 /// The models a run compares against.
 #[derive(Debug, Clone)]
@@ -67,29 +70,12 @@ pub fn window_data(measured: &DMatrix<f64>, inputs: &DMatrix<f64>, sub: usize, s
     (x0, u0)
 }
 
-/// A factorisation kept between runs of a [`Lab`], valid while the data do not change.
-#[derive(Debug, Clone)]
-struct CachedFactorization {
-    sub: usize,
-    order: usize,
-    start: usize,
-    length: usize,
-    ad: DMatrix<f64>,
-    bd: DMatrix<f64>,
-    /// Whether it holds the instrumental sums (built for the IV solve only).
-    instruments: bool,
-    factorization: Result<Factorization>,
-    used: bool,
-}
-
-#[allow(clippy::too_many_arguments)]
 fn analyse(
     v: &ValidConfig,
     models: &Models,
     measured: &DMatrix<f64>,
     traj: &Trajectory,
     exc: &DMatrix<f64>,
-    cache: &mut Vec<CachedFactorization>,
     reports: &mut Vec<CachedReport>,
     lean: Lean,
 ) -> Result<(Vec<SubsystemResult>, String, SolveId, Vec<String>)> {
@@ -98,9 +84,8 @@ fn analyse(
     let w = &c.experiment.window;
     let m_sel = v.selected_order;
     let pf_order = c.solver.prefilter.order;
-    let selected = solve_label(c.solver.method, m_sel);
-    let variants: Vec<(Method, usize)> =
-        if lean.selected_only { vec![(c.solver.method, m_sel)] } else { solve_ids(v).into_iter().map(|(id, _)| (id.method, id.prefilter_order)).collect() };
+    let selected = label(c.solver.method, m_sel);
+    let ids: Vec<SolveId> = if lean.selected_only { vec![SolveId { method: c.solver.method, prefilter_order: m_sel }] } else { solve_ids(v).into_iter().map(|(id, _)| id).collect() };
     let mut warnings = Vec::new();
     let mut subs = Vec::new();
     let rig = rig_pairs(v);
@@ -109,24 +94,24 @@ fn analyse(
         let (ad, bd) = &models.target[s];
         let truth = &models.truth[s];
         let nominal = &models.nominal[s];
-        let mut solves = Vec::new();
         let poles = pairs(&v.poles[s]);
-        for &(method, order) in &variants {
-            // A solve whose data, target, poles and order did not change is not solved again
-            // (changing M reruns TLS+PF and 2-step+PF only).
-            let key = ReportKey { sub: s, method, order, start: w.start, length: w.length, ad: ad.clone(), bd: bd.clone(), poles: poles.clone() };
-            if let Some(hit) = reports.iter_mut().find(|r| r.key == key) {
-                hit.used = true;
-                // Keep its factorisation alive too.
-                for e in cache.iter_mut().filter(|e| e.sub == s && e.order == order && e.start == w.start && e.length == w.length && e.ad == *ad && e.bd == *bd) {
-                    e.used = true;
-                }
-                solves.push(hit.report.clone());
-                continue;
-            }
-            let report = solve_once(v, s, method, order, (&x0, &u0), (ad, bd), truth, h, cache, !lean.metrics_only, rig.map(|p| p[s]));
-            reports.push(CachedReport { key, report: report.clone(), used: true });
-            solves.push(report);
+        let key = |id: SolveId| ReportKey { sub: s, method: id.method, order: id.prefilter_order, start: w.start, length: w.length, ad: ad.clone(), bd: bd.clone(), poles: poles.clone() };
+        // A solve whose data, target, poles and order did not change is not solved again
+        // (changing M reruns TLS+PF and 2-step+PF only).
+        let missing: Vec<SolveId> = ids.iter().copied().filter(|&id| !reports.iter().any(|r| r.key == key(id))).collect();
+        if !missing.is_empty() {
+            let judge = Judge { truth, h, rig: rig.map(|p| p[s]) };
+            let fresh = solve_fresh(v, s, &missing, (&x0, &u0), (ad, bd), &judge, !lean.metrics_only);
+            reports.extend(missing.iter().zip(fresh).map(|(&id, report)| CachedReport { key: key(id), report, used: false }));
+        }
+        let mut solves = Vec::with_capacity(ids.len());
+        for &id in &ids {
+            let k = key(id);
+            let Some(hit) = reports.iter_mut().find(|r| r.key == k) else {
+                return Err(Error::Internal("a solve report went missing".into()));
+            };
+            hit.used = true;
+            solves.push(hit.report.clone());
         }
         let v_win = DMatrix::from_fn(1, w.length, |_, k| exc[(s, w.start + k)]);
         let ratio = excitation_ratio(&v_win, pf_order);
@@ -278,78 +263,60 @@ pub fn solve_ids(v: &ValidConfig) -> Vec<(SolveId, String)> {
         }
     }
     variants.dedup();
-    variants.into_iter().map(|(method, order)| (SolveId { method, prefilter_order: order }, solve_label(method, order))).collect()
+    variants.into_iter().map(|(method, order)| (SolveId { method, prefilter_order: order }, label(method, order))).collect()
 }
 
-/// One solve of subsystem `s`, with its metrics (the factorisation comes from `cache` when the
-/// data and target did not change).
-#[allow(clippy::too_many_arguments)]
-fn solve_once(
+/// The solves `ids` of subsystem `s` on its window `(x0, u0)` for the target `(ad, bd)` (the
+/// rows of each prefilter order built and factorised once, see [`Suite::solve_ids`]), each with
+/// its metrics and its verdict on the true plant. `assess`: with the informativity diagnostics.
+fn solve_fresh(
     v: &ValidConfig,
     s: usize,
-    method: Method,
-    order: usize,
+    ids: &[SolveId],
     (x0, u0): (&DMatrix<f64>, &DMatrix<f64>),
     (ad, bd): (&DMatrix<f64>, &DMatrix<f64>),
-    truth: &LinearModel,
-    h: f64,
-    cache: &mut Vec<CachedFactorization>,
+    judge: &Judge<'_>,
     assess: bool,
-    rig: Option<&[(usize, usize)]>,
-) -> SolveReport {
-    let judge = Judge { truth, h, rig };
-    let w = &v.config.experiment.window;
-    if method == Method::TwoStep {
-        // The same window and order were assessed by their factorisation (LS, TLS, TLS+PF
-        // come first); the assessment does not depend on the target.
-        let known = cache
-            .iter()
-            .filter(|e| e.sub == s && e.order == order && e.start == w.start && e.length == w.length)
-            .find_map(|e| e.factorization.as_ref().ok().and_then(Factorization::informativity));
-        let informed = match (assess, known) {
-            (false, _) => Informed::Skip,
-            (true, Some(k)) => Informed::Known(k),
-            (true, None) => Informed::Assess,
-        };
-        let result = crate::solver::two_step_informed(x0, u0, &v.poles[s], order, informed).and_then(|sol| {
-            let met = metrics_and_poles(&truth.a, &truth.b, &sol.f, &sol.a, &sol.b, &v.poles[s], h)?;
-            Ok((sol, met))
-        });
-        return solve_report(method, order, result, &judge);
-    }
-    let instruments = method == Method::Iv;
-    let hit = |e: &CachedFactorization| {
-        e.sub == s && e.order == order && e.start == w.start && e.length == w.length && e.ad == *ad && e.bd == *bd && (e.instruments || !instruments)
+) -> Vec<SolveReport> {
+    let failed = |e: &Error| ids.iter().map(|id| solve_report(id.method, id.prefilter_order, Err(e.clone()), judge)).collect();
+    let window = match RecordWindow::new(x0, u0, 1) {
+        Ok(w) => w,
+        Err(e) => return failed(&e),
     };
-    if !cache.iter().any(hit) {
-        let options = FactorOptions { assess, instrument_lag: instruments.then_some(crate::records::DEFAULT_INSTRUMENT_LAG) };
-        cache.push(CachedFactorization {
-            sub: s,
-            order,
-            start: w.start,
-            length: w.length,
-            ad: ad.clone(),
-            bd: bd.clone(),
-            instruments,
-            factorization: Factorization::with_options(x0, u0, ad, bd, order, options),
-            used: false,
-        });
+    let mut orders: Vec<usize> = Vec::new();
+    for id in ids {
+        if !orders.contains(&id.prefilter_order) {
+            orders.push(id.prefilter_order);
+        }
     }
-    let entry = cache.iter_mut().find(|e| hit(e));
-    let fact = entry.map(|e| {
-        e.used = true;
-        &e.factorization
-    });
+    let mut rows = Vec::with_capacity(orders.len());
+    let mut informativity = Vec::with_capacity(orders.len());
+    for &order in &orders {
+        match window.with_order(order) {
+            Ok(w) => {
+                rows.push(RowData::from_window(&w, DEFAULT_INSTRUMENT_LAG));
+                informativity.push(if assess { assess_window(&w, &[]).ok() } else { None });
+            }
+            Err(e) => return failed(&e),
+        }
+    }
+    let data: Vec<OrderData> = rows.iter().zip(&informativity).map(|(rows, info)| OrderData { rows, informativity: info.as_ref() }).collect();
     let sigma: Vec<f64> = SUBSYSTEM_STATES[s].iter().map(|&i| v.noise_std[i]).collect();
-    let result: Result<(Solution, (Metrics, crate::metrics::Poles))> = match fact {
-        Some(Ok(f)) => f.solve_with_noise(method, &sigma).and_then(|sol| {
-            let met = metrics_and_poles(&truth.a, &truth.b, &sol.f, &sol.a, &sol.b, &v.poles[s], h)?;
-            Ok((sol, met))
-        }),
-        Some(Err(e)) => Err(e.clone()),
-        None => Err(Error::Internal("missing factorisation".into())),
-    };
-    solve_report(method, order, result, &judge)
+    // The paper's TLS, unscaled.
+    let suite = Suite { ad, bd, poles: &v.poles[s], noise_std: Ok(&sigma), mixed_std: Ok(&sigma), scaling: None, methods: Suite::ALL, witness: None };
+    let reach = || least_squares_window(&window);
+    let truth = judge.truth;
+    suite
+        .solve_ids(&data, window.transitions(), ids, Some(&reach))
+        .into_iter()
+        .map(|solved| {
+            let result = solved.result.and_then(|sol| {
+                let met = metrics_and_poles(&truth.a, &truth.b, &sol.f, &sol.a, &sol.b, &v.poles[s], judge.h)?;
+                Ok((sol, met))
+            });
+            solve_report(solved.method, solved.order, result, judge)
+        })
+        .collect()
 }
 
 /// What a solve's stability is judged on: the true model, h, and in rig mode the (angle,
@@ -383,7 +350,7 @@ struct CachedReport {
 
 /// The report of one solve from its outcome.
 fn solve_report(method: Method, order: usize, result: Result<(Solution, (Metrics, crate::metrics::Poles))>, judge: &Judge<'_>) -> SolveReport {
-    let label = solve_label(method, order);
+    let label = label(method, order);
     match result {
         Ok((sol, (met, poles))) => {
             let spectral_radius = crate::rig::spectral_radius(&poles.closed_loop);
@@ -391,26 +358,15 @@ fn solve_report(method: Method, order: usize, result: Result<(Solution, (Metrics
             // eigenvalue check leaves it out rather than inventing a number).
             let rig = judge.rig.and_then(|p| crate::rig::rig_closed_loop_poles(&judge.truth.a, &judge.truth.b, &sol.f, p, judge.h).ok());
             let verdict = Verdict::of(&[spectral_radius, rig.as_ref().map_or(0.0, |r| r.1)]);
-            SolveReport {
-            label,
-            method,
-            prefilter_order: order,
-            error: None,
-            outcome: Some(SolveOutcome {
-                closed_loop_poles: pairs(&poles.closed_loop),
-                model_poles: pairs(&poles.model),
-                f: rows_of(&sol.f),
-                t: rows_of(&sol.t),
-                a: rows_of(&sol.a),
-                b: rows_of(&sol.b),
+            let details = RunDetails {
                 spectral_radius,
                 rig_closed_loop_poles: rig.as_ref().map(|r| pairs(&r.0)),
                 rig_spectral_radius: rig.map(|r| r.1),
                 verdict,
-                diagnostics: sol.diagnostics,
+                diagnostics: sol.diagnostics.clone(),
                 metrics: met,
-            }),
-            }
+            };
+            SolveReport { label, method, prefilter_order: order, error: None, outcome: Some(SolveOutcome::new(&sol, pairs(&poles.closed_loop), pairs(&poles.model), details)) }
         }
         Err(e) => SolveReport { label, method, prefilter_order: order, error: Some(e.to_string()), outcome: None },
     }
@@ -484,12 +440,9 @@ struct Lean {
 pub struct Lab {
     simulation: Option<(SimulationInputs, DMatrix<f64>, Trajectory)>,
     noise: Option<((usize, u32), DMatrix<f64>)>,
-    /// What the measured data were computed from, for the factorisation cache.
+    /// What the measured data were computed from, for the report cache.
     /// (The last element: the rig's counts, `None` for the ideal measurement.)
     data_key: Option<(SimulationInputs, [f64; 6], u32, Option<u32>)>,
-    /// Factorisations of the current data used by the last run (order 1 serves LS and TLS;
-    /// the prefilter order is recomputed when it changes).
-    factorizations: Vec<CachedFactorization>,
     /// Solve reports of the current data used by the last run.
     reports: Vec<CachedReport>,
     /// What the studies leave out.
@@ -577,16 +530,11 @@ impl Lab {
         };
         let measured = measured_record(v, &traj.states, &noise);
         if self.data_key.as_ref() != Some(&data_key) {
-            self.factorizations.clear();
             self.reports.clear();
             self.data_key = Some(data_key);
         }
-        let (subsystems, selected, selected_solve, warnings) = analyse(v, &models, &measured, traj, exc, &mut self.factorizations, &mut self.reports, self.lean)?;
-        // Keep only what this run used, so the caches stay small.
-        self.factorizations.retain(|f| f.used);
-        for f in &mut self.factorizations {
-            f.used = false;
-        }
+        let (subsystems, selected, selected_solve, warnings) = analyse(v, &models, &measured, traj, exc, &mut self.reports, self.lean)?;
+        // Keep only what this run used, so the cache stays small.
         self.reports.retain(|r| r.used);
         for r in &mut self.reports {
             r.used = false;

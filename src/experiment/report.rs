@@ -4,6 +4,7 @@
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
+pub use crate::estimators::{SolveId, SolveOutcome};
 use crate::linalg::C64;
 use crate::metrics::Metrics;
 use crate::solver::Method;
@@ -23,22 +24,12 @@ pub struct MatrixPair {
     pub b: Vec<Vec<f64>>,
 }
 
-/// The successful outcome of one solve.
+/// What the lab reports of a successful solve beside F, T, the model and the poles (see
+/// [`SolveOutcome`]): its closed loop on the true plant, the verdict, the diagnostics and the
+/// Table 2 metrics.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase")]
-pub struct SolveOutcome {
-    /// Gain F (m × n).
-    pub f: Vec<Vec<f64>>,
-    /// Transformation T (n × n).
-    pub t: Vec<Vec<f64>>,
-    /// Identified Â.
-    pub a: Vec<Vec<f64>>,
-    /// Identified B̂.
-    pub b: Vec<Vec<f64>>,
-    /// Achieved closed-loop poles `eig(A + B F)` with the true (A, B).
-    pub closed_loop_poles: Vec<[f64; 2]>,
-    /// Identified open-loop poles `eig(Â)`.
-    pub model_poles: Vec<[f64; 2]>,
+pub struct RunDetails {
     /// Spectral radius of the achieved closed loop, `max |eig(A + BF)|` with the true (A, B).
     pub spectral_radius: f64,
     /// In rig mode: the poles of the closed loop the rig would have under F, with velocities by
@@ -48,8 +39,8 @@ pub struct SolveOutcome {
     /// In rig mode: their spectral radius.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rig_spectral_radius: Option<f64>,
-    /// `unstable` when [`SolveOutcome::spectral_radius`] (or, in rig mode,
-    /// [`SolveOutcome::rig_spectral_radius`]) is 1 or more.
+    /// `unstable` when [`RunDetails::spectral_radius`] (or, in rig mode,
+    /// [`RunDetails::rig_spectral_radius`]) is 1 or more.
     pub verdict: Verdict,
     /// Singular values and conditioning.
     pub diagnostics: crate::solver::Diagnostics,
@@ -93,7 +84,7 @@ pub struct SolveReport {
     pub error: Option<String>,
     /// The result, if it succeeded.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub outcome: Option<SolveOutcome>,
+    pub outcome: Option<SolveOutcome<RunDetails>>,
 }
 
 /// Everything a run reports about one subsystem.
@@ -237,24 +228,6 @@ impl<'de> Deserialize<'de> for Series {
         }
         Ok(Series { width, data: rows.concat() })
     }
-}
-
-pub(crate) fn solve_label(method: Method, order: usize) -> String {
-    if order > 1 {
-        format!("{}+PF", method.label())
-    } else {
-        method.label().to_string()
-    }
-}
-
-/// Which solve: its method and prefilter order (1 = none).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub struct SolveId {
-    /// `ls` or `tls`.
-    pub method: Method,
-    /// Prefilter order M (1 = none).
-    pub prefilter_order: usize,
 }
 
 impl SolveReport {

@@ -31,34 +31,7 @@ use super::marks::{self, fill_rect, Marker, Pen, Stroke};
 use super::palette;
 use super::text::{self, Label};
 use super::{Axis, Color, FigureError, Layout, PixelRect, Style};
-
-/// Order statistics of one metric over the seeds (the fields of
-/// [`crate::studies::Quantiles`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Spread {
-    /// Seeds that contributed.
-    pub n: usize,
-    /// Smallest value.
-    pub min: f64,
-    /// 10th percentile.
-    pub p10: f64,
-    /// 25th percentile.
-    pub p25: f64,
-    /// Median.
-    pub median: f64,
-    /// 75th percentile.
-    pub p75: f64,
-    /// 90th percentile.
-    pub p90: f64,
-    /// Largest value.
-    pub max: f64,
-}
-
-impl Spread {
-    fn values(&self) -> [f64; 7] {
-        [self.min, self.p10, self.p25, self.median, self.p75, self.p90, self.max]
-    }
-}
+use crate::stats::Quantiles;
 
 /// One row: a solve over the seeds.
 #[derive(Debug, Clone, PartialEq)]
@@ -66,7 +39,7 @@ pub struct DistributionRow {
     /// The solve's label (`LS`, `TLS+PF`, `2-step`, …).
     pub label: String,
     /// Its spread over the seeds whose solve succeeded (`None`: none did).
-    pub spread: Option<Spread>,
+    pub spread: Option<Quantiles>,
     /// Seeds whose solve failed.
     pub failures: usize,
     /// This seed's value (the current run), if shown.
@@ -79,7 +52,7 @@ pub struct DistributionRow {
 
 impl DistributionRow {
     /// A row with the standard marker and colour of its label.
-    pub fn new(label: impl Into<String>, spread: Option<Spread>, failures: usize) -> Self {
+    pub fn new(label: impl Into<String>, spread: Option<Quantiles>, failures: usize) -> Self {
         let label = label.into();
         let (marker, color) = palette::solve_style(&label);
         DistributionRow { label, spread, failures, this_seed: None, marker, color }
@@ -349,8 +322,8 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
     use plotters::prelude::{IntoDrawingArea, SVGBackend};
 
-    fn spread(median: f64) -> Spread {
-        Spread { n: 10, min: median / 10.0, p10: median / 5.0, p25: median / 2.0, median, p75: median * 2.0, p90: median * 5.0, max: median * 10.0 }
+    fn spread(median: f64) -> Quantiles {
+        Quantiles { n: 10, min: median / 10.0, p10: median / 5.0, p25: median / 2.0, median, p75: median * 2.0, p90: median * 5.0, max: median * 10.0 }
     }
 
     fn figure(rows: Vec<DistributionRow>) -> Distribution {
@@ -378,7 +351,7 @@ mod tests {
 
     #[test]
     fn the_axis_comes_from_positive_values_only() {
-        let mut r = DistributionRow::new("LS", Some(Spread { min: 0.0, p10: 0.0, ..spread(1e-3) }), 0);
+        let mut r = DistributionRow::new("LS", Some(Quantiles { min: 0.0, p10: 0.0, ..spread(1e-3) }), 0);
         r.this_seed = Some(f64::NAN);
         let f = figure(vec![r]);
         let (lo, hi) = extent(&f).unwrap_or((f64::NAN, f64::NAN));

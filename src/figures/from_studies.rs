@@ -1,5 +1,5 @@
 //! The adapter from the studies (Monte Carlo, sweeps, validation on the plant) to the charts'
-//! inputs: names, units and styles of the metrics and gains, quantiles as spreads and curves,
+//! inputs: names, units and styles of the metrics and gains, quantiles as box rows and curves,
 //! θb in degrees. No numerics beyond unit conversion: everything drawn was computed by the
 //! study.
 //!
@@ -16,10 +16,10 @@
 
 use crate::experiment::{RunResult, Series, SolveId};
 use crate::robot::RobotParams;
-use crate::studies::{GainKind, MonteCarloResult, Quantiles, SweepAxis, SweepResult, ValidationResult, Vary};
+use crate::studies::{GainKind, MonteCarloResult, SweepAxis, SweepResult, ValidationResult, Vary};
 
 use super::cloud::{CloudSet, PoleCloud};
-use super::distribution::{Distribution, DistributionRow, PaperMark, Spread};
+use super::distribution::{Distribution, DistributionRow, PaperMark};
 use super::palette;
 use super::responses::{Response, Responses};
 use super::robot_frame::{RobotFrame, RobotGeometry};
@@ -56,11 +56,6 @@ pub fn metric_unit(k: usize) -> &'static str {
     METRIC_UNITS.get(k).copied().unwrap_or("")
 }
 
-/// The quantiles of a study as a chart's spread.
-pub fn spread(q: &Quantiles) -> Spread {
-    Spread { n: q.n, min: q.min, p10: q.p10, p25: q.p25, median: q.median, p75: q.p75, p90: q.p90, max: q.max }
-}
-
 /// Metric `k` of subsystem `sub` of the solve `id` in one run (the current seed).
 pub fn run_metric(run: &RunResult, id: SolveId, sub: usize, k: usize) -> Option<f64> {
     let m = run.subsystems.get(sub)?.solve(id)?.outcome.as_ref()?.metrics;
@@ -94,7 +89,7 @@ pub fn distribution(mc: &MonteCarloResult, sub: usize, k: usize, this_seed: Opti
         .map(|s| {
             let summary = s.subsystems.get(sub);
             let q = summary.and_then(|x| x.metrics.get(k).copied().flatten());
-            let mut row = DistributionRow::new(s.label.clone(), q.as_ref().map(spread), summary.map_or(0, |x| x.failures));
+            let mut row = DistributionRow::new(s.label.clone(), q, summary.map_or(0, |x| x.failures));
             row.this_seed = this_seed.and_then(|r| run_metric(r, s.id, sub, k));
             row
         })

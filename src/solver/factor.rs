@@ -202,11 +202,20 @@ impl Factorization {
     }
 
     fn checked(x0: &DMatrix<f64>, u0: &DMatrix<f64>, ad: &DMatrix<f64>, bd: &DMatrix<f64>, order: usize, options: FactorOptions, witness: Option<&Witness>) -> Result<Self> {
-        let sizes = check(x0, u0, ad, bd, order)?;
-        let rows = crate::records::RowData::from_data(x0, u0, order, options.instrument_lag.unwrap_or(0))?;
+        Self::from_window(&RecordWindow::new(x0, u0, order)?, ad, bd, options, witness)
+    }
+
+    /// [`Factorization::new`] on a checked window at its prefilter order, with [`FactorOptions`]
+    /// and the target's known solution, if any (see [`Factorization::assessed_with`]).
+    ///
+    /// # Errors
+    /// As [`Factorization::new`] for the target and the sizes.
+    pub fn from_window(window: &RecordWindow, ad: &DMatrix<f64>, bd: &DMatrix<f64>, options: FactorOptions, witness: Option<&Witness>) -> Result<Self> {
+        let sizes = check_window(window, ad, bd)?;
+        let rows = crate::records::RowData::from_window(window, options.instrument_lag.unwrap_or(0));
         let chunk = rows.chunk(0..rows.rows(), options.instrument_lag.map(|_| 0));
-        let informativity = if options.assess { crate::informativity::assess(x0, u0, order, &[]).ok() } else { None };
-        Self::build(&chunk, sizes, ad, bd, informativity, Some(&|| least_squares_model(x0, u0, 1)), witness)
+        let informativity = if options.assess { crate::informativity::assess_window(window, &[]).ok() } else { None };
+        Self::build(&chunk, sizes, ad, bd, informativity, Some(&|| least_squares_window(&window.unfiltered())), witness)
     }
 
     /// A factorisation from a data factor (a chunk or a union of chunks of

@@ -26,8 +26,9 @@
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Num, Result, Sig};
+use crate::error::{Error, Result, Sig};
 use crate::linalg::{all_finite, singular_values, solve, svd, Svd};
+use crate::records::{check_finite, RecordWindow};
 
 mod beyond;
 mod factor;
@@ -249,55 +250,31 @@ fn list(values: &[f64]) -> String {
     values.iter().map(|v| Sig(*v, 3).to_string()).collect::<Vec<_>>().join(", ")
 }
 
-fn check_finite(a: &DMatrix<f64>, field: &str) -> Result<()> {
-    if let Some(pos) = a.iter().position(|x| !x.is_finite()) {
-        let (r, c) = (pos % a.nrows(), pos / a.nrows());
-        return Err(Error::invalid(field, format!("has a non-finite value ({}) at row {r}, column {c}", Num(a[(r, c)]))));
-    }
-    Ok(())
-}
-
 /// Validates the shapes, values and sizes of a problem.
 ///
 /// `x0` is `n × (N+1)` (columns are samples `i … i+N`), `u0` is `m × N`, `ad` is `n × n`,
-/// `bd` is `n × m`, `1 ≤ order ≤ N`, and there must be more equations than unknowns.
+/// `bd` is `n × m`, `1 ≤ order ≤ N` (a [`RecordWindow`]), and there must be more equations than
+/// unknowns.
 fn check(x0: &DMatrix<f64>, u0: &DMatrix<f64>, ad: &DMatrix<f64>, bd: &DMatrix<f64>, order: usize) -> Result<Sizes> {
-    let (n, m, samples) = check_shapes(x0, u0)?;
-    check_target_shape(ad, bd, n, m)?;
-    check_finite(x0, "x0")?;
-    check_finite(u0, "u0")?;
-    check_finite(ad, "ad")?;
-    check_finite(bd, "bd")?;
-    if order < 1 || order > samples {
-        return Err(Error::invalid("prefilterOrder", format!("must be between 1 and N = {samples} (got {order})")));
-    }
-    let sizes = Sizes { n, m, samples, order, rows: samples - order + 1 };
-    check_rows(sizes)?;
-    check_target(ad, bd, m)?;
-    Ok(sizes)
+    check_window(&RecordWindow::new(x0, u0, order)?, ad, bd)
 }
 
-/// `x0` (n × (N+1)) and `u0` (m × N) fit together and the problem is small enough: `(n, m, N)`.
-fn check_shapes(x0: &DMatrix<f64>, u0: &DMatrix<f64>) -> Result<(usize, usize, usize)> {
-    let n = x0.nrows();
-    if n == 0 || x0.ncols() < 2 {
-        return Err(Error::invalid("x0", format!("must have at least one state and two samples (got {}×{})", x0.nrows(), x0.ncols())));
-    }
+/// [`check`] on a checked window: the solver's size limits, the target and the number of rows.
+fn check_window(window: &RecordWindow, ad: &DMatrix<f64>, bd: &DMatrix<f64>) -> Result<Sizes> {
+    let (n, m) = (window.states(), window.inputs());
     if n > MAX_STATES {
         return Err(Error::invalid("x0", format!("may have at most {MAX_STATES} states (got {n})")));
     }
-    let samples = x0.ncols() - 1;
-    let m = u0.nrows();
     if m > n {
         return Err(Error::invalid("u0", format!("may have at most as many inputs as x0 has states, {n} (got {m}); B must have full column rank")));
     }
-    if m == 0 || u0.ncols() != samples {
-        return Err(Error::invalid(
-            "u0",
-            format!("must be m×N with N = {samples} one fewer than the samples in x0 (got {}×{})", u0.nrows(), u0.ncols()),
-        ));
-    }
-    Ok((n, m, samples))
+    check_target_shape(ad, bd, n, m)?;
+    check_finite(ad, "ad")?;
+    check_finite(bd, "bd")?;
+    let sizes = Sizes { n, m, samples: window.transitions(), order: window.order(), rows: window.rows() };
+    check_rows(sizes)?;
+    check_target(ad, bd, m)?;
+    Ok(sizes)
 }
 
 fn check_target_shape(ad: &DMatrix<f64>, bd: &DMatrix<f64>, n: usize, m: usize) -> Result<()> {

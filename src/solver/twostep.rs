@@ -19,22 +19,16 @@ use super::*;
 /// [`Error::Data`] when `[X0P2Φ; U0Φ]` does not have full row rank `n + m` (the data do not
 /// determine `(A, B)`: too few samples, or an input that does not excite).
 pub fn least_squares_model(x0: &DMatrix<f64>, u0: &DMatrix<f64>, order: usize) -> Result<LeastSquaresModel> {
-    let n = x0.nrows();
-    let m = u0.nrows();
-    if n == 0 || x0.ncols() < 2 {
-        return Err(Error::invalid("x0", format!("must have at least one state and two samples (got {}×{})", x0.nrows(), x0.ncols())));
-    }
-    let samples = x0.ncols() - 1;
-    if m == 0 || u0.ncols() != samples {
-        return Err(Error::invalid("u0", format!("must be m×N with N = {samples} one fewer than the samples in x0 (got {}×{})", u0.nrows(), u0.ncols())));
-    }
-    check_finite(x0, "x0")?;
-    check_finite(u0, "u0")?;
-    if order < 1 || order > samples {
-        return Err(Error::invalid("prefilterOrder", format!("must be between 1 and N = {samples} (got {order})")));
-    }
-    let rows = crate::records::RowData::from_data(x0, u0, order, 0)?;
-    least_squares_from_factor(&rows.chunk(0..rows.rows(), None), n, m)
+    least_squares_window(&RecordWindow::new(x0, u0, order)?)
+}
+
+/// [`least_squares_model`] of a checked window at its prefilter order.
+///
+/// # Errors
+/// As [`least_squares_model`], for the data alone.
+pub fn least_squares_window(window: &RecordWindow) -> Result<LeastSquaresModel> {
+    let rows = crate::records::RowData::from_window(window, 0);
+    least_squares_from_factor(&rows.chunk(0..rows.rows(), None), window.states(), window.inputs())
 }
 
 /// [`least_squares_model`] from a data factor (a chunk or union of chunks of
@@ -144,13 +138,21 @@ pub enum Informed<'a> {
 /// # Errors
 /// As [`two_step`].
 pub fn two_step_informed(x0: &DMatrix<f64>, u0: &DMatrix<f64>, poles: &[crate::linalg::C64], order: usize, informativity: Informed) -> Result<Solution> {
-    let model = least_squares_model(x0, u0, order)?;
+    two_step_window(&RecordWindow::new(x0, u0, order)?, poles, informativity)
+}
+
+/// [`two_step_informed`] on a checked window at its prefilter order.
+///
+/// # Errors
+/// As [`two_step`].
+pub fn two_step_window(window: &RecordWindow, poles: &[crate::linalg::C64], informativity: Informed) -> Result<Solution> {
+    let model = least_squares_window(window)?;
     let informativity = match informativity {
         Informed::Known(known) => Some(known.clone()),
-        Informed::Assess => crate::informativity::assess(x0, u0, order, &[]).ok(),
+        Informed::Assess => crate::informativity::assess_window(window, &[]).ok(),
         Informed::Skip => None,
     };
-    two_step_on(model, poles, order, x0.ncols().saturating_sub(order), informativity)
+    two_step_on(model, poles, window.order(), window.rows(), informativity)
 }
 
 /// The second step of [`two_step`]: the gain placing `poles` on a least-squares `model` fitted

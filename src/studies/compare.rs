@@ -17,22 +17,27 @@ use super::montecarlo::{seeds_of, summarize, Outcomes, SolveSummary, Vary};
 use super::parallel::{map_chunks, thread_count};
 use crate::config::{Config, ValidConfig};
 use crate::error::{Error, Result};
-use crate::estimators::{Solved, Suite};
+use crate::estimators::{every_solve, OrderData, Suite};
 use crate::experiment::{models, window_data, Lab, SolveId};
 use crate::metrics::metrics_and_poles;
-use crate::records::{RowData, DEFAULT_INSTRUMENT_LAG};
+use crate::records::{RecordWindow, RowData, DEFAULT_INSTRUMENT_LAG};
 use crate::robot::SUBSYSTEM_STATES;
 use crate::solver::METHODS;
 
 /// The solves compared, in order: every method without the prefilter, then (M > 1) every method
 /// with it.
 pub fn compared_solves(v: &ValidConfig) -> Vec<(SolveId, String)> {
+    every_solve(&METHODS, &compared_orders(v)).into_iter().map(|id| (id, id.label())).collect()
+}
+
+/// The prefilter orders compared: 1, and the configuration's M when it is above 1.
+fn compared_orders(v: &ValidConfig) -> Vec<usize> {
     let order = v.config.solver.prefilter.order;
-    let orders: Vec<usize> = if order > 1 { vec![1, order] } else { vec![1] };
-    orders
-        .iter()
-        .flat_map(|&o| METHODS.iter().map(move |&method| (SolveId { method, prefilter_order: o }, if o > 1 { format!("{}+PF", method.label()) } else { method.label().to_string() })))
-        .collect()
+    if order > 1 {
+        vec![1, order]
+    } else {
+        vec![1]
+    }
 }
 
 /// Runs the seeds `range` of `config` (varying `vary`) through every compared solve.
@@ -49,8 +54,7 @@ pub fn compare_seeds(config: &Config, vary: Vary, range: Range<usize>) -> Result
     let width = out.record_width();
     let per_solve = 2 * (pole_counts[0] + pole_counts[1]);
     let window = config.experiment.window.clone();
-    let order = config.solver.prefilter.order;
-    let orders: Vec<usize> = if order > 1 { vec![1, order] } else { vec![1] };
+    let orders = compared_orders(&v);
     let mut lab = Lab::new();
     for j in range {
         let mut c = config.clone();
@@ -65,15 +69,12 @@ pub fn compare_seeds(config: &Config, vary: Vary, range: Range<usize>) -> Result
                     let sigma: Vec<f64> = SUBSYSTEM_STATES[sub].iter().map(|&i| v.noise_std[i]).collect();
                     // The paper's TLS, unscaled, as in the lab.
                     let suite = Suite { ad, bd, poles: &v.poles[sub], noise_std: Ok(&sigma), mixed_std: Ok(&sigma), scaling: None, methods: &METHODS, witness: None };
-                    let mut solved: Vec<Solved> = Vec::new();
-                    for &o in &orders {
-                        match RowData::from_data(&x0, &u0, o, DEFAULT_INSTRUMENT_LAG) {
-                            Ok(rows) => solved.extend(suite.solve(&rows.chunk(0..rows.rows(), Some(0)), o, window.length, None, None)),
-                            Err(e) => solved.extend(METHODS.iter().map(|&method| Solved { method, order: o, result: Err(e.clone()) })),
-                        }
-                    }
-                    for (si, id) in out.solves.iter().enumerate() {
-                        let Some(Ok(sol)) = solved.iter().find(|s| s.method == id.method && s.order == id.prefilter_order).map(|s| &s.result) else { continue };
+                    // An order whose window is refused has no rows: its solves fail (and stay NaN).
+                    let rows: Vec<RowData> = orders.iter().filter_map(|&o| RecordWindow::new(&x0, &u0, o).ok()).map(|w| RowData::from_window(&w, DEFAULT_INSTRUMENT_LAG)).collect();
+                    let data: Vec<OrderData> = rows.iter().map(|rows| OrderData { rows, informativity: None }).collect();
+                    let solved = suite.solve_ids(&data, window.length, &out.solves, None);
+                    for (si, s) in solved.iter().enumerate() {
+                        let Ok(sol) = &s.result else { continue };
                         let Ok((met, poles)) = metrics_and_poles(&truth.a, &truth.b, &sol.f, &sol.a, &sol.b, &v.poles[sub], v.config.sampling_period) else { continue };
                         for (k, x) in [met.pole_error, met.a_error, met.b_error, met.model_pole_error, met.impulse_error].into_iter().enumerate() {
                             record[si * 10 + sub * 5 + k] = x;

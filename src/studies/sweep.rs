@@ -11,6 +11,7 @@ use super::parallel::{map_chunks, thread_count};
 use crate::config::Config;
 use crate::error::{Error, Num, Result};
 use crate::experiment::SolveId;
+use crate::prefilter::order_fits;
 use crate::solver::Method;
 
 /// What a sweep moves.
@@ -95,7 +96,7 @@ impl SweepResult {
 fn curve_ids(axis: SweepAxis, value: f64, config: &Config) -> Vec<(String, SolveId)> {
     let (m, m_selected) = match axis {
         SweepAxis::PrefilterOrder => (value as usize, value as usize),
-        SweepAxis::NoiseScale => (config.solver.prefilter.order, if config.solver.prefilter.enabled { config.solver.prefilter.order } else { 1 }),
+        SweepAxis::NoiseScale => (config.solver.prefilter.order, config.solver.prefilter.selected_order()),
     };
     let id = |method, prefilter_order| SolveId { method, prefilter_order };
     let ids = [id(Method::Ls, 1), id(Method::Tls, 1), id(Method::Tls, m), id(Method::TwoStep, 1), id(Method::TwoStep, m)];
@@ -219,7 +220,7 @@ pub fn noise_values(low: f64, high: f64, steps: usize) -> Result<Vec<f64>> {
 /// [`super::montecarlo`] for the seeds and threads.
 pub fn sweep_prefilter(config: &Config, from: usize, to: usize, seeds: usize, threads: Option<usize>) -> Result<SweepResult> {
     let length = config.experiment.window.length;
-    if from < 1 || to < from || to > length {
+    if !(order_fits(from, length) && order_fits(to, length) && from <= to) {
         return Err(Error::invalid("sweep.prefilterOrder", format!("must be FROM..TO with 1 ≤ FROM ≤ TO ≤ {length} (got {from}..{to})")));
     }
     sweep(config, SweepAxis::PrefilterOrder, (from..=to).map(|m| m as f64).collect(), seeds, threads)
