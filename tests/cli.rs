@@ -679,3 +679,58 @@ fn identify_svg_writes_the_validation_figures_with_the_pages_chart_code() {
     assert!(err.starts_with("error: --svg"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The exact value of the report's Table 2 cell of `col` and `metric` (`data-value`).
+fn report_cell(html: &str, table: &str, col: &str, metric: &str) -> f64 {
+    let start = html.find(&format!("<table id=\"{table}\"")).unwrap_or_else(|| panic!("no table {table}"));
+    let body = &html[start..start + html[start..].find("</table>").unwrap()];
+    let at = body.find(&format!("data-col=\"{col}\" data-metric=\"{metric}\"")).unwrap_or_else(|| panic!("no cell {col} {metric}"));
+    let cell = &body[body[..at].rfind("<td").unwrap()..at];
+    let v = cell.split("data-value=\"").nth(1).unwrap();
+    v[..v.find('"').unwrap()].parse().unwrap()
+}
+
+#[test]
+fn report_writes_the_handout_of_the_setting_from_a_preset_stdin_or_a_link() {
+    let dir = std::env::temp_dir().join(format!("ddpp-report-{}", std::process::id()));
+    let file = dir.join("b.html");
+    let path = file.to_str().unwrap();
+    let (code, out, err) = ddpp(&["report", "--preset", "b", "--out", path], None);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("wrote "), "{out}");
+    let html = std::fs::read_to_string(&file).unwrap();
+    // Column (b) of the paper beside the run, whose numbers are `ddpp run`'s.
+    let (_, json, _) = ddpp(&["run", "--preset", "b"], None);
+    let run: Value = serde_json::from_str(&json).unwrap();
+    let want = run["subsystems"][0]["solves"][0]["outcome"]["metrics"]["aError"].as_f64().unwrap();
+    assert_eq!(run["subsystems"][0]["solves"][0]["label"], "LS");
+    assert!((report_cell(&html, "table2-run", "LS", "dA1") - want).abs() <= 1e-12 * want);
+    assert!((report_cell(&html, "table2-run", "paper", "dA1") - 36.295).abs() < 1e-9, "the paper's (b) ΔA1");
+    assert!(html.contains("<code class=\"link\" id=\"setting-link\">#preset=b</code>"));
+    // The page's address from --link, then a configuration on standard input, which replaces the
+    // link's setting (the sources apply in the order given); the link shown is of the file's.
+    let file = dir.join("m7.html");
+    let (code, _, err) = ddpp(&["report", "--link", "https://example.org/ddpp/#preset=c", "-", "--out", file.to_str().unwrap()], Some(r#"{"solver": {"prefilter": {"order": 7}}}"#));
+    assert_eq!(code, 0, "{err}");
+    let html = std::fs::read_to_string(&file).unwrap();
+    assert!(html.contains("TLS+PF (M = 7)"), "the prefilter order of the file");
+    let href = html.split("id=\"setting-link\" href=\"").nth(1).map(|h| &h[..h.find('"').unwrap()]).unwrap();
+    assert!(href.starts_with("https://example.org/ddpp/#") && href.contains("order=7") && !href.contains("preset"), "{href}");
+    // Refusals name the flag.
+    let (code, _, err) = ddpp(&["report", "--link", "javascript:alert(1)#preset=d", "--out", path], None);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: --link"), "{err}");
+    let (code, _, err) = ddpp(&["report", "--preset", "z", "--out", path], None);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: --preset"), "{err}");
+    let (code, _, err) = ddpp(&["report"], None);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: --out is required: the HTML file to write"), "{err}");
+    let (code, _, err) = ddpp(&["figures"], None);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: --out is required: the directory"), "{err}");
+    let (code, _, err) = ddpp(&["report", "--out", path, "--validate", "--tilt", "0"], None);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: --tilt"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -94,6 +94,14 @@ pub enum Command {
     /// The full pipeline, result as JSON
     #[command(after_long_help = CONFIG_HELP)]
     Run(RunArgs),
+    /// A handout: one self-contained HTML file of the setting
+    ///
+    /// The link that reproduces the setting, its configuration, Table 2 with the paper's values,
+    /// Figs. 2–5 as inline SVG and the diagnostics; with --montecarlo and --validate also the
+    /// Monte Carlo summary and every gain on the nonlinear robot. The same file as the page's
+    /// "Download report" for the same setting. It loads nothing and prints on A4 or Letter.
+    #[command(after_long_help = CONFIG_HELP)]
+    Report(ReportArgs),
     /// LQR gains on the nominal model and their closed-loop poles, as a config patch
     ///
     /// Discrete LQR with diagonal weights, the paper's design step (Sec. 4.2): the defaults
@@ -172,6 +180,38 @@ pub struct RunArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub experiment: ExperimentArgs,
+}
+
+/// `ddpp report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub experiment: ExperimentArgs,
+    /// The HTML file to write
+    #[arg(long, value_name = "FILE.html", required = true, value_hint = ValueHint::FilePath)]
+    pub out: String,
+    /// Also a Monte Carlo over K seeds (as `ddpp montecarlo --seeds K`)
+    #[arg(long, value_name = "K", value_parser = seed_count, allow_hyphen_values = true)]
+    pub montecarlo: Option<usize>,
+    /// Which seed the Monte Carlo varies
+    #[arg(long, value_name = "SEED", default_value = "noise", requires = "montecarlo", value_parser = OneOf::new(|| vec!["noise", "excitation", "both"], vary))]
+    pub vary: Vary,
+    /// Also every gain on the nonlinear robot (as `ddpp validate`)
+    #[arg(long)]
+    pub validate: bool,
+    /// Initial tilt of the body θb(0) of the validation, degrees
+    #[arg(long, value_name = "DEG", default_value_t = ValidationSettings::default().tilt_deg, requires = "validate", value_parser = number, allow_hyphen_values = true)]
+    pub tilt: f64,
+    /// Simulated time of the validation, seconds
+    #[arg(long, value_name = "S", default_value_t = ValidationSettings::default().horizon, requires = "validate", value_parser = number, allow_hyphen_values = true)]
+    pub horizon: f64,
+    /// The robot falls when |θb| passes this bound, degrees
+    #[arg(long, value_name = "DEG", default_value_t = ValidationSettings::default().bound_deg, requires = "validate", value_parser = number, allow_hyphen_values = true)]
+    pub bound: f64,
+    /// Threads of the Monte Carlo (default: every core; the numbers do not depend on it)
+    #[arg(long, value_name = "N", value_parser = thread_count, allow_hyphen_values = true)]
+    pub threads: Option<usize>,
 }
 
 /// `ddpp compare`.

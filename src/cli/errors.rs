@@ -27,6 +27,7 @@ const FLAGS: &[(&str, &str)] = &[
     ("lqr.q1", "--q1"),
     ("lqr.q2", "--q2"),
     ("lqr.r", "--r"),
+    ("link", "--link"),
 ];
 
 /// Arguments that exclude each other, in the order their refusal names them (the later one
@@ -111,7 +112,10 @@ pub(super) fn from_clap(e: &clap::Error, command: Option<&str>) -> Result<String
         }
         ErrorKind::MissingRequiredArgument => {
             let shown = field_of(&arg);
-            let (field, why) = REQUIRED.iter().find(|(f, _, _)| *f == shown).map(|(_, field, why)| (field.to_string(), why.to_string())).unwrap_or_else(|| (shown, "is required".into()));
+            let required = REQUIRED.iter().filter(|(f, _, _)| !(*f == "--out" && command == Some("report")));
+            let (field, why) = required
+                .chain(&[("--out", "--out", "is required: the HTML file to write (--out FILE.html)")])
+                .find(|(f, _, _)| *f == shown).map(|(_, field, why)| (field.to_string(), why.to_string())).unwrap_or_else(|| (shown, "is required".into()));
             Error::invalid(field, format!("{why}{}", usage()))
         }
         _ => {

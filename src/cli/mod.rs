@@ -77,6 +77,7 @@ fn dispatch(command: Command, m: &ArgMatches, read: &dyn Fn(&str) -> std::io::Re
         Command::Validate(a) => cmd_validate(&a, m, read, note, write),
         Command::Figures(a) => cmd_figures(&a, m, read, note, write),
         Command::Run(a) => to_json(&crate::experiment::run(&experiment_config(&a.experiment, m, read, note)?)?),
+        Command::Report(a) => cmd_report(&a, m, read, note, write),
         Command::Lqr(a) => cmd_lqr(&a, read),
         Command::Defaults => to_json(&Config::default()),
         Command::Presets => to_json(&presets()),
@@ -852,6 +853,27 @@ fn validation_text(o: &crate::identify::IdentifyOutput) -> String {
         }
     }
     out
+}
+
+/// `ddpp report`: the handout of [`crate::figures::report::build`], written to `--out`. The
+/// link it shows starts with the address of `--link` when that is a page's `http(s)` address.
+fn cmd_report(a: &args::ReportArgs, m: &ArgMatches, read: &dyn Fn(&str) -> std::io::Result<String>, note: &mut dyn FnMut(&str), write: Write) -> Result<String> {
+    let cfg = experiment_config(&a.experiment, m, read, note)?;
+    let mut request = crate::figures::report::ReportRequest::new(cfg);
+    request.preset = match &a.experiment.link {
+        Some(link) => crate::urlstate::decode_hash(link.split_once('#').map_or(link.as_str(), |(_, h)| h))?.preset_id.or_else(|| a.experiment.preset.clone()),
+        None => a.experiment.preset.clone(),
+    };
+    request.link = a.experiment.link.clone();
+    if a.validate {
+        request.validation = Some(crate::studies::ValidationSettings { tilt_deg: a.tilt, horizon: a.horizon, bound_deg: a.bound });
+    }
+    if let Some(k) = a.montecarlo {
+        request.montecarlo = Some(crate::studies::montecarlo(&request.config, k, a.vary, a.threads)?);
+    }
+    let html = crate::figures::report::build(&request)?;
+    write(&a.out, &html).map_err(|e| Error::invalid("--out", format!("cannot write {}: {e}", a.out)))?;
+    Ok(format!("wrote {} ({} KB)", a.out, html.len().div_ceil(1024)))
 }
 
 /// `ddpp compare`: every estimator on the robot over many seeds.

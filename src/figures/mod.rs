@@ -23,7 +23,9 @@
 //!   [`from_studies`] from the studies' results ([`crate::studies::MonteCarloResult`],
 //!   [`crate::studies::SweepResult`], [`crate::studies::ValidationResult`]) and the robot's
 //!   parameters;
-//! - [`compose`] arranges whole paper figures, and the figures of the studies, as SVG strings.
+//! - [`compose`] arranges whole paper figures, and the figures of the studies, as SVG strings;
+//!   [`report`] puts them, Table 2 and the diagnostics of a setting into one self-contained HTML
+//!   handout (`ddpp report`, the page's "Download report").
 //!
 //! **Text.** plotters' own text measurement is never called: without its `ttf` feature it
 //! estimates a width from the UTF-8 *byte* count (θ counts twice), and in WebAssembly it
@@ -50,6 +52,7 @@ pub mod from_run;
 pub mod from_studies;
 pub mod palette;
 pub mod polemap;
+pub mod report;
 pub mod responses;
 pub mod robot_frame;
 pub mod spec;

@@ -21,6 +21,7 @@ mod owndata;
 mod paper;
 mod placement;
 mod plant;
+mod report;
 mod rig;
 mod robot;
 mod robustness;
