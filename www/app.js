@@ -5,6 +5,7 @@
 import { drawPoleMap, drawPanel, drawMessage, drawn } from './figures.js';
 import { attachPoleInteraction, attachCrosshair, polesText } from './interact.js';
 import { exportPng, exportSvg, exportCsv, exportJson } from './exports.js';
+import { exportReport } from './report.js';
 import { attachTabs } from './tabs.js';
 import { applyEmbed, buildSnippetTool } from './embed.js';
 import { renderMetrics, renderPoleTable, renderMatrices, renderDiagnostics, unstableSolves } from './tables.js';
@@ -337,6 +338,7 @@ function attachFigureTools() {
     const kind = b.dataset.export;
     if (kind === 'csv') exportCsv(state.lab);
     else if (kind === 'json') exportJson(state.lab);
+    else if (kind === 'report') exportReport(reportHost(), setStatus);
     else {
       const canvas = byId(b.dataset.canvas);
       if (!canvas) return;
@@ -344,6 +346,18 @@ function attachFigureTools() {
       else exportSvg(state.lab, canvas);
     }
   }));
+}
+
+/** What the report holds beyond the setting: the active preset, and the Monte Carlo and the validation on screen when they are of this setting. */
+function reportHost() {
+  const mc = state.studies?.studies?.montecarlo;
+  const plant = state.plant?.state;
+  return {
+    config: state.config,
+    preset: state.activePreset,
+    montecarlo: mc?.summary && sameJson(mc.config, state.config) ? { config: mc.config, summary: mc.summary } : null,
+    validation: plant?.fresh && plant.validation?.settings ? plant.validation.settings : null,
+  };
 }
 
 /** The paper's Table 2 column for the active preset, as {label, values: {metricKey: value}}, or null. */

@@ -3,7 +3,8 @@
 //! module (the page never sends the numbers back), identified with every estimator, validated
 //! and bootstrapped ([`crate::identify::identify_with`], with a progress callback), and its charts
 //! are returned as chart specifications ([`crate::figures::spec`]) for the lab module to draw on
-//! the main thread: this module draws nothing and knows no canvas.
+//! the main thread: this module knows no canvas. It also writes the page's report
+//! ([`report_html`], for `www/reportworker.js`), whose figures are SVG text.
 
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -16,6 +17,17 @@ use super::{js_err, plain, to_js, to_json_text, value_from_js};
 pub fn identify(input: JsValue) -> Result<JsValue, JsValue> {
     let i: crate::identify::IdentifyInput = crate::config::from_value_with_path(value_from_js(input, "input")?, "input").map_err(js_err)?;
     to_js(&crate::identify::identify(&i).map_err(js_err)?)
+}
+
+/// The handout of a setting as one self-contained HTML file, the same as `ddpp report` writes
+/// ([`crate::figures::report::build`]): `request` is `{config, preset?, link?, montecarlo?:
+/// {config, summary}, validation?: {tiltDeg, horizon, boundDeg}}`, read against an allow-list
+/// ([`crate::figures::report::ReportRequest::from_value`]); errors name the field. Lives in this
+/// module, not the lab's, which has no room for the report builder and the SVG drawing.
+#[wasm_bindgen(js_name = reportHtml)]
+pub fn report_html(request: JsValue) -> Result<String, JsValue> {
+    let r = crate::figures::report::ReportRequest::from_value(value_from_js(request, "report")?).map_err(js_err)?;
+    crate::figures::report::build(&r).map_err(js_err)
 }
 
 /// Parses a CSV text (or the CLI's JSON) named `name` into a [`Dataset`]; `delimiter` is
