@@ -77,6 +77,15 @@ export function ownSettings(): any;
 export function parseDataset(text: string, name: string, delimiter?: string | null): Dataset;
 
 /**
+ * The handout of a setting as one self-contained HTML file, the same as `ddpp report` writes
+ * ([`crate::figures::report::build`]): `request` is `{config, preset?, link?, montecarlo?:
+ * {config, summary}, validation?: {tiltDeg, horizon, boundDeg}}`, read against an allow-list
+ * ([`crate::figures::report::ReportRequest::from_value`]); errors name the field. Lives in this
+ * module, not the lab's, which has no room for the report builder and the SVG drawing.
+ */
+export function reportHtml(request: any): string;
+
+/**
  * Installs the panic hook (a panic would otherwise show as "unreachable" with no message).
  */
 export function start(): void;
@@ -109,6 +118,7 @@ export interface InitOutput {
     readonly identify: (a: any) => [number, number, number];
     readonly ownSettings: () => [number, number, number];
     readonly parseDataset: (a: number, b: number, c: number, d: number, e: number, f: number) => [number, number, number];
+    readonly reportHtml: (a: any) => [number, number, number, number];
     readonly start: () => void;
     readonly trapForTesting: () => void;
     readonly version: () => [number, number];

@@ -200,6 +200,34 @@ export function parseDataset(text, name, delimiter) {
 }
 
 /**
+ * The handout of a setting as one self-contained HTML file, the same as `ddpp report` writes
+ * ([`crate::figures::report::build`]): `request` is `{config, preset?, link?, montecarlo?:
+ * {config, summary}, validation?: {tiltDeg, horizon, boundDeg}}`, read against an allow-list
+ * ([`crate::figures::report::ReportRequest::from_value`]); errors name the field. Lives in this
+ * module, not the lab's, which has no room for the report builder and the SVG drawing.
+ * @param {any} request
+ * @returns {string}
+ */
+export function reportHtml(request) {
+    let deferred2_0;
+    let deferred2_1;
+    try {
+        const ret = wasm.reportHtml(request);
+        var ptr1 = ret[0];
+        var len1 = ret[1];
+        if (ret[3]) {
+            ptr1 = 0; len1 = 0;
+            throw takeFromExternrefTable0(ret[2]);
+        }
+        deferred2_0 = ptr1;
+        deferred2_1 = len1;
+        return getStringFromWasm0(ptr1, len1);
+    } finally {
+        wasm.__wbindgen_free(deferred2_0, deferred2_1, 1);
+    }
+}
+
+/**
  * Installs the panic hook (a panic would otherwise show as "unreachable" with no message).
  */
 export function start() {

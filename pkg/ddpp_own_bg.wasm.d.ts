@@ -13,6 +13,7 @@ export const defaultPoles: (a: number) => [number, number, number];
 export const identify: (a: any) => [number, number, number];
 export const ownSettings: () => [number, number, number];
 export const parseDataset: (a: number, b: number, c: number, d: number, e: number, f: number) => [number, number, number];
+export const reportHtml: (a: any) => [number, number, number, number];
 export const start: () => void;
 export const trapForTesting: () => void;
 export const version: () => [number, number];
