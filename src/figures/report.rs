@@ -302,7 +302,7 @@ fn num_cell(x: f64, attrs: &str) -> String {
 fn quantile_cell(q: Option<&crate::stats::Quantiles>, attrs: &str) -> String {
     match q {
         Some(q) => format!(
-            "<td class=\"num\" data-value=\"{}\" data-p10=\"{}\" data-p90=\"{}\"{attrs}>{} [{}, {}]</td>",
+            "<td class=\"num q\" data-value=\"{}\" data-p10=\"{}\" data-p90=\"{}\"{attrs}>{} <span class=\"band\">[{}, {}]</span></td>",
             exact(q.median),
             exact(q.p10),
             exact(q.p90),
@@ -349,6 +349,7 @@ table{border-collapse:collapse;margin:6px 0 12px;font-size:12.5px}
 th,td{border:1px solid #bbb;padding:3px 6px;text-align:left;vertical-align:top}
 th{background:#f2f2f2;font-weight:600}
 td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
+td.q,td.rho{white-space:normal}.band,.nowrap{white-space:nowrap}
 td.paper,th.paper{background:#fff6dc}
 td.na{color:#777;text-align:center}
 tr.group th{background:#e4ebf5}
@@ -366,8 +367,9 @@ footer{margin-top:24px;font-size:12px;color:#555;border-top:1px solid #ccc;paddi
 body{max-width:none;padding:0;font-size:10.5pt}
 section{break-before:page}
 section:first-of-type{break-before:auto}
-table{font-size:8.5pt}
-th,td{padding:1px 3px}
+table{font-size:7.5pt}
+th,td{padding:1px 2px}
+.band{display:block;white-space:normal}
 figure{break-inside:avoid}
 tr{break-inside:avoid}
 pre{font-size:8pt}
@@ -589,7 +591,7 @@ fn solve_metric_cell(sub: &SubsystemResult, label: &str, k: usize, key: &str) ->
 fn radius_cell(radius: f64, label: &str, sub: usize) -> String {
     let stable = radius < 1.0;
     format!(
-        "<td class=\"num{}\" data-value=\"{}\" data-col=\"{}\" data-metric=\"rho{}\">{}, ρ = {}</td>",
+        "<td class=\"num rho{}\" data-value=\"{}\" data-col=\"{}\" data-metric=\"rho{}\">{}, <span class=\"nowrap\">ρ = {}</span></td>",
         if stable { "" } else { " unstable" },
         exact(radius),
         escape(label),

@@ -43,7 +43,9 @@ async function openOffline(browser, file, opts = {}) {
   await context.setOffline(true);
   const requests = [];
   await context.route('**/*', (route) => {
-    requests.push(route.request().url());
+    const u = route.request().url();
+    if (u === `file://${file}`) return route.continue();
+    requests.push(u);
     return route.abort();
   });
   const page = await context.newPage();
@@ -97,6 +99,20 @@ function pdfPages(buffer) {
   return (buffer.toString('latin1').match(/\/Type\s*\/Page(?![a-z])/g) ?? []).length;
 }
 
+/** Prints a saved report on A4 and on Letter: asserts that nothing is wider than an A4 page's text and that each format gives at least a page per section. */
+async function assertPrintable(browser, file, sections) {
+  // 210 mm − 2 × 12 mm of margin at 96 px per inch (Letter's text is wider).
+  const { page: r, context } = await openOffline(browser, file, { viewport: { width: 703, height: 990 } });
+  await r.emulateMedia({ media: 'print' });
+  const wide = await r.evaluate(() => [...document.querySelectorAll('table, figure, pre, p, ul')].filter((e) => e.getBoundingClientRect().right > document.documentElement.clientWidth + 1).map((e) => e.id || e.tagName));
+  assert(wide.length === 0, `wider than an A4 page's text: ${wide.join(', ')}`);
+  for (const format of ['A4', 'Letter']) {
+    const pages = pdfPages(await r.pdf({ format, margin: { top: '12mm', bottom: '12mm', left: '12mm', right: '12mm' } }));
+    assert(pages >= sections, `${format}: ${pages} pages for ${sections} sections`);
+  }
+  await context.close();
+}
+
 /** All checks of the report on one browser; `url` is the server's URL of www/. */
 export async function runReport(browser, url) {
   fs.mkdirSync(OUT, { recursive: true });
@@ -137,15 +153,7 @@ export async function runReport(browser, url) {
   });
 
   await check('report: printed on A4 and on Letter, each section starts a page and nothing is wider than the page', async () => {
-    const { page: r, context } = await openOffline(browser, plain, { viewport: { width: 700, height: 990 } });
-    await r.emulateMedia({ media: 'print' });
-    const wide = await r.evaluate(() => [...document.querySelectorAll('table, figure, pre')].filter((e) => e.getBoundingClientRect().right > document.documentElement.clientWidth + 1).map((e) => e.id || e.tagName));
-    assert(wide.length === 0, `wider than an A4 page's text: ${wide.join(', ')}`);
-    for (const format of ['A4', 'Letter']) {
-      const pages = pdfPages(await r.pdf({ format, margin: { top: '12mm', bottom: '12mm', left: '12mm', right: '12mm' } }));
-      assert(pages >= 4, `${format}: ${pages} pages for 4 sections`);
-    }
-    await context.close();
+    await assertPrintable(browser, plain, 4);
   });
 
   await check('report: after a Monte Carlo and the robot tab\'s validation, the page\'s report has their sections and equals ddpp report --montecarlo 12 --validate, number for number', async () => {
@@ -163,15 +171,17 @@ export async function runReport(browser, url) {
     assert(n > 200, `only ${n} numbers compared`);
     assert(await r.evaluate(() => document.querySelectorAll('#montecarlo svg, #validation svg').length) === 2, 'no Monte Carlo or validation figure');
     await context.close();
+    await assertPrintable(browser, file, 6);
   });
 
-  await check('report: a Monte Carlo of an earlier setting is left out of the report of the setting on screen', async () => {
+  await check('report: a Monte Carlo and a validation of an earlier setting are left out of the report of the setting on screen', async () => {
     await page.click('#tab-overview');
     await page.fill('#pf-order', '7');
-    await until(page, () => /7/.test(document.querySelector('#metrics th[data-col="TLS+PF"]')?.textContent ?? ''));
+    await until(page, () => /M = 7/.test(document.querySelector('#metrics th[data-col="TLS+PF"]')?.textContent ?? ''));
     const file = await downloadReport(page, 'report-m7.html');
     const html = fs.readFileSync(file, 'utf8');
     assert(!html.includes('<section id="montecarlo">'), 'the stale Monte Carlo is in the report');
+    assert(!html.includes('<section id="validation">'), 'the stale validation is in the report');
     assert(html.includes('TLS+PF (M = 7)'), 'the report is not of the setting on screen');
   });
 
