@@ -17,6 +17,7 @@ import { runOwnWorker } from './ownworker.mjs';
 import { runStability } from './stability.mjs';
 import { runOffline } from './offline.mjs';
 import { runEmbed } from './embed.mjs';
+import { runReport } from './report.mjs';
 
 const OUT = path.join(ROOT, 'tests', 'e2e', 'out');
 const METRIC_KEYS = ['dlAd1', 'dA1', 'dB1', 'dlA1', 'dG1', 'dlAd2', 'dA2', 'dB2', 'dlA2', 'dG2'];
@@ -333,6 +334,7 @@ try {
   await runStability(browser, server.url);
   await runOffline(browser);
   await runEmbed(browser, server.url);
+  await runReport(browser, server.url);
 } catch (e) {
   results.failed += 1;
   console.log(`FAILED setup: ${e?.message ?? e}`);
