@@ -14,7 +14,8 @@
 //!   (CSV import), [`robot`], [`integrator`], [`rig`] (a rig's encoder measurement and its closed
 //!   loop), [`design`], [`metrics`], [`informativity`], [`solver`];
 //! - experiment and studies: [`config`], [`estimators`] (every estimator on one record),
-//!   [`experiment`], [`urlstate`] (the page's URL hash, decoded against an allow-list),
+//!   [`experiment`], [`urlstate`] (the page's URL hash, decoded against an allow-list), [`lesson`]
+//!   (lessons for a lecture: steps, their settings and the claims their captions make),
 //!   [`crossval`] and [`bootstrap`] (validation on data the fit did not see), [`identify`] (own
 //!   data), [`samples`], [`studies`];
 //! - figures: [`figures`] (every chart drawn with plotters: SVG natively, a canvas in the page);
@@ -85,6 +86,7 @@ pub mod figures;
 pub mod identify;
 pub mod informativity;
 pub mod integrator;
+pub mod lesson;
 pub mod linalg;
 pub mod metrics;
 pub mod prefilter;

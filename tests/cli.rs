@@ -679,3 +679,27 @@ fn identify_svg_writes_the_validation_figures_with_the_pages_chart_code() {
     assert!(err.starts_with("error: --svg"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `ddpp lesson check` accepts the example lesson of docs/lessons.md (and with `--claims` finds
+/// every claim true), and refuses a bad one with status 2, naming the step and the field.
+#[test]
+fn lesson_check_validates_a_lesson_and_names_the_step_of_an_error() {
+    let example = concat!(env!("CARGO_MANIFEST_DIR"), "/www/lessons/example.json");
+    let (code, out, err) = ddpp(&["lesson", "check", example, "--claims"], None);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("a valid lesson of 3 steps") && out.contains("every claim holds (4)"), "{out}");
+    let text = std::fs::read_to_string(example).unwrap();
+    let bad = text.replacen("\"setting\": \"preset=d\"", "\"setting\": \"preset=d&solver.method=magic\"", 1);
+    assert_ne!(bad, text);
+    let (code, _, err) = ddpp(&["lesson", "check", "-"], Some(&bad));
+    assert_eq!(code, 2);
+    assert!(err.contains("step 2: setting.solver.method") && err.contains("magic"), "{err}");
+    // A claim that does not hold fails the check under --claims only.
+    let wrong = text.replacen("\"is\": \"greater\"", "\"is\": \"less\"", 1);
+    assert_ne!(wrong, text);
+    let (code, _, _) = ddpp(&["lesson", "check", "-"], Some(&wrong));
+    assert_eq!(code, 0);
+    let (code, _, err) = ddpp(&["lesson", "check", "-", "--claims"], Some(&wrong));
+    assert_eq!(code, 2);
+    assert!(err.contains("step 1: claims[0] does not hold"), "{err}");
+}

@@ -100,6 +100,9 @@ pub enum Command {
     /// reproduce the initial gains of eq. (64). The output {desiredPoles, initialGain} is a
     /// configuration for `ddpp run -`.
     Lqr(LqrArgs),
+    /// Lessons for a lecture in the page (docs/lessons.md)
+    #[command(subcommand)]
+    Lesson(LessonCommand),
     /// Print the default configuration (JSON)
     Defaults,
     /// Print the Table 2 presets (JSON)
@@ -113,6 +116,28 @@ pub enum Command {
     /// Print docs/cli.md: every command's help as Markdown
     #[command(hide = true)]
     HelpMarkdown,
+}
+
+/// `ddpp lesson`'s commands.
+#[derive(Debug, Subcommand)]
+pub enum LessonCommand {
+    /// Check a lesson file: its format, every step's setting against the link's allow-list, and
+    /// (with --claims) every claim against the numbers its step computes
+    ///
+    /// Prints one line per step; an error names the step and the field
+    /// (`step 3: setting.experiment.noiseScale …`) and exits with status 2.
+    Check(LessonCheckArgs),
+}
+
+/// `ddpp lesson check`.
+#[derive(Debug, Args)]
+pub struct LessonCheckArgs {
+    /// The lesson (JSON; '-' reads standard input)
+    #[arg(value_name = "FILE.json", value_hint = ValueHint::FilePath)]
+    pub file: String,
+    /// Also run every step's setting and check its claims (a step's Monte Carlo takes longer)
+    #[arg(long)]
+    pub claims: bool,
 }
 
 /// Where an experiment command's configuration comes from, and its seeds.

@@ -18,7 +18,7 @@ use crate::studies::{table2, METRICS};
 pub mod args;
 mod errors;
 
-use args::{Cli, Command, ExperimentArgs, Seed};
+use args::{Cli, Command, ExperimentArgs, LessonCheckArgs, LessonCommand, Seed};
 
 /// Runs the tool on `args` (without the program name), with `read` mapping a path (or `-`)
 /// to its contents and `note` receiving messages for standard error (the seeds of a
@@ -78,6 +78,7 @@ fn dispatch(command: Command, m: &ArgMatches, read: &dyn Fn(&str) -> std::io::Re
         Command::Figures(a) => cmd_figures(&a, m, read, note, write),
         Command::Run(a) => to_json(&crate::experiment::run(&experiment_config(&a.experiment, m, read, note)?)?),
         Command::Lqr(a) => cmd_lqr(&a, read),
+        Command::Lesson(LessonCommand::Check(a)) => cmd_lesson_check(&a, read),
         Command::Defaults => to_json(&Config::default()),
         Command::Presets => to_json(&presets()),
         Command::Completions(a) => {
@@ -108,6 +109,10 @@ pub fn markdown() -> String {
     for sub in Cli::command().get_subcommands().filter(|s| !s.is_hide_set()) {
         let name = sub.get_name();
         out.push_str(&format!("\n## ddpp {name}\n\n```text\n$ ddpp {name} --help\n{}\n```\n", help(&["ddpp", name, "--help"])));
+        for inner in sub.get_subcommands().filter(|s| !s.is_hide_set()) {
+            let inner = inner.get_name();
+            out.push_str(&format!("\n## ddpp {name} {inner}\n\n```text\n$ ddpp {name} {inner} --help\n{}\n```\n", help(&["ddpp", name, inner, "--help"])));
+        }
     }
     out.trim_end().to_string()
 }
@@ -167,6 +172,34 @@ fn experiment_config(a: &ExperimentArgs, m: &ArgMatches, read: &dyn Fn(&str) -> 
         }
     }
     Ok(cfg)
+}
+
+/// `ddpp lesson check`: one line per step, then the claims when asked; an invalid lesson or a
+/// claim that does not hold is an error.
+fn cmd_lesson_check(a: &LessonCheckArgs, read: &dyn Fn(&str) -> std::io::Result<String>) -> Result<String> {
+    let lesson = crate::lesson::check_lesson(&read_input(&a.file, read)?)?;
+    let mut out = format!("{}: a valid lesson of {} steps\n", lesson.title, lesson.steps.len());
+    for (i, s) in lesson.steps.iter().enumerate() {
+        let claims = match s.claims.len() {
+            0 => String::new(),
+            1 => " · 1 claim".into(),
+            n => format!(" · {n} claims"),
+        };
+        out.push_str(&format!("  {:>2}. {} ({}{claims})\n", i + 1, s.title, s.tab));
+    }
+    if a.claims {
+        let checks = crate::lesson::evaluate(&lesson)?;
+        let failed: Vec<&crate::lesson::ClaimCheck> = checks.iter().filter(|c| !c.holds).collect();
+        if let Some(first) = failed.first() {
+            let all: Vec<&str> = failed.iter().map(|c| c.text.as_str()).collect();
+            return Err(Error::invalid(format!("step {}: claims[{}]", first.step, first.claim), format!("does not hold ({} of {} claims fail): {}", failed.len(), checks.len(), all.join("; "))));
+        }
+        for c in &checks {
+            out.push_str(&format!("holds: {}\n", c.text));
+        }
+        out.push_str(&format!("every claim holds ({})", checks.len()));
+    }
+    Ok(out.trim_end().to_string())
 }
 
 fn to_json<T: Serialize>(v: &T) -> Result<String> {

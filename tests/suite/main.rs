@@ -15,6 +15,7 @@ mod baseline;
 mod dataset;
 mod estimators;
 mod integrator;
+mod lesson;
 mod multi_input;
 mod noiseless;
 mod owndata;
