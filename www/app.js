@@ -16,6 +16,7 @@ import { matrixText } from './format.js';
 import { isTrap } from './engine.js';
 import { attachStudies } from './studyui.js';
 import { attachPlant } from './plant.js';
+import { attachLesson, isLessonHash } from './lesson.js';
 
 const byId = (id) => document.getElementById(id);
 const HASH_DELAY = 250;
@@ -48,6 +49,8 @@ const state = {
   renderCount: 0,
   hashTimer: 0,
   lastRunMs: 0,
+  lesson: null, // the lesson player (lesson.js)
+  lessonPole: [-1, -1], // the [subsystem, index] of the pole a lesson step points at
 };
 
 /**
@@ -238,6 +241,7 @@ function renderAll(force = false) {
   state.studies?.refresh();
   state.studies?.draw(force);
   state.plant?.draw(force);
+  state.lesson?.afterRender();
   state.renderCount += 1;
   if (state.renderCount === 1) performance.mark('ddpp:first-results');
 }
@@ -278,7 +282,8 @@ function drawFigures(r, c, force) {
   const zoom = byId('pole-zoom').checked;
   r.subsystems.forEach((_, s) => {
     const canvas = byId(`fig-pole-sub${s + 1}`);
-    if (canvas.clientWidth > 0) drawPoleMap(state.lab, canvas, s, zoom, document.activeElement === canvas ? state.poleSelection[s] : -1);
+    const pole = state.lessonPole[0] === s ? state.lessonPole[1] : -1; // a lesson step's highlighted pole
+    if (canvas.clientWidth > 0) drawPoleMap(state.lab, canvas, s, zoom, document.activeElement === canvas ? state.poleSelection[s] : pole);
   });
   // The records depend on these settings only; solver, poles and target change the solves alone.
   const data = JSON.stringify([c.robot, c.samplingPeriod, c.initialGain, c.experiment]);
@@ -376,6 +381,8 @@ function loadConfig(config, presetId) {
 function loadFromHash() {
   const hash = location.hash.replace(/^#/, '');
   state.notice = '';
+  if (isLessonHash(hash)) return void state.lesson.open(hash);
+  if (state.lesson?.active()) state.lesson.close(false);
   if (!hash) {
     state.embed = null;
     applyEmbed(null);
@@ -414,7 +421,7 @@ function settingHash() {
 
 /** Writes the current configuration into the URL hash (without adding history entries). */
 function writeHash() {
-  if (!state.config || state.restarting) return;
+  if (!state.config || state.restarting || state.lesson?.active()) return; // a lesson's step owns the URL
   let hash = '';
   try {
     hash = settingHash();
@@ -603,6 +610,8 @@ function exposeHooks() {
     get lab() { return state.lab; },
     /** The plant tab: its state (validation summary, animation row, playing). */
     get plant() { return state.plant; },
+    /** The lesson player: current ({title, step, steps, caption, setting} or null). */
+    get lesson() { return state.lesson; },
   });
 }
 
@@ -638,6 +647,18 @@ export function start(api, reload) {
     state.plant = attachPlant({ ...host, visible: shown('card-plant', 'card-animation') });
     const snippetTool = buildSnippetTool(byId('embed-tool-body'), () => settingHash());
     byId('embed-tool').addEventListener('toggle', () => snippetTool.refresh());
+    state.lesson = attachLesson({
+      api: () => state.api,
+      guarded,
+      showTab: (id) => state.tabs.select(id),
+      highlightPole: (sub, index) => { state.lessonPole = [sub, index]; },
+      loadSetting: (hash) => {
+        const link = linkFromHash(state.api, hash);
+        state.notice = '';
+        loadConfig(link.config, link.presetId ?? defaultPreset(link.config));
+      },
+      leave: () => writeHash(),
+    });
     exposeHooks();
     drawPlaceholders();
     loadFromHash();

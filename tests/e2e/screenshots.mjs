@@ -17,6 +17,12 @@ const SHOTS = [
   { file: 'screenshot-phone.png', width: 390, height: 844, scale: 2, fullPage: false, hash: '' },
   { file: 'screenshot-lecture.png', width: 1280, height: 720, scale: 1, fullPage: false, hash: '' },
   {
+    file: 'lesson.png', width: 1280, height: 720, scale: 1, fullPage: false, hash: 'lesson=paper&step=6',
+    async prepare(page) {
+      await page.waitForFunction(() => window.ddpp.lesson.current?.step === 6 && document.querySelector('#metrics td.lesson-highlight'));
+    },
+  },
+  {
     file: 'montecarlo.png', width: 1400, height: 900, scale: 1, element: '#card-montecarlo', hash: '',
     async prepare(page) {
       await page.click('#tab-studies');
