@@ -69,7 +69,7 @@ export async function runLesson(browser, base) {
     assert(l === 5, `typing moved the lesson to step ${l}`);
   });
 
-  await check('lesson: a step change is drawn, the step 10 setting (10× noise) is on screen', async () => {
+  await check('lesson: a link to the 10× noise step puts that setting on screen', async () => {
     const ten = PAPER.steps.findIndex((s) => s.setting.includes('noiseScale=10')) + 1;
     assert(ten > 0, 'the paper lesson has no 10× noise step');
     await page.goto(`${base}#lesson=paper&step=${ten}`);
@@ -101,8 +101,11 @@ export async function runLesson(browser, base) {
 
   await check('lesson: a lesson link to another site or out of the page is refused', async () => {
     for (const hash of ['lesson=https%3A%2F%2Fevil.example%2Fl.json', 'lesson=..%2Fsecret.json', 'lesson=%2F%2Fevil.example%2Fx.json', 'lesson=paper&step=0', 'lesson=paper&x=1']) {
+      await page.evaluate(() => { document.getElementById('lesson-error').textContent = ''; });
       await page.goto(`${base}#${hash}`);
       await until(page, () => document.getElementById('lesson-error')?.textContent.startsWith('Lesson not opened'));
+      const text = await page.textContent('#lesson-error');
+      assert(/lesson link: /.test(text), `${hash}: error "${text}"`);
     }
   });
 
