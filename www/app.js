@@ -648,7 +648,6 @@ export function start(api, reload) {
     const snippetTool = buildSnippetTool(byId('embed-tool-body'), () => settingHash());
     byId('embed-tool').addEventListener('toggle', () => snippetTool.refresh());
     state.lesson = attachLesson({
-      api: () => state.api,
       guarded,
       showTab: (id) => state.tabs.select(id),
       highlightPole: (sub, index) => { state.lessonPole = [sub, index]; },

@@ -3,8 +3,9 @@
 // `#lesson=paper&step=4` opens the built-in lesson (www/lessons/paper.json) at its 4th step;
 // `#lesson=lessons/mine.json` opens a lesson file served next to the page (a relative path on the
 // same origin only); a lesson opened from disk is `#lesson=local`. The file is checked in Rust
-// (src/lesson.rs, `checkLesson`): every step's setting goes through the link decoder, and an
-// error names the step and the field. A step loads its setting into the controls, shows its tab
+// (src/lesson.rs, `checkLesson` of the own-data module pkg/ddpp_own.js, loaded when the first
+// lesson opens): every step's setting goes through the link decoder, and an error names the
+// step and the field. A step loads its setting into the controls, shows its tab
 // and panels, and points at one element; → ← PageDown PageUp (a presentation clicker's keys)
 // move between steps, each a history entry, so the back button goes to the previous step.
 
@@ -15,6 +16,7 @@ export const MAX_LESSON_BYTES = 262144;
 /** The name of the lesson opened from disk in this page. */
 export const LOCAL = 'local';
 const LARGE_KEY = 'ddpp.lessonLarge';
+const CHECKER = '../pkg/ddpp_own.js';
 const NAME = /^[a-z0-9][a-z0-9-]{0,63}$/;
 const PATH = /^(?:[A-Za-z0-9_-][A-Za-z0-9_.-]*\/){0,8}[A-Za-z0-9_-][A-Za-z0-9_.-]*\.json$/;
 // The canvases of a curve highlight, by panel and index (noise: θw, θb, φ).
@@ -87,8 +89,7 @@ function el(tag, props = {}, children = []) {
 }
 
 /**
- * Wires the lesson player. `host` gives: api() (the module's exports, with checkLesson),
- * loadSetting(hash) (fills the controls from a setting and runs; throws when it is not valid),
+ * Wires the lesson player. `host` gives: loadSetting(hash) (fills the controls from a setting and runs; throws when it is not valid),
  * showTab(panelId), highlightPole(sub, index) (-1: none), leave() (writes the setting's hash),
  * result() and guarded(fn).
  */
@@ -96,6 +97,7 @@ export function attachLesson(host) {
   const bar = document.getElementById('lesson-bar');
   const launch = document.getElementById('lesson-launch');
   const cache = new Map(); // url or 'local' → checked lesson
+  let checker = null; // the own-data module's checkLesson, once loaded
   const ui = {
     title: el('p', { cls: 'lesson-title', id: 'lesson-title' }),
     caption: el('p', { cls: 'lesson-caption', id: 'lesson-caption', 'aria-live': 'polite' }),
@@ -141,14 +143,21 @@ export function attachLesson(host) {
     const response = await fetch(where.url, { credentials: 'same-origin', mode: 'same-origin', redirect: 'error' });
     if (!response.ok) throw new Error(`the lesson ${where.id} could not be loaded (HTTP ${response.status})`);
     const text = await response.text();
-    const lesson = check(text);
+    const lesson = await check(text);
     cache.set(where.url, lesson);
     return lesson;
   }
 
-  function check(text) {
+  async function check(text) {
     if (text.length > MAX_LESSON_BYTES) throw new Error(`lesson is ${text.length} characters long; at most ${MAX_LESSON_BYTES}`);
-    return host.api().checkLesson(text);
+    checker ??= import(CHECKER).then(async (mod) => {
+      await mod.default();
+      return mod.checkLesson;
+    }).catch((e) => {
+      checker = null;
+      throw new Error(`the lesson checker could not be loaded (${e?.message ?? e})`);
+    });
+    return (await checker)(text);
   }
 
   /** Shows step `n` (from 1) of the current lesson. */
@@ -298,7 +307,7 @@ export function attachLesson(host) {
     if (!f) return;
     try {
       if (f.size > MAX_LESSON_BYTES) throw new Error(`lesson is ${f.size} bytes long; at most ${MAX_LESSON_BYTES}`);
-      const lesson = check(await f.text());
+      const lesson = await check(await f.text());
       cache.set(LOCAL, lesson);
       setError('');
       history.pushState(null, '', `${location.pathname}${location.search}#lesson=${LOCAL}&step=1`);

@@ -78,14 +78,6 @@ pub fn decode_hash(hash: &str) -> Result<JsValue, JsValue> {
     to_js(&crate::urlstate::decode_hash(hash).map_err(js_err)?)
 }
 
-/// Checks a lesson file's text against the format and every step's setting against the link's
-/// allow-list (see [`crate::lesson`]); returns the lesson, or throws an `Error` naming the step
-/// and the field.
-#[wasm_bindgen(js_name = checkLesson)]
-pub fn check_lesson(text: &str) -> Result<JsValue, JsValue> {
-    to_js(&crate::lesson::check_lesson(text).map_err(js_err)?)
-}
-
 /// The hash (without `#`) for a configuration: `preset=ID`, or its differences from the
 /// defaults.
 #[wasm_bindgen(js_name = encodeHash)]

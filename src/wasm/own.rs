@@ -3,7 +3,8 @@
 //! module (the page never sends the numbers back), identified with every estimator, validated
 //! and bootstrapped ([`crate::identify::identify_with`], with a progress callback), and its charts
 //! are returned as chart specifications ([`crate::figures::spec`]) for the lab module to draw on
-//! the main thread: this module draws nothing and knows no canvas.
+//! the main thread: this module draws nothing and knows no canvas. The page's lesson player
+//! (`www/lesson.js`) loads it on the main thread to check a lesson file ([`check_lesson`]).
 
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -16,6 +17,15 @@ use super::{js_err, plain, to_js, to_json_text, value_from_js};
 pub fn identify(input: JsValue) -> Result<JsValue, JsValue> {
     let i: crate::identify::IdentifyInput = crate::config::from_value_with_path(value_from_js(input, "input")?, "input").map_err(js_err)?;
     to_js(&crate::identify::identify(&i).map_err(js_err)?)
+}
+
+/// Checks a lesson file's text against the format and every step's setting against the link's
+/// allow-list (see [`crate::lesson`]); returns the lesson, or throws an `Error` naming the step
+/// and the field. In this module, which the page loads only when a lesson opens, not in the lab
+/// module, whose size every page load pays.
+#[wasm_bindgen(js_name = checkLesson)]
+pub fn check_lesson(text: &str) -> Result<JsValue, JsValue> {
+    to_js(&crate::lesson::check_lesson(text).map_err(js_err)?)
 }
 
 /// Parses a CSV text (or the CLI's JSON) named `name` into a [`Dataset`]; `delimiter` is
