@@ -2,6 +2,7 @@
 //   bash scripts/screenshots.sh
 // Each shot opens the page at a size and device-pixel ratio, waits for the results and saves a
 // PNG. SHOTS lists them; add one here when the README or a docs page shows a new view.
+// ONLY=lesson.png takes that one shot alone.
 
 import path from 'node:path';
 import { startServer, launchBrowser, waitForRender, ROOT } from './lib.mjs';
@@ -70,7 +71,7 @@ const SHOTS = [
 const server = await startServer();
 const browser = await launchBrowser();
 try {
-  for (const shot of SHOTS) {
+  for (const shot of SHOTS.filter((s) => !process.env.ONLY || s.file === process.env.ONLY)) {
     const page = await browser.newPage({ viewport: { width: shot.width, height: shot.height }, deviceScaleFactor: shot.scale });
     await page.goto(`${server.url}${shot.hash ? `#${shot.hash}` : ''}`);
     await waitForRender(page, 0, 20000);
