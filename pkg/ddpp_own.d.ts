@@ -47,6 +47,14 @@ export class Dataset {
 }
 
 /**
+ * Checks a lesson file's text against the format and every step's setting against the link's
+ * allow-list (see [`crate::lesson`]); returns the lesson, or throws an `Error` naming the step
+ * and the field. In this module, which the page loads only when a lesson opens, not in the lab
+ * module, whose size every page load pays.
+ */
+export function checkLesson(text: string): any;
+
+/**
  * The limits of an own-data file, for the page to check a file's size before it is sent to the
  * worker: `{maxBytes, maxRows, maxColumns, maxCells, maxStates}`.
  */
@@ -98,6 +106,7 @@ export type InitInput = RequestInfo | URL | Response | BufferSource | WebAssembl
 export interface InitOutput {
     readonly memory: WebAssembly.Memory;
     readonly __wbg_dataset_free: (a: number, b: number) => void;
+    readonly checkLesson: (a: number, b: number) => [number, number, number];
     readonly datasetLimits: () => [number, number, number];
     readonly dataset_charts: (a: number) => [number, number, number];
     readonly dataset_hasResult: (a: number) => number;

@@ -116,6 +116,24 @@ export class Dataset {
 if (Symbol.dispose) Dataset.prototype[Symbol.dispose] = Dataset.prototype.free;
 
 /**
+ * Checks a lesson file's text against the format and every step's setting against the link's
+ * allow-list (see [`crate::lesson`]); returns the lesson, or throws an `Error` naming the step
+ * and the field. In this module, which the page loads only when a lesson opens, not in the lab
+ * module, whose size every page load pays.
+ * @param {string} text
+ * @returns {any}
+ */
+export function checkLesson(text) {
+    const ptr0 = passStringToWasm0(text, wasm.__wbindgen_malloc, wasm.__wbindgen_realloc);
+    const len0 = WASM_VECTOR_LEN;
+    const ret = wasm.checkLesson(ptr0, len0);
+    if (ret[2]) {
+        throw takeFromExternrefTable0(ret[1]);
+    }
+    return takeFromExternrefTable0(ret[0]);
+}
+
+/**
  * The limits of an own-data file, for the page to check a file's size before it is sent to the
  * worker: `{maxBytes, maxRows, maxColumns, maxCells, maxStates}`.
  * @returns {any}

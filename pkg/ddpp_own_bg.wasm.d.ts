@@ -2,6 +2,7 @@
 /* eslint-disable */
 export const memory: WebAssembly.Memory;
 export const __wbg_dataset_free: (a: number, b: number) => void;
+export const checkLesson: (a: number, b: number) => [number, number, number];
 export const datasetLimits: () => [number, number, number];
 export const dataset_charts: (a: number) => [number, number, number];
 export const dataset_hasResult: (a: number) => number;
