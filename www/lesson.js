@@ -118,7 +118,7 @@ export function attachLesson(host) {
   const start = el('a', { id: 'lesson-start', href: '#lesson=paper&step=1', text: 'Lesson: the paper in about 10 steps' });
   launch.replaceChildren(start, el('span', { cls: 'lesson-file' }, [fileLabel, file]), ui.error);
 
-  const state = { lesson: null, id: null, step: 0, pendingMc: null, highlight: null, token: 0 };
+  const state = { lesson: null, id: null, step: 0, pendingMc: null, highlight: null, token: 0, reveal: false };
 
   const setError = (message) => {
     ui.error.textContent = message;
@@ -186,6 +186,7 @@ export function attachLesson(host) {
     const pole = state.highlight?.kind === 'pole' ? state.highlight : null;
     host.highlightPole(pole ? pole.subsystem - 1 : -1, pole ? pole.index : -1);
     state.pendingMc = step.montecarlo ?? null;
+    state.reveal = true;
     host.loadSetting(step.setting);
     mark();
   }
@@ -206,6 +207,11 @@ export function attachLesson(host) {
       target = id ? document.getElementById(id)?.closest('figure') ?? null : null;
     }
     target?.classList.add('lesson-highlight');
+    if (target && state.reveal) {
+      // Once per step: bring the element into view (a wide table scrolls inside its card).
+      state.reveal = false;
+      target.scrollIntoView({ block: 'nearest', inline: 'nearest' });
+    }
   }
 
   /** Starts the step's Monte Carlo once its setting has been run (the study runs the setting on screen). */
