@@ -240,7 +240,8 @@ async function run(browser, url) {
     assert(ad.split('\n').length === 2, `Ad2 prefill is "${ad}"`);
     assert(await page.isDisabled('#poles-sub1'), 'pole fields not disabled for an explicit target');
     await setAndRender(page, '#ad-sub2', '0 1\n-0.1 0.7');
-    await page.waitForFunction(() => location.hash.includes('target.explicit'), null, { timeout: TIMEOUT });
+    // The edited Ad2 itself: the hash of the prefilled target (written before the edit) also names target.explicit.
+    await page.waitForFunction(() => location.hash.includes('target.explicit') && location.hash.includes('[-0.1,0.7]'), null, { timeout: TIMEOUT });
     const hash = await page.evaluate(() => location.hash);
     const other = await openPage(browser, `${url}${hash}`, problems);
     assert((await other.inputValue('#target-kind')) === 'explicit', 'target kind not restored');
