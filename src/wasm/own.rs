@@ -4,7 +4,8 @@
 //! and bootstrapped ([`crate::identify::identify_with`], with a progress callback), and its charts
 //! are returned as chart specifications ([`crate::figures::spec`]) for the lab module to draw on
 //! the main thread: this module knows no canvas. It also writes the page's report
-//! ([`report_html`], for `www/reportworker.js`), whose figures are SVG text.
+//! ([`report_html`], for `www/reportworker.js`), whose figures are SVG text. The page's lesson
+//! player (`www/lesson.js`) loads it on the main thread to check a lesson file ([`check_lesson`]).
 
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -28,6 +29,15 @@ pub fn identify(input: JsValue) -> Result<JsValue, JsValue> {
 pub fn report_html(request: JsValue) -> Result<String, JsValue> {
     let r = crate::figures::report::ReportRequest::from_value(value_from_js(request, "report")?).map_err(js_err)?;
     crate::figures::report::build(&r).map_err(js_err)
+}
+
+/// Checks a lesson file's text against the format and every step's setting against the link's
+/// allow-list (see [`crate::lesson`]); returns the lesson, or throws an `Error` naming the step
+/// and the field. In this module, which the page loads only when a lesson opens, not in the lab
+/// module, whose size every page load pays.
+#[wasm_bindgen(js_name = checkLesson)]
+pub fn check_lesson(text: &str) -> Result<JsValue, JsValue> {
+    to_js(&crate::lesson::check_lesson(text).map_err(js_err)?)
 }
 
 /// Parses a CSV text (or the CLI's JSON) named `name` into a [`Dataset`]; `delimiter` is

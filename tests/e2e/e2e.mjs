@@ -18,6 +18,7 @@ import { runStability } from './stability.mjs';
 import { runOffline } from './offline.mjs';
 import { runEmbed } from './embed.mjs';
 import { runReport } from './report.mjs';
+import { runLesson } from './lesson.mjs';
 
 const OUT = path.join(ROOT, 'tests', 'e2e', 'out');
 const METRIC_KEYS = ['dlAd1', 'dA1', 'dB1', 'dlA1', 'dG1', 'dlAd2', 'dA2', 'dB2', 'dlA2', 'dG2'];
@@ -335,6 +336,7 @@ try {
   await runOffline(browser);
   await runEmbed(browser, server.url);
   await runReport(browser, server.url);
+  await runLesson(browser, server.url);
 } catch (e) {
   results.failed += 1;
   console.log(`FAILED setup: ${e?.message ?? e}`);
