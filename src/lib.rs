@@ -17,7 +17,8 @@
 //!   [`experiment`], [`urlstate`] (the page's URL hash, decoded against an allow-list),
 //!   [`crossval`] and [`bootstrap`] (validation on data the fit did not see), [`identify`] (own
 //!   data), [`samples`], [`studies`];
-//! - figures: [`figures`] (every chart drawn with plotters: SVG natively, a canvas in the page);
+//! - figures: [`figures`] (every chart drawn with plotters: SVG natively, a canvas in the page),
+//!   and [`schema`] (the names, labels and limits the faces show, gathered from their rules);
 //! - the faces, which never import each other: the WebAssembly boundary (`wasm`, compiled for
 //!   `wasm32` only: the lab module, feature `wasm-lab`, the default, and the own-data module,
 //!   feature `wasm-own`, two packages built from this crate) and the command line (`cli`, on
@@ -93,6 +94,7 @@ pub mod rng;
 pub mod rig;
 pub mod robot;
 pub mod samples;
+pub mod schema;
 pub mod stats;
 pub mod solver;
 pub mod studies;

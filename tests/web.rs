@@ -30,7 +30,7 @@ fn defaults_round_trip_through_javascript() {
     // And back into the lab unchanged: the page fills its form from defaults() and sends it back.
     // The fixture is the native run of Config::default(): the round-tripped defaults must give
     // its numbers, not merely some result.
-    let mut lab = ddpp::wasm::Lab::new();
+    let mut lab = ddpp::wasm::PageLab::new();
     let got = from_js(lab.run(d).unwrap());
     let native: serde_json::Value = serde_json::from_str(NATIVE).unwrap();
     assert_eq!(native["config"], serde_json::to_value(ddpp::Config::default()).unwrap());
@@ -46,7 +46,7 @@ fn defaults_round_trip_through_javascript() {
 
 #[wasm_bindgen_test]
 fn an_unknown_field_is_rejected_with_its_name() {
-    let mut lab = ddpp::wasm::Lab::new();
+    let mut lab = ddpp::wasm::PageLab::new();
     let cfg = serde_json::json!({"experiment": {"sampels": 100}});
     let e = lab.run(to_js(&cfg)).map(|_| ()).unwrap_err();
     let msg = js_error_message(e);
@@ -60,7 +60,7 @@ fn prop(v: &JsValue, key: &str) -> Option<String> {
 
 #[wasm_bindgen_test]
 fn errors_cross_as_data_with_field_code_message_and_value() {
-    let mut lab = ddpp::wasm::Lab::new();
+    let mut lab = ddpp::wasm::PageLab::new();
     let e = lab.run(to_js(&serde_json::json!({"experiment": {"samples": 3}}))).map(|_| ()).unwrap_err();
     assert_eq!(prop(&e, "field").as_deref(), Some("experiment.samples"));
     assert_eq!(prop(&e, "code").as_deref(), Some("invalid"));
@@ -76,6 +76,35 @@ fn errors_cross_as_data_with_field_code_message_and_value() {
 }
 
 #[wasm_bindgen_test]
+fn the_boundarys_own_refusals_name_their_field_and_value_too() {
+    let config = ddpp::wasm::defaults().unwrap();
+    let e = ddpp::wasm::sweep_chunk(config.clone(), "method", vec![1.0], 0, 1).map(|_| ()).unwrap_err();
+    assert_eq!((prop(&e, "code").as_deref(), prop(&e, "field").as_deref(), prop(&e, "value").as_deref()), (Some("invalid"), Some("axis"), Some("method")));
+    assert_eq!(js_error_message(e), "axis must be prefilterOrder or noiseScale (got \"method\")");
+    let max = ddpp::studies::MAX_SEEDS as u32;
+    let e = ddpp::wasm::run_seeds(config.clone(), "noise", 5, 6 + max).map(|_| ()).unwrap_err();
+    assert_eq!((prop(&e, "field").as_deref(), prop(&e, "value")), (Some("seeds"), Some(format!("5..{}", 6 + max))));
+    let too_many = vec![1.0; ddpp::schema::MAX_SWEEP_VALUES + 1];
+    let e = ddpp::wasm::Sweep::new(config.clone(), "noiseScale", too_many.clone()).map(|_| ()).unwrap_err();
+    assert_eq!((prop(&e, "field").as_deref(), prop(&e, "value")), (Some("values"), Some(too_many.len().to_string())));
+    assert!(ddpp::wasm::Sweep::new(config.clone(), "noiseScale", vec![1.0; ddpp::schema::MAX_SWEEP_VALUES]).is_ok());
+    let e = ddpp::wasm::sweep_chunk(config, "noiseScale", too_many, 0, 1).map(|_| ()).unwrap_err();
+    assert_eq!(prop(&e, "field").as_deref(), Some("values"));
+}
+
+#[wasm_bindgen_test]
+fn the_schema_crosses_with_the_rows_and_limits_the_page_reads() {
+    let s = from_js(ddpp::wasm::schema().unwrap());
+    assert_eq!(s["table2"], ddpp::schema::schema()["table2"]);
+    assert_eq!(s["table2"].as_array().map(Vec::len), Some(10));
+    assert_eq!(s["studies"]["maxSeeds"], 10_000);
+    assert_eq!(s["studies"]["maxValues"], 200);
+    assert_eq!(s["studies"]["maxNoiseSteps"], 100);
+    let horizon = &s["validation"][1];
+    assert_eq!((horizon["key"].as_str(), horizon["lo"].as_f64(), horizon["hi"].as_f64(), horizon["unit"].as_str()), (Some("horizon"), Some(0.5), Some(120.0), Some("s")));
+}
+
+#[wasm_bindgen_test]
 fn invalid_poles_give_an_error_naming_the_field() {
     let e = ddpp::wasm::parse_poles("0.5, abc", 2, "desiredPoles.sub2").unwrap_err();
     let msg = js_error_message(e);
@@ -84,7 +113,7 @@ fn invalid_poles_give_an_error_naming_the_field() {
     assert!(js_error_message(e).contains("unit circle"));
     let ok = from_js(ddpp::wasm::parse_poles("0.3+0.2i, 0.3-0.2i", 2, "p").unwrap());
     assert_eq!(ok, serde_json::json!([[0.3, 0.2], [0.3, -0.2]]));
-    let mut lab = ddpp::wasm::Lab::new();
+    let mut lab = ddpp::wasm::PageLab::new();
     let cfg = serde_json::json!({"desiredPoles": {"sub1": [0.1, 0.2, 0.3, 1.0]}});
     let e = lab.run(to_js(&cfg)).map(|_| ()).unwrap_err();
     assert!(js_error_message(e).contains("desiredPoles.sub1"));
@@ -120,7 +149,7 @@ fn close(a: &serde_json::Value, b: &serde_json::Value, path: &str) {
 #[wasm_bindgen_test]
 fn the_same_seeds_give_the_same_numbers_as_natively() {
     let native: serde_json::Value = serde_json::from_str(NATIVE).unwrap();
-    let mut lab = ddpp::wasm::Lab::new();
+    let mut lab = ddpp::wasm::PageLab::new();
     let got = from_js(lab.run(to_js(&native["config"])).unwrap());
     for key in ["measured", "inputs", "excitation", "noise"] {
         close(&got[key], &native["result"][key], key);
@@ -135,7 +164,7 @@ fn the_same_seeds_give_the_same_numbers_as_natively() {
 
 #[wasm_bindgen_test]
 fn run_fast_carries_the_same_numbers_as_flat_typed_arrays() {
-    let mut lab = ddpp::wasm::Lab::new();
+    let mut lab = ddpp::wasm::PageLab::new();
     let slow = from_js(lab.run(to_js(&serde_json::json!({}))).unwrap());
     let fast = lab.run_fast(to_js(&serde_json::json!({}))).unwrap();
     let get = |o: &JsValue, k: &str| js_sys::Reflect::get(o, &JsValue::from_str(k)).unwrap();
@@ -158,7 +187,7 @@ fn run_fast_carries_the_same_numbers_as_flat_typed_arrays() {
 
 #[wasm_bindgen_test]
 fn the_lab_caches_the_simulation_across_solver_changes() {
-    let mut lab = ddpp::wasm::Lab::new();
+    let mut lab = ddpp::wasm::PageLab::new();
     lab.run(to_js(&serde_json::json!({}))).unwrap();
     lab.run(to_js(&serde_json::json!({"solver": {"prefilter": {"order": 3}}}))).unwrap();
     assert_eq!(lab.simulations(), 1);
@@ -182,7 +211,7 @@ fn the_link_codec_round_trips_and_refuses_prototype_paths_through_javascript() {
 #[wasm_bindgen_test]
 fn serde_wasm_bindgen_keeps_unknown_fields_visible_and_reads_own_properties_only() {
     // Unknown fields deep inside are rejected by name (the object goes through serde_json::Value).
-    let mut lab = ddpp::wasm::Lab::new();
+    let mut lab = ddpp::wasm::PageLab::new();
     let e = lab.run(to_js(&serde_json::json!({"solver": {"prefilter": {"ordr": 3}}}))).map(|_| ()).unwrap_err();
     assert!(js_error_message(e).contains("ordr"));
     // An inherited property (a polluted prototype) is not read: only own keys cross.
@@ -228,7 +257,7 @@ fn worker_chunks_summarised_in_the_module_equal_the_native_study() {
     assert!(mc.add(chunk, &[1.0, 2.0]).is_err());
     // The accumulators draw their SVG figures: Table 2's values marked for the paper's setting,
     // the current run's values only when the lab's last run is of the study's configuration.
-    let mut lab = ddpp::wasm::Lab::new();
+    let mut lab = ddpp::wasm::PageLab::new();
     let before = mc.svg("montecarlo.svg", &lab).unwrap();
     assert!(before.starts_with("<svg") && before.contains("paper (Table 2)") && !before.contains("this seed"));
     lab.run_fast(to_js(&config)).unwrap();
@@ -241,7 +270,7 @@ fn worker_chunks_summarised_in_the_module_equal_the_native_study() {
 
 #[wasm_bindgen_test]
 fn the_lab_keeps_its_last_result_for_validation_and_the_exports() {
-    let mut lab = ddpp::wasm::Lab::new();
+    let mut lab = ddpp::wasm::PageLab::new();
     assert!(lab.csv().is_err());
     lab.run_fast(to_js(&serde_json::json!({}))).unwrap();
     let csv = lab.csv().unwrap();

@@ -117,8 +117,9 @@ fn unknown_fields_hostile_values_and_bad_validation_settings_are_refused_not_tra
     assert!(!d.has_result());
     assert!(d.identify(to_js(&quick(base)), None).is_ok());
     assert!(ddpp::wasm::default_poles(4).is_ok());
-    let limits = from_js(ddpp::wasm::dataset_limits().unwrap());
+    let limits = from_js(ddpp::wasm::schema().unwrap())["dataset"].clone();
     assert_eq!(limits["maxBytes"], 20 * 1024 * 1024);
+    assert_eq!(limits["maxStates"], ddpp::solver::MAX_STATES);
     let settings = from_js(ddpp::wasm::own_settings().unwrap());
     assert_eq!(settings["validation"]["folds"], 5);
     assert_eq!(settings["bootstrap"]["resamples"], 200);

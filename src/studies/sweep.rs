@@ -198,6 +198,9 @@ fn sweep(config: &Config, axis: SweepAxis, values: Vec<f64>, seeds: usize, threa
     sweep_summary(config, axis, &values, &merged)
 }
 
+/// Most factors of one noise sweep ([`noise_values`]).
+pub const MAX_NOISE_STEPS: usize = 100;
+
 /// The values of a noise sweep: `steps` factors spaced logarithmically from `low` to `high`.
 ///
 /// # Errors
@@ -206,8 +209,8 @@ pub fn noise_values(low: f64, high: f64, steps: usize) -> Result<Vec<f64>> {
     if !(low.is_finite() && high.is_finite() && low > 0.0 && high >= low && high <= 1e6) {
         return Err(Error::invalid("sweep.noiseScale", format!("must be LOW..HIGH with 0 < LOW ≤ HIGH ≤ 1e6 (got {}..{})", Num(low), Num(high))));
     }
-    if !(1..=100).contains(&steps) || (steps == 1 && high > low) {
-        return Err(Error::invalid("sweep.noiseScale", format!("needs between 2 and 100 steps for a range (got {steps})")));
+    if !(1..=MAX_NOISE_STEPS).contains(&steps) || (steps == 1 && high > low) {
+        return Err(Error::invalid("sweep.noiseScale", format!("needs between 2 and {MAX_NOISE_STEPS} steps for a range (got {steps})")));
     }
     Ok(if steps == 1 { vec![low] } else { (0..steps).map(|i| low * (high / low).powf(i as f64 / (steps - 1) as f64)).collect() })
 }

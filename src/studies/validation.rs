@@ -39,24 +39,28 @@ impl Default for ValidationSettings {
     }
 }
 
+/// The range of each setting, `(field, lowest, highest, unit)`, in the order of the table above;
+/// [`ValidationSettings::validate`] checks them.
+pub const SETTING_RANGES: [(&str, f64, f64, &str); 3] = [("tiltDeg", -60.0, 60.0, "°"), ("horizon", 0.5, 120.0, "s"), ("boundDeg", 1.0, 89.0, "°")];
+
 impl ValidationSettings {
     /// Checks the ranges, naming the field.
     ///
     /// # Errors
     /// [`Error::Invalid`] naming `validation.<field>` and the value.
     pub fn validate(&self) -> Result<()> {
-        let check = |name: &str, v: f64, lo: f64, hi: f64| -> Result<()> {
+        let check = |(name, lo, hi, _): (&str, f64, f64, &str), v: f64| -> Result<()> {
             if !(v.is_finite() && v >= lo && v <= hi) {
                 return Err(Error::invalid(format!("validation.{name}"), format!("must be between {} and {} (got {})", crate::error::Num(lo), crate::error::Num(hi), crate::error::Num(v))));
             }
             Ok(())
         };
-        check("tiltDeg", self.tilt_deg, -60.0, 60.0)?;
+        check(SETTING_RANGES[0], self.tilt_deg)?;
         if self.tilt_deg.abs() < 1e-6 {
             return Err(Error::invalid("validation.tiltDeg", "must not be 0: an upright start shows nothing"));
         }
-        check("horizon", self.horizon, 0.5, 120.0)?;
-        check("boundDeg", self.bound_deg, 1.0, 89.0)?;
+        check(SETTING_RANGES[1], self.horizon)?;
+        check(SETTING_RANGES[2], self.bound_deg)?;
         if self.bound_deg <= self.tilt_deg.abs() {
             return Err(Error::invalid("validation.boundDeg", format!("must exceed the initial tilt |{}|°", crate::error::Num(self.tilt_deg))));
         }

@@ -5,6 +5,17 @@
 //! It has no own-data exports (parsing, identification, validation, bootstrap): those are in
 //! [`super::own`], a separate package that the page loads in a worker.
 //!
+//! The file, in order:
+//! - the free functions: defaults, presets, the schema, the paper's table, poles, the link codec,
+//!   fresh seeds;
+//! - the studies: a worker's share (`runSeeds`, `sweepChunk`, `noiseValues`) and the accumulators
+//!   that merge and draw them ([`MonteCarlo`], [`Sweep`]);
+//! - [`PageLab`] (`Lab` in JavaScript), in one `impl` block per job: 1. running a configuration
+//!   and the exports of its result; 2. drawing that result (pole maps, panels, the paper's
+//!   figures); 3. the validation of its gains on the nonlinear robot, computed here or by a
+//!   worker's lab and adopted;
+//! - the charts the own-data worker computes and the page draws (`drawChart`, `chartSvg`).
+//!
 //! Every export is a few lines: deserialize → call the core → serialize. Values cross with
 //! serde-wasm-bindgen in the CLI's camelCase shapes (see [`crate::config::Config`] and
 //! [`crate::experiment::RunResult`]); time series cross as `Float64Array`s. Errors become
@@ -13,7 +24,7 @@
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-use super::{float_array, internal, js_err, plain, set, to_js, to_json_text, value_from_js};
+use super::{float_array, internal, js_err, plain, refuse, set, to_js, to_json_text, value_from_js, value_to_js};
 
 fn config_from_js(v: JsValue) -> Result<crate::config::Config, JsValue> {
     crate::config::Config::from_value(value_from_js(v, "config")?).map_err(js_err)
@@ -23,6 +34,14 @@ fn config_from_js(v: JsValue) -> Result<crate::config::Config, JsValue> {
 #[wasm_bindgen]
 pub fn defaults() -> Result<JsValue, JsValue> {
     to_js(&crate::config::Config::default())
+}
+
+/// The names, labels and limits the page shows and checks before it asks (see
+/// [`crate::schema::schema`]): states, metrics, Table 2's rows, estimators, panels, the studies'
+/// limits, the validation's ranges and the own-data file's limits. The page reads it once.
+#[wasm_bindgen]
+pub fn schema() -> Result<JsValue, JsValue> {
+    value_to_js(&crate::schema::schema())
 }
 
 /// The six Table 2 presets `{id, label, description, config}`.
@@ -113,7 +132,7 @@ fn outcomes_from_js(meta: JsValue, data: &[f64]) -> Result<crate::studies::Outco
     let m: OutcomesMeta = crate::config::from_value_with_path(value_from_js(meta, "outcomes")?, "outcomes").map_err(js_err)?;
     let o = crate::studies::Outcomes { solves: m.solves, labels: m.labels, pole_counts: m.pole_counts, indices: m.indices, failed_runs: m.failed_runs, data: data.to_vec() };
     if o.data.len() != o.indices.len() * o.record_width() {
-        return Err(plain("outcomes do not match their description"));
+        return Err(refuse("outcomes", format!("do not match their description (got {} numbers)", o.data.len())));
     }
     Ok(o)
 }
@@ -126,8 +145,24 @@ fn axis_of(text: &str) -> Result<crate::studies::SweepAxis, JsValue> {
     match text {
         "prefilterOrder" => Ok(crate::studies::SweepAxis::PrefilterOrder),
         "noiseScale" => Ok(crate::studies::SweepAxis::NoiseScale),
-        other => Err(plain(&format!("axis must be prefilterOrder or noiseScale (got \"{other}\")"))),
+        other => Err(refuse("axis", format!("must be prefilterOrder or noiseScale (got \"{other}\")"))),
     }
+}
+
+/// Seeds `from .. to` of one worker's share: at most [`crate::studies::MAX_SEEDS`] of them.
+fn check_seed_range(from: u32, to: u32) -> Result<(), JsValue> {
+    if to < from || to - from > crate::studies::MAX_SEEDS as u32 {
+        return Err(refuse("seeds", format!("must be a range FROM..TO of at most {} seeds (got {from}..{to})", crate::studies::MAX_SEEDS)));
+    }
+    Ok(())
+}
+
+/// The values of a sweep: at most [`crate::schema::MAX_SWEEP_VALUES`] of them.
+fn check_values(values: &[f64]) -> Result<(), JsValue> {
+    if values.len() > crate::schema::MAX_SWEEP_VALUES {
+        return Err(refuse("values", format!("must hold at most {} values (got {})", crate::schema::MAX_SWEEP_VALUES, values.len())));
+    }
+    Ok(())
 }
 
 /// One worker's share of a Monte Carlo study: seeds `from .. to` of `config` varying `vary`
@@ -136,9 +171,7 @@ fn axis_of(text: &str) -> Result<crate::studies::SweepAxis, JsValue> {
 #[wasm_bindgen(js_name = runSeeds)]
 pub fn run_seeds(config: JsValue, vary: &str, from: u32, to: u32) -> Result<JsValue, JsValue> {
     let c = config_from_js(config)?;
-    if to < from || to - from > crate::studies::MAX_SEEDS as u32 {
-        return Err(plain("seeds: the range must hold at most 10000 seeds"));
-    }
+    check_seed_range(from, to)?;
     outcomes_to_js(crate::studies::run_seeds(&c, vary_of(vary)?, from as usize..to as usize).map_err(js_err)?)
 }
 
@@ -147,9 +180,8 @@ pub fn run_seeds(config: JsValue, vary: &str, from: u32, to: u32) -> Result<JsVa
 #[wasm_bindgen(js_name = sweepChunk)]
 pub fn sweep_chunk(config: JsValue, axis: &str, values: Vec<f64>, from: u32, to: u32) -> Result<js_sys::Array, JsValue> {
     let c = config_from_js(config)?;
-    if to < from || to - from > crate::studies::MAX_SEEDS as u32 || values.len() > 200 {
-        return Err(plain("sweep: at most 10000 seeds and 200 values"));
-    }
+    check_seed_range(from, to)?;
+    check_values(&values)?;
     let parts = crate::studies::sweep_chunk(&c, axis_of(axis)?, &values, from as usize..to as usize).map_err(js_err)?;
     let out = js_sys::Array::new();
     for o in parts {
@@ -213,7 +245,7 @@ impl MonteCarlo {
 
     /// The summary (computed if need be), the lab's last run if it is of this study's
     /// configuration (its values are "this seed"), and whether Table 2's values are a fair mark.
-    fn drawing<'a>(&'a mut self, lab: &'a Lab) -> Result<(&'a crate::studies::MonteCarloResult, Option<&'a crate::experiment::RunResult>, bool), JsValue> {
+    fn drawing<'a>(&'a mut self, lab: &'a PageLab) -> Result<(&'a crate::studies::MonteCarloResult, Option<&'a crate::experiment::RunResult>, bool), JsValue> {
         self.result()?;
         let mc = self.summary.as_ref().ok_or_else(|| internal("no summary"))?;
         let seed = lab.last.as_ref().filter(|(c, _)| *c == self.config).map(|(_, r)| r);
@@ -228,7 +260,7 @@ impl MonteCarlo {
     /// last run is of this configuration, Table 2's when the setting is the paper's. Returns
     /// the layout.
     #[wasm_bindgen(js_name = drawDistribution)]
-    pub fn draw_distribution(&mut self, canvas: web_sys::HtmlCanvasElement, sub: u32, k: u32, lab: &Lab, dpr: f64) -> Result<JsValue, JsValue> {
+    pub fn draw_distribution(&mut self, canvas: web_sys::HtmlCanvasElement, sub: u32, k: u32, lab: &PageLab, dpr: f64) -> Result<JsValue, JsValue> {
         let (mc, seed, paper) = self.drawing(lab)?;
         let d = crate::figures::from_studies::distribution(mc, sub as usize, k as usize, seed, paper);
         let layout = on_canvas(canvas, |area| crate::figures::distribution::draw(area, &d, &crate::figures::Style::canvas(dpr)))?;
@@ -246,12 +278,12 @@ impl MonteCarlo {
 
     /// `montecarlo.svg` (the distributions) or `montecarlo-poles.svg` (the clouds), as the CLI's
     /// `montecarlo --svg` writes them.
-    pub fn svg(&mut self, name: &str, lab: &Lab) -> Result<String, JsValue> {
+    pub fn svg(&mut self, name: &str, lab: &PageLab) -> Result<String, JsValue> {
         let (mc, seed, paper) = self.drawing(lab)?;
         match name {
             "montecarlo.svg" => crate::figures::compose::montecarlo_figure(mc, seed, paper),
             "montecarlo-poles.svg" => crate::figures::compose::montecarlo_poles_figure(mc),
-            other => return Err(plain(&format!("no figure {other}"))),
+            other => return Err(refuse("name", format!("must be montecarlo.svg or montecarlo-poles.svg (got \"{other}\")"))),
         }
         .map_err(figure_err)
     }
@@ -274,6 +306,7 @@ impl Sweep {
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue, axis: &str, values: Vec<f64>) -> Result<Sweep, JsValue> {
         let c = config_from_js(config)?;
+        check_values(&values)?;
         let parts = vec![None; values.len()];
         Ok(Sweep { config: c, axis: axis_of(axis)?, values, parts, summary: None })
     }
@@ -281,7 +314,8 @@ impl Sweep {
     /// Adds a worker's record for value number `index`.
     pub fn add(&mut self, index: u32, meta: JsValue, data: &[f64]) -> Result<(), JsValue> {
         let o = outcomes_from_js(meta, data)?;
-        let slot = self.parts.get_mut(index as usize).ok_or_else(|| plain("sweep: no such value"))?;
+        let n = self.parts.len();
+        let slot = self.parts.get_mut(index as usize).ok_or_else(|| refuse("index", format!("must be below {n} (got {index})")))?;
         match slot {
             Some(acc) => acc.merge(o).map_err(js_err)?,
             None => *slot = Some(o),
@@ -319,22 +353,25 @@ impl Sweep {
     }
 }
 
-/// A stateful lab that caches the pipeline's stages between runs, and keeps the last result for
-/// the figures, the exports and the validation on the plant.
-#[wasm_bindgen]
-pub struct Lab {
+/// The page's lab, `Lab` in JavaScript: the core's caching pipeline ([`crate::experiment::Lab`])
+/// with the last result on screen, for the figures, the exports and the validation on the plant.
+/// Its exports come in three blocks, one per job (see the module's doc).
+#[wasm_bindgen(js_name = Lab)]
+pub struct PageLab {
     inner: crate::experiment::Lab,
     last: Option<(crate::config::Config, crate::experiment::RunResult)>,
     /// The last validation on the plant, of `last`.
     validation: Option<crate::studies::ValidationResult>,
 }
 
-#[wasm_bindgen]
-impl Lab {
+// ---- Lab, job 1: running a configuration, and the exports of its result ----
+
+#[wasm_bindgen(js_class = Lab)]
+impl PageLab {
     /// A lab with empty caches.
     #[wasm_bindgen(constructor)]
-    pub fn new() -> Lab {
-        Lab { inner: crate::experiment::Lab::new(), last: None, validation: None }
+    pub fn new() -> PageLab {
+        PageLab { inner: crate::experiment::Lab::new(), last: None, validation: None }
     }
 
     /// Runs the pipeline for a configuration object (missing fields take their defaults, unknown
@@ -344,11 +381,11 @@ impl Lab {
         to_js(&self.inner.run(&c).map_err(js_err)?)
     }
 
-    /// Runs the pipeline like [`Lab::run`], but returns the time series as flat `Float64Array`s
+    /// Runs the pipeline like [`PageLab::run`], but returns the time series as flat `Float64Array`s
     /// (sample-major: `states[k * 6 + i]` is state i at sample k; `inputs`, `excitation`: 2 per
     /// sample) instead of arrays of rows. Copying a typed array is a memcpy, where parsing
     /// ~15 000 numbers as JSON costs milliseconds: this is the call the page makes on every
-    /// redraw. Everything else has the same shape as [`Lab::run`].
+    /// redraw. Everything else has the same shape as [`PageLab::run`].
     #[wasm_bindgen(js_name = runFast)]
     pub fn run_fast(&mut self, config: JsValue) -> Result<JsValue, JsValue> {
         let c = config_from_js(config)?;
@@ -379,78 +416,9 @@ impl Lab {
         Ok(r.to_csv_for(c))
     }
 
-    /// Every gain of the last result on the nonlinear robot (see
-    /// [`crate::studies::validate_gains`]); `settings` as `{tiltDeg, horizon, boundDeg}`.
-    /// Returns `{settings, samples, runs: [{label, kind, gains, verdict, samples}], skipped}`;
-    /// the trajectories stay in the lab for [`Lab::draw_responses`], [`Lab::draw_robot`] and
-    /// [`Lab::validation_svg`].
-    pub fn validate(&mut self, settings: JsValue) -> Result<JsValue, JsValue> {
-        let (c, r) = self.last()?;
-        let s = validation_settings_from_js(settings)?;
-        let v = crate::studies::validate_gains(c, r, &s).map_err(js_err)?;
-        // The trajectories stay here for the drawings; the page gets the verdicts.
-        let obj = validation_summary(&v)?;
-        self.validation = Some(v);
-        Ok(obj)
-    }
-
-    fn validation(&self) -> Result<&crate::studies::ValidationResult, JsValue> {
-        self.validation.as_ref().ok_or_else(|| plain("no validation yet: run validate first"))
-    }
-
-    /// Draws θb(t) of every gain of the last validation on the nonlinear robot; the linear
-    /// model's response dashed for the labels in `dashed` (comma-separated). Returns the layout.
-    #[wasm_bindgen(js_name = drawResponses)]
-    pub fn draw_responses(&self, canvas: web_sys::HtmlCanvasElement, dashed: &str, dpr: f64) -> Result<JsValue, JsValue> {
-        let labels: Vec<&str> = dashed.split(',').map(str::trim).filter(|l| !l.is_empty()).collect();
-        let figure = crate::figures::from_studies::responses(self.validation()?, &labels);
-        let layout = on_canvas(canvas, |area| crate::figures::responses::draw(area, &figure, &crate::figures::Style::canvas(dpr)))?;
-        to_js(&layout)
-    }
-
-    /// The frames of an animation source: `experiment` (the samples of the last run's record)
-    /// or `validation` (the samples of the horizon; a robot that fell shows its last state
-    /// from then on).
-    #[wasm_bindgen(js_name = frameCount)]
-    pub fn frame_count(&self, source: &str) -> Result<u32, JsValue> {
-        match source {
-            "experiment" => Ok(self.last()?.1.time.len() as u32),
-            "validation" => Ok(self.validation()?.time.len() as u32),
-            other => Err(plain(&format!("source must be experiment or validation (got \"{other}\")"))),
-        }
-    }
-
-    /// Draws the robot animation (side view and top view) at sample `position` of `source`
-    /// (`experiment`: the true states of the last run; `validation`: run `run` of the last
-    /// validation); a fractional position interpolates between two samples. A position past the
-    /// end shows the last sample.
-    #[wasm_bindgen(js_name = drawRobot)]
-    pub fn draw_robot(&self, canvas: web_sys::HtmlCanvasElement, source: &str, run: u32, position: f64, dpr: f64) -> Result<JsValue, JsValue> {
-        use crate::figures::from_studies as fs;
-        let (c, r) = self.last()?;
-        let p = if position.is_finite() { position.clamp(0.0, u32::MAX as f64) } else { 0.0 };
-        let (row, f) = (p.floor() as usize, p - p.floor());
-        let frame_at = |k: usize| -> Result<crate::figures::robot_frame::RobotFrame, JsValue> {
-            match source {
-                "experiment" => Ok(fs::robot_frame(&r.states, &r.time, k, &c.robot)),
-                "validation" => fs::validation_frame(self.validation()?, run as usize, k, &c.robot).ok_or_else(|| plain(&format!("the validation has no run {run}"))),
-                other => Err(plain(&format!("source must be experiment or validation (got \"{other}\")"))),
-            }
-        };
-        let a = frame_at(row)?;
-        let frame = if f > 0.0 { fs::between(&a, &frame_at(row + 1)?, f) } else { a };
-        let layout = on_canvas(canvas, |area| crate::figures::robot_frame::draw(area, &frame, &crate::figures::Style::canvas(dpr)))?;
-        to_js(&layout)
-    }
-
-    /// The validation figure as SVG (`validation.svg`, what the CLI's `validate --svg` writes):
-    /// the responses, the linear ones dashed for `dashed`, and frames of the robot under `focus`
-    /// (empty: the first that fell, or the first identified gain).
-    #[wasm_bindgen(js_name = validationSvg)]
-    pub fn validation_svg(&self, dashed: &str, focus: &str) -> Result<String, JsValue> {
-        let (c, _) = self.last()?;
-        let labels: Vec<&str> = dashed.split(',').map(str::trim).filter(|l| !l.is_empty()).collect();
-        crate::figures::compose::validation_figure(self.validation()?, &labels, Some(focus).filter(|f| !f.is_empty()), &c.robot).map_err(figure_err)
+    /// How many times the robot has been integrated (the cache's effect, for tests).
+    pub fn simulations(&self) -> u32 {
+        self.inner.simulations as u32
     }
 }
 
@@ -462,7 +430,8 @@ fn panel<'a>(config: &crate::config::Config, run: &'a crate::experiment::RunResu
         "noise" if i < 6 => Ok(from_run::noise(run, config, i)),
         "excitation" if i < 2 => Ok(from_run::excitation(run, config, i)),
         "state" if i < 6 => Ok(from_run::response(run, config, i)),
-        _ => Err(plain(&format!("no panel {kind} {index}"))),
+        "noise" | "excitation" | "state" => Err(refuse("index", format!("must be a {kind} channel (got {index})"))),
+        _ => Err(refuse("kind", format!("must be noise, excitation or state (got \"{kind}\")"))),
     }
 }
 
@@ -481,8 +450,10 @@ fn figure_err(e: crate::figures::FigureError) -> JsValue {
     internal(format!("drawing: {}", e.message))
 }
 
-#[wasm_bindgen]
-impl Lab {
+// ---- Lab, job 2: drawing the last result ----
+
+#[wasm_bindgen(js_class = Lab)]
+impl PageLab {
     /// Draws the pole map of subsystem `sub` (0 or 1) of the last result on `canvas` (its
     /// backing store sized by the page for `dpr`); `zoom` to the poles' extent; `highlight` the
     /// index of a desired pole to ring (negative: none). Returns the layout `{plot, x, y,
@@ -545,7 +516,7 @@ impl Lab {
             "fig3-excitation.svg" => compose::fig3_excitation,
             "fig4-response.svg" => compose::fig4_response,
             "fig5-poles.svg" => compose::fig5_poles,
-            other => return Err(plain(&format!("no figure {other}"))),
+            other => return Err(refuse("name", format!("must be fig2-noise.svg, fig3-excitation.svg, fig4-response.svg or fig5-poles.svg (got \"{other}\")"))),
         };
         draw(r, c).map_err(figure_err)
     }
@@ -582,17 +553,9 @@ fn run_to_js(r: &crate::experiment::RunResult) -> Result<JsValue, JsValue> {
     }
 }
 
-#[wasm_bindgen]
-impl Lab {
-    /// How many times the robot has been integrated (the cache's effect, for tests).
-    pub fn simulations(&self) -> u32 {
-        self.inner.simulations as u32
-    }
-}
-
-impl Default for Lab {
+impl Default for PageLab {
     fn default() -> Self {
-        Lab::new()
+        PageLab::new()
     }
 }
 
@@ -607,8 +570,8 @@ fn chart_from_js(spec: JsValue) -> Result<crate::figures::spec::Chart, JsValue> 
         Some(text) => serde_json::from_str(&text),
         None => serde_json::from_value(value_from_js(spec, "chart")?),
     };
-    let chart: crate::figures::spec::Chart = read.map_err(|e| plain(&format!("chart is not valid: {e}")))?;
-    chart.check().map_err(|e: String| plain(&e))?;
+    let chart: crate::figures::spec::Chart = read.map_err(|e| refuse("chart", format!("is not valid: {e}")))?;
+    chart.check().map_err(|e: String| refuse("chart", e.strip_prefix("chart ").unwrap_or(&e).to_string()))?;
     Ok(chart)
 }
 
@@ -668,7 +631,7 @@ fn validation_settings_from_js(settings: JsValue) -> Result<crate::studies::Vali
     crate::config::from_value_with_path(value_from_js(settings, "validation")?, "validation").map_err(js_err)
 }
 
-/// The verdicts of a validation, in the shape [`Lab::validate`] returns.
+/// The verdicts of a validation, in the shape [`PageLab::validate`] returns.
 fn validation_summary(v: &crate::studies::ValidationResult) -> Result<JsValue, JsValue> {
     #[derive(Serialize)]
     #[serde(rename_all = "camelCase")]
@@ -691,14 +654,90 @@ fn validation_summary(v: &crate::studies::ValidationResult) -> Result<JsValue, J
     to_js(&Summary { settings: v.settings, samples: v.time.len(), runs, skipped: &v.skipped })
 }
 
-#[wasm_bindgen]
-impl Lab {
+// ---- Lab, job 3: the validation of the last result's gains on the nonlinear robot ----
+
+#[wasm_bindgen(js_class = Lab)]
+impl PageLab {
+    /// Every gain of the last result on the nonlinear robot (see
+    /// [`crate::studies::validate_gains`]); `settings` as `{tiltDeg, horizon, boundDeg}`.
+    /// Returns `{settings, samples, runs: [{label, kind, gains, verdict, samples}], skipped}`;
+    /// the trajectories stay in the lab for [`PageLab::draw_responses`], [`PageLab::draw_robot`] and
+    /// [`PageLab::validation_svg`].
+    pub fn validate(&mut self, settings: JsValue) -> Result<JsValue, JsValue> {
+        let (c, r) = self.last()?;
+        let s = validation_settings_from_js(settings)?;
+        let v = crate::studies::validate_gains(c, r, &s).map_err(js_err)?;
+        // The trajectories stay here for the drawings; the page gets the verdicts.
+        let obj = validation_summary(&v)?;
+        self.validation = Some(v);
+        Ok(obj)
+    }
+
+    fn validation(&self) -> Result<&crate::studies::ValidationResult, JsValue> {
+        self.validation.as_ref().ok_or_else(|| plain("no validation yet: run validate first"))
+    }
+
+    /// Draws θb(t) of every gain of the last validation on the nonlinear robot; the linear
+    /// model's response dashed for the labels in `dashed` (comma-separated). Returns the layout.
+    #[wasm_bindgen(js_name = drawResponses)]
+    pub fn draw_responses(&self, canvas: web_sys::HtmlCanvasElement, dashed: &str, dpr: f64) -> Result<JsValue, JsValue> {
+        let labels: Vec<&str> = dashed.split(',').map(str::trim).filter(|l| !l.is_empty()).collect();
+        let figure = crate::figures::from_studies::responses(self.validation()?, &labels);
+        let layout = on_canvas(canvas, |area| crate::figures::responses::draw(area, &figure, &crate::figures::Style::canvas(dpr)))?;
+        to_js(&layout)
+    }
+
+    /// The frames of an animation source: `experiment` (the samples of the last run's record)
+    /// or `validation` (the samples of the horizon; a robot that fell shows its last state
+    /// from then on).
+    #[wasm_bindgen(js_name = frameCount)]
+    pub fn frame_count(&self, source: &str) -> Result<u32, JsValue> {
+        match source {
+            "experiment" => Ok(self.last()?.1.time.len() as u32),
+            "validation" => Ok(self.validation()?.time.len() as u32),
+            other => Err(refuse("source", format!("must be experiment or validation (got \"{other}\")"))),
+        }
+    }
+
+    /// Draws the robot animation (side view and top view) at sample `position` of `source`
+    /// (`experiment`: the true states of the last run; `validation`: run `run` of the last
+    /// validation); a fractional position interpolates between two samples. A position past the
+    /// end shows the last sample.
+    #[wasm_bindgen(js_name = drawRobot)]
+    pub fn draw_robot(&self, canvas: web_sys::HtmlCanvasElement, source: &str, run: u32, position: f64, dpr: f64) -> Result<JsValue, JsValue> {
+        use crate::figures::from_studies as fs;
+        let (c, r) = self.last()?;
+        let p = if position.is_finite() { position.clamp(0.0, u32::MAX as f64) } else { 0.0 };
+        let (row, f) = (p.floor() as usize, p - p.floor());
+        let frame_at = |k: usize| -> Result<crate::figures::robot_frame::RobotFrame, JsValue> {
+            match source {
+                "experiment" => Ok(fs::robot_frame(&r.states, &r.time, k, &c.robot)),
+                "validation" => fs::validation_frame(self.validation()?, run as usize, k, &c.robot).ok_or_else(|| refuse("run", format!("must be a run of the validation (got {run})"))),
+                other => Err(refuse("source", format!("must be experiment or validation (got \"{other}\")"))),
+            }
+        };
+        let a = frame_at(row)?;
+        let frame = if f > 0.0 { fs::between(&a, &frame_at(row + 1)?, f) } else { a };
+        let layout = on_canvas(canvas, |area| crate::figures::robot_frame::draw(area, &frame, &crate::figures::Style::canvas(dpr)))?;
+        to_js(&layout)
+    }
+
+    /// The validation figure as SVG (`validation.svg`, what the CLI's `validate --svg` writes):
+    /// the responses, the linear ones dashed for `dashed`, and frames of the robot under `focus`
+    /// (empty: the first that fell, or the first identified gain).
+    #[wasm_bindgen(js_name = validationSvg)]
+    pub fn validation_svg(&self, dashed: &str, focus: &str) -> Result<String, JsValue> {
+        let (c, _) = self.last()?;
+        let labels: Vec<&str> = dashed.split(',').map(str::trim).filter(|l| !l.is_empty()).collect();
+        crate::figures::compose::validation_figure(self.validation()?, &labels, Some(focus).filter(|f| !f.is_empty()), &c.robot).map_err(figure_err)
+    }
+
     fn validation_plan_of(&self, settings: JsValue) -> Result<crate::studies::ValidationPlan, JsValue> {
         let (c, r) = self.last()?;
         crate::studies::ValidationPlan::new(c, r, &validation_settings_from_js(settings)?).map_err(js_err)
     }
 
-    /// What [`Lab::validate`] would run for the last result, without running it: `{settings,
+    /// What [`PageLab::validate`] would run for the last result, without running it: `{settings,
     /// samples, total, labels, skipped}` (`samples`: of the time axis; `total`: the gains, in the
     /// order of `labels`). Cheap; refuses bad settings as `validate` does, naming
     /// `validation.<field>`.
@@ -718,14 +757,14 @@ impl Lab {
         to_js(&Plan { settings: *plan.settings(), samples: plan.samples() + 1, total: plan.len(), labels, skipped: plan.skipped() })
     }
 
-    /// Gain number `index` of [`Lab::validation_plan`] on the nonlinear robot: `{label, kind,
+    /// Gain number `index` of [`PageLab::validation_plan`] on the nonlinear robot: `{label, kind,
     /// gains, samples, states: Float64Array}` (6 states per sample, sample-major, until the end
     /// of the horizon or the fall). Keeps nothing: the page's lab takes the runs with
-    /// [`Lab::adopt_validation`].
+    /// [`PageLab::adopt_validation`].
     #[wasm_bindgen(js_name = validateGain)]
     pub fn validate_gain(&self, settings: JsValue, index: u32) -> Result<JsValue, JsValue> {
         let plan = self.validation_plan_of(settings)?;
-        let run = plan.trajectory(index as usize).ok_or_else(|| plain(&format!("index must be below {} (got {index})", plan.len())))?;
+        let run = plan.trajectory(index as usize).ok_or_else(|| refuse("index", format!("must be below {} (got {index})", plan.len())))?;
         #[derive(Serialize)]
         #[serde(rename_all = "camelCase")]
         struct Run<'a> {
@@ -739,14 +778,14 @@ impl Lab {
         Ok(obj)
     }
 
-    /// Takes a validation computed elsewhere (by a worker's lab, from [`Lab::validate_gain`]):
+    /// Takes a validation computed elsewhere (by a worker's lab, from [`PageLab::validate_gain`]):
     /// `transfer` is `{config, settings, runs: [{label, kind, gains, samples}], skipped}`,
     /// `states` every run's trajectory one after the other, and `settings` the settings on
     /// screen. It must be of this lab's last result and of `settings`: the same configuration,
     /// the same settings, and runs that [`crate::studies::ValidationPlan::adopt`] finds to be
     /// this result's gains with their trajectories; otherwise it is refused (an `Error` saying
     /// what does not match) and the lab keeps what it had. Returns the verdicts as
-    /// [`Lab::validate`] does; the trajectories stay here for the drawings.
+    /// [`PageLab::validate`] does; the trajectories stay here for the drawings.
     #[wasm_bindgen(js_name = adoptValidation)]
     pub fn adopt_validation(&mut self, transfer: JsValue, states: &[f64], settings: JsValue) -> Result<JsValue, JsValue> {
         let on_screen = validation_settings_from_js(settings)?;

@@ -9,9 +9,13 @@
 //!   charts (which cross back to the main thread and are drawn by the lab module).
 //!
 //! They never import each other (nor the CLI): what they share is here — the conversions, the
-//! panic hook, `version`, the deliberate trap of the recovery tests, and the limits and defaults
-//! of own data, which the main thread needs before the worker has loaded its module (to check a
-//! file's size, to fill the form).
+//! panic hook, `version`, and the defaults of own data, which the main thread needs before the
+//! worker has loaded its module (to fill the form). The limits of an own-data file are in the
+//! lab module's `schema()`.
+//!
+//! Every refusal is a JavaScript `Error` carrying the error as data ([`js_err`]): `code`, and
+//! for a bad input the `field` it names and the `value` it quotes, whether the core refused it
+//! or the boundary did ([`refuse`]: a request the core never sees, such as an unknown axis).
 //!
 //! serde-wasm-bindgen's struct deserializer reads only the fields a struct declares, so unknown
 //! fields would be skipped silently. Objects from JavaScript are therefore read into a
@@ -58,7 +62,7 @@ fn to_json_text<T: Serialize>(v: &T) -> Result<String, JsValue> {
 
 /// JavaScript → `serde_json::Value` (every own enumerable key, so unknown fields stay visible).
 fn value_from_js(v: JsValue, what: &str) -> Result<serde_json::Value, JsValue> {
-    serde_wasm_bindgen::from_value(v).map_err(|e| plain(&format!("{what} is not valid: {e}")))
+    serde_wasm_bindgen::from_value(v).map_err(|e| refuse(what, format!("is not valid: {e}")))
 }
 
 /// A JavaScript `Error` whose `message` is the core's, carrying the error as data for the page to
@@ -77,7 +81,14 @@ fn js_err(e: Error) -> JsValue {
     v
 }
 
-/// A JavaScript `Error` with `message` only (a refusal of the boundary itself, not of the core).
+/// A refusal of the boundary itself (a request the core never sees): an input error naming
+/// `field`, as [`js_err`] makes it (`message` reads "`field` `what`").
+fn refuse(field: &str, what: impl Into<String>) -> JsValue {
+    js_err(Error::invalid(field, what))
+}
+
+/// A JavaScript `Error` with `message` only: a call out of order ("no result yet"), not a bad
+/// value.
 fn plain(message: &str) -> JsValue {
     js_sys::Error::new(message).into()
 }
@@ -103,31 +114,6 @@ pub fn start() {
 #[wasm_bindgen]
 pub fn version() -> String {
     crate::VERSION.to_string()
-}
-
-/// Panics on purpose, so that the browser tests can check that the page survives a trap of the
-/// module (the lab's instance is re-instantiated, the own-data worker replaced). Nothing else
-/// calls it.
-#[wasm_bindgen(js_name = trapForTesting)]
-pub fn trap_for_testing() {
-    panic!("trapForTesting was called");
-}
-
-/// The limits of an own-data file, for the page to check a file's size before it is sent to the
-/// worker: `{maxBytes, maxRows, maxColumns, maxCells, maxStates}`.
-#[wasm_bindgen(js_name = datasetLimits)]
-pub fn dataset_limits() -> Result<JsValue, JsValue> {
-    use crate::dataset::{MAX_BYTES, MAX_CELLS, MAX_COLUMNS, MAX_ROWS};
-    #[derive(Serialize)]
-    #[serde(rename_all = "camelCase")]
-    struct Limits {
-        max_bytes: usize,
-        max_rows: usize,
-        max_columns: usize,
-        max_cells: usize,
-        max_states: usize,
-    }
-    to_js(&Limits { max_bytes: MAX_BYTES, max_rows: MAX_ROWS, max_columns: MAX_COLUMNS, max_cells: MAX_CELLS, max_states: crate::solver::MAX_STATES })
 }
 
 /// `n` default desired poles as `[[re, im], …]` (distinct, real, inside the unit circle).
