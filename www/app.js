@@ -13,42 +13,81 @@ import { buildNoiseGrid, fillForm, readForm, syncFromSlider, syncSliders, syncDe
 import { linkFromHash, hashForConfig } from './urlstate.js';
 import { clone, sameJson } from './paths.js';
 import { matrixText } from './format.js';
-import { isTrap } from './engine.js';
+import { isTrap, rawExportsOf } from './engine.js';
+import { testHooksWanted, trapInstance } from './testhooks.js';
 import { attachStudies } from './studyui.js';
 import { attachPlant } from './plant.js';
+import { byId, drawIfChanged } from './ui.js';
 
-const byId = (id) => document.getElementById(id);
 const HASH_DELAY = 250;
 
-/** Everything the page keeps between events. */
-const state = {
+/**
+ * Everything the page keeps between events, in one object (sealed: nothing is added to it later).
+ *
+ * @typedef {object} PageState
+ * @property {object|null} api the module's exports (engine.js loadEngine), of the live instance
+ * @property {object|null} lab the page's Lab (its last result is the one on screen)
+ * @property {(() => Promise<object>)|null} reload loads a fresh instance, after a trap
+ * @property {boolean} restarting a fresh instance is being loaded; events wait
+ * @property {number} restarts how many times the module trapped and was replaced
+ * @property {boolean} trapNextRun test hook (testhooks.js): the next run traps, to exercise the recovery
+ * @property {{config: object, presetId: (string|null)}|null} lastGood the setting of the result on screen
+ * @property {number[]} poleSelection the desired pole chosen on each pole map (keyboard, drag), or -1
+ * @property {string[]|null} embed the panels of an embedded page, or null
+ * @property {object|null} crosshair the time plots' crosshair (interact.js)
+ * @property {object|null} defaults the module's default configuration
+ * @property {object[]} presets the Table 2 presets
+ * @property {object|null} paper the paper's Table 2 values (paperTable())
+ * @property {object|null} base configuration the controls are read over (fields without a control come from here)
+ * @property {object|null} config configuration of the result on screen
+ * @property {object|null} result last good RunResult
+ * @property {string|null} activePreset the preset the setting on screen equals, if any
+ * @property {string|null} modifiedFrom the preset the setting was changed from, if any
+ * @property {boolean} fromLink the controls were filled from the URL hash and have not run yet
+ * @property {string} notice message kept in the status line after a fallback
+ * @property {boolean} needRun a run is scheduled for the next frame
+ * @property {boolean} needDraw a redraw is scheduled for the next frame
+ * @property {boolean} framePending an animation frame is requested
+ * @property {number} renderCount results rendered so far
+ * @property {number} hashTimer the pending URL-hash update (a timer id, 0 for none)
+ * @property {number} lastRunMs time the last Lab.runFast took (ms)
+ * @property {object|null} tabs the result tabs (tabs.js attachTabs)
+ * @property {object|null} studies the studies tab (studyui.js attachStudies)
+ * @property {object|null} plant the robot tab (plant.js attachPlant)
+ */
+
+/** @type {PageState} */
+const state = Object.seal({
   api: null,
   lab: null,
-  reload: null, // () => Promise<api>: a fresh instance of the module, after a trap
-  restarting: false, // a fresh instance is being loaded; events wait
-  restarts: 0, // how many times the module trapped and was replaced
-  trapNextRun: false, // test hook: make the next run trap, to exercise the recovery
-  lastGood: null, // {config, presetId} of the result on screen
-  poleSelection: [-1, -1], // the desired pole chosen on each pole map (keyboard, drag), or -1
-  embed: null, // the panels of an embedded page, or null
+  reload: null,
+  restarting: false,
+  restarts: 0,
+  trapNextRun: false,
+  lastGood: null,
+  poleSelection: [-1, -1],
+  embed: null,
   crosshair: null,
   defaults: null,
   presets: [],
   paper: null,
-  base: null, // configuration the controls are read over (fields without a control come from here)
-  config: null, // configuration of the result on screen
-  result: null, // last good RunResult
+  base: null,
+  config: null,
+  result: null,
   activePreset: null,
   modifiedFrom: null,
-  fromLink: false, // the controls were filled from the URL hash and have not run yet
-  notice: '', // message kept in the status line after a fallback
+  fromLink: false,
+  notice: '',
   needRun: false,
   needDraw: false,
   framePending: false,
   renderCount: 0,
   hashTimer: 0,
   lastRunMs: 0,
-};
+  tabs: null,
+  studies: null,
+  plant: null,
+});
 
 /**
  * Writes the global status line (a polite live region); `kind` is 'ok', 'error' or 'info'.
@@ -135,7 +174,7 @@ function update() {
   try {
     if (state.trapNextRun) {
       state.trapNextRun = false;
-      state.api.trapForTesting();
+      trapInstance(rawExportsOf(state.api));
     }
     result = runLab(config);
   } catch (e) {
@@ -259,18 +298,6 @@ function renderRigNote(note, config, result) {
   const text = parts.join(' ');
   if (note.textContent !== text) note.textContent = text;
   note.hidden = text === '';
-}
-
-/** What the last drawing of each canvas showed (data key and size), to skip redrawing unchanged plots. */
-const drawnKeys = new WeakMap();
-
-/** Calls draw() unless `canvas` already shows `key` at its current size, or is hidden (in another tab). */
-function drawIfChanged(canvas, key, force, draw) {
-  if (canvas.clientWidth === 0) return;
-  const full = `${key}|${canvas.clientWidth}x${canvas.clientHeight}@${window.devicePixelRatio}`;
-  if (!force && drawnKeys.get(canvas) === full) return;
-  draw();
-  drawnKeys.set(canvas, full);
 }
 
 /** Draws the pole maps and Figs. 2–4 through the module (the time series only when the data they show changed). */
@@ -558,8 +585,9 @@ function drawPlaceholders() {
   for (const c of document.querySelectorAll('#panel-overview canvas.plot, #panel-signals canvas.plot')) drawMessage(c, 'computing…');
 }
 
-/** Exposes hooks for the browser tests and benchmarks. */
+/** Exposes hooks for the browser tests and benchmarks, only when the page was opened with the test flag (testhooks.js). */
 function exposeHooks() {
+  if (!testHooksWanted()) return;
   window.ddpp = Object.freeze({
     /** Redraws every table and figure from the current result; returns the time taken in ms. */
     redraw() {
@@ -573,7 +601,7 @@ function exposeHooks() {
       update();
       return performance.now() - t;
     },
-    /** Makes the next run trap the module (a deliberate Rust panic), to test the recovery. */
+    /** Makes the next run trap the module (testhooks.js trapInstance), to test the recovery. */
     trapOnNextRun() {
       state.trapNextRun = true;
     },

@@ -2,15 +2,12 @@
 // it (the drawing itself is Rust: src/figures, through plotters-canvas). What stays here is
 // layout and the record of where each figure put its data (the layouts the interaction uses).
 
-/** State names and units, in the order of the robot state x = [θw, θb, θ̇w, θ̇b, φ, φ̇]. */
-export const STATES = [
-  { name: 'θw', unit: 'rad', what: 'wheel angle' },
-  { name: 'θb', unit: 'rad', what: 'body pitch' },
-  { name: 'θ̇w', unit: 'rad/s', what: 'wheel rate' },
-  { name: 'θ̇b', unit: 'rad/s', what: 'pitch rate' },
-  { name: 'φ', unit: 'rad', what: 'yaw angle' },
-  { name: 'φ̇', unit: 'rad/s', what: 'yaw rate' },
-];
+import { schema } from './schema.js';
+
+/** The robot's states {name, unit, what}, in the order of x = [θw, θb, θ̇w, θ̇b, φ, φ̇] (the module's schema). */
+export function states() {
+  return schema().states;
+}
 
 /** What each canvas last drew: {layout, dpr, kind, index}; the interaction reads it. */
 export const drawn = new WeakMap();

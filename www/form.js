@@ -2,28 +2,38 @@
 // reading them back (with the local parsing the Rust side cannot do, such as "is this a
 // number"), and showing field errors.
 
-import { STATES } from './figures.js';
+import { states } from './figures.js';
 import { getPath, setPath, clone } from './paths.js';
 import { poleText, vectorText, matrixText, fmt } from './format.js';
 import { isTrap } from './engine.js';
 
 const U32_MAX = 4294967295;
-const byId = (id) => document.getElementById(id);
+import { byId } from './ui.js';
+
 const isExplicit = () => byId('target-kind').value === 'explicit';
 
-/** Every control that edits the configuration: element id, field path, kind and its parameters. */
-export const FIELDS = [
+/** Every control that edits the configuration: element id, field path, kind and its parameters (built once the module's schema is there: a σ per state). */
+export function fields() {
+  fieldList ??= Object.freeze(buildFields());
+  return fieldList;
+}
+
+let fieldList = null;
+
+function buildFields() {
+  return [
   { id: 'poles-sub1', path: 'desiredPoles.sub1', kind: 'poles', n: 4, when: () => !isExplicit() },
   { id: 'poles-sub2', path: 'desiredPoles.sub2', kind: 'poles', n: 2, when: () => !isExplicit() },
   { id: 'method', path: 'solver.method', kind: 'select' },
   { id: 'pf-enabled', path: 'solver.prefilter.enabled', kind: 'checkbox' },
-  { id: 'pf-order', path: 'solver.prefilter.order', kind: 'int', min: 1 },
+  // 1 ≤ M ≤ the window length is the module's rule (validateConfig names it); here only what a count can hold.
+  { id: 'pf-order', path: 'solver.prefilter.order', kind: 'int', min: 0 },
   { id: 'target-kind', path: 'target.kind', kind: 'select' },
   { id: 'ad-sub1', path: 'target.explicit.sub1.ad', kind: 'matrix', when: isExplicit },
   { id: 'bd-sub1', path: 'target.explicit.sub1.bd', kind: 'matrix', when: isExplicit },
   { id: 'ad-sub2', path: 'target.explicit.sub2.ad', kind: 'matrix', when: isExplicit },
   { id: 'bd-sub2', path: 'target.explicit.sub2.bd', kind: 'matrix', when: isExplicit },
-  ...STATES.map((s, i) => ({ id: `sigma-${i}`, path: `experiment.noiseStd[${i}]`, kind: 'number' })),
+  ...states().map((s, i) => ({ id: `sigma-${i}`, path: `experiment.noiseStd[${i}]`, kind: 'number' })),
   { id: 'noise-scale', path: 'experiment.noiseScale', kind: 'number' },
   { id: 'exc-kind', path: 'experiment.excitation.kind', kind: 'select' },
   { id: 'amp-0', path: 'experiment.excitation.amplitude[0]', kind: 'number' },
@@ -44,7 +54,8 @@ export const FIELDS = [
   { id: 'meas-counts', path: 'experiment.measurement.countsPerRevolution', kind: 'int', min: 16, max: 16777216, when: () => byId('meas-kind').value === 'rig' },
   { id: 'sat-enabled', path: 'experiment.saturation.enabled', kind: 'checkbox' },
   { id: 'sat-limit', path: 'experiment.saturation.limit', kind: 'number' },
-];
+  ];
+}
 
 /** Range sliders that mirror a number input: slider id → {target, toSlider, fromSlider}. */
 const SLIDERS = {
@@ -59,7 +70,7 @@ const SLIDERS = {
 /** Creates the six σ inputs (one per measured state) with their σ² read-outs (DOM calls, no markup). */
 export function buildNoiseGrid() {
   const grid = byId('noise-grid');
-  grid.replaceChildren(...STATES.map((s, i) => {
+  grid.replaceChildren(...states().map((s, i) => {
     const wrap = document.createElement('div');
     wrap.className = 'field';
     const label = document.createElement('label');
@@ -91,7 +102,7 @@ function controlText(field, value) {
 
 /** Sets every control from a configuration. */
 export function fillForm(config) {
-  for (const f of FIELDS) {
+  for (const f of fields()) {
     const input = byId(f.id);
     const value = getPath(config, f.path);
     if (f.kind === 'checkbox') input.checked = Boolean(value);
@@ -122,7 +133,7 @@ export function syncFromSlider(el) {
 
 /** Updates what depends on other controls: σ² read-outs, visibility, enabled state and input limits. */
 export function syncDerived() {
-  STATES.forEach((_, i) => {
+  states().forEach((_, i) => {
     const v = Number(byId(`sigma-${i}`).value);
     byId(`sigma-${i}-var`).value = Number.isFinite(v) ? `σ² = ${fmt(v * v, 3)}` : '';
   });
@@ -136,6 +147,7 @@ export function syncDerived() {
   const samples = Number(byId('samples').value);
   const length = Number(byId('window-length').value);
   if (Number.isInteger(samples)) byId('window-length').max = String(samples);
+  // The slider's range only; the module checks M against the window (validateConfig).
   if (Number.isInteger(length)) byId('pf-order').max = String(length);
 }
 
@@ -199,7 +211,7 @@ function readControl(field, input, parsePoles) {
 export function readForm(base, parsePoles) {
   const config = clone(base);
   const errors = [];
-  for (const f of FIELDS) {
+  for (const f of fields()) {
     if (f.when && !f.when()) continue;
     try {
       setPath(config, f.path, readControl(f, byId(f.id), parsePoles));
@@ -214,11 +226,11 @@ export function readForm(base, parsePoles) {
 
 /** The control a field path of an error message belongs to ("initialGain" → gain-sub1), or null. */
 export function fieldIdForPath(path) {
-  const exact = FIELDS.find((f) => f.path === path);
+  const exact = fields().find((f) => f.path === path);
   if (exact) return exact.id;
-  const inside = FIELDS.find((f) => f.path.startsWith(`${path}.`) || f.path.startsWith(`${path}[`));
+  const inside = fields().find((f) => f.path.startsWith(`${path}.`) || f.path.startsWith(`${path}[`));
   if (inside) return inside.id;
-  const parent = FIELDS.find((f) => path.startsWith(`${f.path}.`) || path.startsWith(`${f.path}[`));
+  const parent = fields().find((f) => path.startsWith(`${f.path}.`) || path.startsWith(`${f.path}[`));
   return parent ? parent.id : null;
 }
 
@@ -233,7 +245,7 @@ export function showErrors(errors) {
 
 /** Clears every field error. */
 export function clearErrors() {
-  for (const f of FIELDS) {
+  for (const f of fields()) {
     const out = byId(`${f.id}-error`);
     if (out && out.textContent) out.textContent = '';
     byId(f.id)?.removeAttribute('aria-invalid');

@@ -2,8 +2,8 @@
 // data): dragging the desired poles on the z-plane (with keyboard equivalents), and a crosshair
 // with readouts synchronised across the time plots (also from the keyboard).
 
-import { drawn, toData, toPixel, STATES } from './figures.js';
-import { fmt } from './format.js';
+import { drawn, toData, toPixel, states } from './figures.js';
+import { fmt, poleText } from './format.js';
 
 /** Largest pole modulus a drag may reach: strictly inside the unit circle. */
 export const MAX_RADIUS = 0.995;
@@ -20,7 +20,7 @@ function roundPole(x) {
 
 /** A pole list as the pole fields take it ("0.5, 0.3+0.2i, 0.3-0.2i"). */
 export function polesText(poles) {
-  return poles.map(([re, im]) => (im === 0 ? String(re) : `${re}${im < 0 ? '-' : '+'}${Math.abs(im)}i`)).join(', ');
+  return poles.map(poleText).join(', ');
 }
 
 /** The index of the complex conjugate partner of pole i, or -1 for a real pole. */
@@ -143,7 +143,7 @@ function readout(result, kind, index, k) {
   const at = (times, t) => Math.round((t - (times[0] ?? 0)) / h);
   const t = result.time[k];
   if (kind === 'noise') {
-    const st = STATES[index];
+    const st = states()[index];
     const j = at(pf.noiseTime, t);
     return [['raw', result.noise[k * 6 + index], st.unit], ['prefiltered', j >= 0 && j < pf.noiseTime.length ? pf.noise[j * 6 + index] : NaN, st.unit]];
   }
@@ -151,7 +151,7 @@ function readout(result, kind, index, k) {
     const j = at(pf.excitationTime, t);
     return [['raw', result.excitation[k * 2 + index], 'V'], ['prefiltered', j >= 0 && j < pf.excitationTime.length ? pf.excitation[j * 2 + index] : NaN, 'V']];
   }
-  const st = STATES[index];
+  const st = states()[index];
   return [['true', result.states[k * 6 + index], st.unit], ['measured', result.measured[k * 6 + index], st.unit]];
 }
 

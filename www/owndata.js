@@ -7,19 +7,20 @@
 // the line and column or the field, and the last good result stays on screen. The parsed data
 // stay in the worker: the page keeps only the file's text, to parse it again in a fresh worker.
 
-import { isTrap } from './engine.js';
+import { isTrap, loadOwnDataModule } from './engine.js';
 import { sizeCanvas } from './figures.js';
 import { download } from './exports.js';
 import { el, setChildren, matrixElement } from './tables.js';
-import { fmt, fmtComplex } from './format.js';
+import { fmt, fmtComplex, poleText } from './format.js';
 import { OwnRunner } from './ownrunner.js';
-
-const GLUE = '../pkg/ddpp.js';
-const byId = (id) => document.getElementById(id);
+import { invalid, controlOf } from './wire.js';
+import { testHooksWanted } from './testhooks.js';
+import { byId } from './ui.js';
+import { schema } from './schema.js';
 
 /** What the tab keeps between events. */
 const own = {
-  mod: null, // the lab module's exports (drawChart, chartSvg, parsePoles, defaultPoles, datasetLimits, ownSettings)
+  mod: null, // the lab module's exports (drawChart, chartSvg, parsePoles, defaultPoles, ownSettings)
   instances: 0,
   runner: null,
   limits: null,
@@ -71,11 +72,9 @@ function setProgress(fraction, text) {
 /** Loads the lab module's exports (the page's instance first; a fresh one after a trap). */
 async function loadModule(fresh) {
   own.instances += 1;
-  const url = fresh ? `${GLUE}?owndata=${own.instances}` : GLUE;
-  const mod = await import(url);
-  await mod.default();
+  const mod = await loadOwnDataModule(fresh, own.instances);
   own.mod = mod;
-  own.limits = mod.datasetLimits();
+  own.limits = schema().dataset;
   own.settings = mod.ownSettings();
 }
 
@@ -265,7 +264,7 @@ function fillSettings(summary) {
   explicitOption.hidden = !own.explicit;
   byId('own-target').value = own.explicit ? 'explicit' : s.target ?? '';
   byId('own-poles').disabled = Boolean(own.explicit);
-  byId('own-poles').value = (s.poles ?? []).map((p) => (typeof p === 'number' ? String(p) : fmtPole(p))).join(', ');
+  byId('own-poles').value = (s.poles ?? []).map(poleText).join(', ');
   // The file's own estimator settings (a JSON input may carry them), else the defaults; its
   // validation and bootstrap settings where it has them, else what is on screen.
   byId('own-scaling').value = s.scaling ?? own.settings.scaling;
@@ -274,12 +273,6 @@ function fillSettings(summary) {
   updateCounts();
   const hint = summary.commentSamplingPeriod ? `The file's comment gives h = ${summary.commentSamplingPeriod} s.` : s.time ? `Blank: h from the time column ${s.time}.` : 'Blank: no sampling period (times are sample numbers).';
   byId('own-h-hint').textContent = hint;
-}
-
-/** A pole [re, im] as the pole field takes it. */
-function fmtPole([re, im]) {
-  if (im === 0) return String(re);
-  return `${re}${im < 0 ? '-' : '+'}${Math.abs(im)}i`;
 }
 
 /** The chosen columns by role. */
@@ -300,7 +293,7 @@ function onRoleChange(select) {
   for (const s of roleSelects()) s.parentElement.className = `own-role ${s.value}`;
   const n = roles().states.length;
   if (n !== before && !own.explicit && n > 0 && n <= own.limits.maxStates) {
-    byId('own-poles').value = own.mod.defaultPoles(n).map(fmtPole).join(', ');
+    byId('own-poles').value = own.mod.defaultPoles(n).map(poleText).join(', ');
     byId('own-noise').value = '';
   }
   updateCounts();
@@ -314,33 +307,34 @@ function updateCounts() {
   byId('own-pole-count').textContent = `${n} for ${n} state${n === 1 ? '' : 's'}`;
 }
 
-/** Field of an error message → the control to mark. */
+/** The field path of a refusal (its `field`: the module's, or invalid()'s) → the control to mark. */
 const FIELD_CONTROLS = [
-  [/^states\b|^inputs\b|^time\b|^x0\b|^u0\b/, 'own-roles'],
-  [/^poles\b/, 'own-poles'],
-  [/^target\b|^ad\b|^bd\b/, 'own-target'],
-  [/^start\b/, 'own-start'],
-  [/^length\b/, 'own-length'],
-  [/^prefilterOrder\b/, 'own-order'],
-  [/^noiseStd/, 'own-noise'],
-  [/^samplingPeriod\b/, 'own-h'],
-  [/^validation\.kind\b|^validation file\b/, 'own-validation'],
-  [/^validation\.fraction\b/, 'own-fraction'],
-  [/^validation\.folds\b/, 'own-folds'],
-  [/^validation\.horizon\b/, 'own-horizon'],
-  [/^validation\.lags\b/, 'own-lags'],
-  [/^bootstrap\.resamples\b/, 'own-resamples'],
-  [/^bootstrap\.blockLength\b/, 'own-block'],
-  [/^bootstrap\.seed\b/, 'own-seed'],
-  [/^instrumentLag\b/, 'own-instrument-lag'],
+  ['states', 'own-roles'], ['inputs', 'own-roles'], ['time', 'own-roles'], ['x0', 'own-roles'], ['u0', 'own-roles'],
+  ['poles', 'own-poles'],
+  ['target', 'own-target'], ['ad', 'own-target'], ['bd', 'own-target'],
+  ['start', 'own-start'],
+  ['length', 'own-length'],
+  ['prefilterOrder', 'own-order'],
+  ['noiseStd', 'own-noise'],
+  ['samplingPeriod', 'own-h'],
+  ['validation.kind', 'own-validation'], ['validation file', 'own-validation'],
+  ['validation.fraction', 'own-fraction'],
+  ['validation.folds', 'own-folds'],
+  ['validation.horizon', 'own-horizon'],
+  ['validation.lags', 'own-lags'],
+  ['bootstrap.resamples', 'own-resamples'],
+  ['bootstrap.blockLength', 'own-block'],
+  ['bootstrap.seed', 'own-seed'],
+  ['instrumentLag', 'own-instrument-lag'],
 ];
 
-/** Marks the control an error names (aria-invalid) and clears the others. */
-function markInvalid(message) {
-  const ids = FIELD_CONTROLS.filter(([re]) => re.test(message)).map(([, id]) => id);
-  for (const [, id] of FIELD_CONTROLS) {
-    const c = byId(id);
-    if (ids.includes(id)) c.setAttribute('aria-invalid', 'true');
+/** Marks the control of `field` (aria-invalid) and clears the others; a request's path (`request.poles`) counts as its field. */
+function markInvalid(field) {
+  const bare = typeof field === 'string' ? field.replace(/^request\./, '') : null;
+  const id = controlOf(bare, FIELD_CONTROLS);
+  for (const [, control] of FIELD_CONTROLS) {
+    const c = byId(control);
+    if (control === id) c.setAttribute('aria-invalid', 'true');
     else c.removeAttribute('aria-invalid');
   }
 }
@@ -357,12 +351,12 @@ function readValidation(request, whole) {
   const v = { kind, part: byId('own-part').value, allModels: byId('own-all-models').checked };
   const fraction = byId('own-fraction').value.trim();
   const f = Number(fraction);
-  if (fraction === '' || !Number.isFinite(f) || f <= 0 || f >= 1) throw new Error(`validation.fraction must be a fraction between 0 and 1, e.g. 0.3 (got "${fraction.slice(0, 40)}")`);
+  if (fraction === '' || !Number.isFinite(f) || f <= 0 || f >= 1) throw invalid('validation.fraction', `must be a fraction between 0 and 1, e.g. 0.3 (got "${fraction.slice(0, 40)}")`, fraction.slice(0, 40));
   v.fraction = f;
   v.folds = whole('own-folds', 'validation.folds', true);
   v.horizon = whole('own-horizon', 'validation.horizon', true);
   v.lags = whole('own-lags', 'validation.lags', true);
-  if (kind === 'file' && !own.validation) throw new Error('validation.kind is "file" but no validation file was given: choose one, or validate on a held-out part');
+  if (kind === 'file' && !own.validation) throw invalid('validation.kind', 'is "file" but no validation file was given: choose one, or validate on a held-out part', 'file');
   if (kind === 'auto') {
     // Left to the module (k-fold when the window is long enough, else none, said in a note)
     // unless a setting differs from its default: then k-fold is asked for explicitly.
@@ -375,7 +369,7 @@ function readValidation(request, whole) {
   const b = { resamples: whole('own-resamples', 'bootstrap.resamples', true), seed: whole('own-seed', 'bootstrap.seed', true) };
   const block = whole('own-block', 'bootstrap.blockLength', false);
   if (block !== undefined) {
-    if (block < 1) throw new Error(`bootstrap.blockLength must be at least 1 row (got ${block})`);
+    if (block < 1) throw invalid('bootstrap.blockLength', `must be at least 1 row (got ${block})`, block);
     b.blockLength = block;
   }
   request.bootstrap = b;
@@ -392,12 +386,12 @@ function readRequest() {
   const whole = (id, field, required = false) => {
     const t = byId(id).value.trim();
     if (t === '') {
-      if (required) throw new Error(`${field} must be a whole number (got nothing)`);
+      if (required) throw invalid(field, 'must be a whole number (got nothing)', '');
       return undefined;
     }
     const v = Number(t);
     const [low, high] = rangeOf(field);
-    if (!Number.isInteger(v) || v < low || v > high) throw new Error(`${field} must be a whole number between ${low} and ${high} (got "${t.slice(0, 40)}")`);
+    if (!Number.isInteger(v) || v < low || v > high) throw invalid(field, `must be a whole number between ${low} and ${high} (got "${t.slice(0, 40)}")`, t.slice(0, 40));
     return v;
   };
   request.start = whole('own-start', 'start') ?? 0;
@@ -407,7 +401,7 @@ function readRequest() {
   const h = byId('own-h').value.trim();
   if (h !== '') {
     const v = Number(h);
-    if (!Number.isFinite(v)) throw new Error(`samplingPeriod must be a number of seconds (got "${h.slice(0, 40)}")`);
+    if (!Number.isFinite(v)) throw invalid('samplingPeriod', `must be a number of seconds (got "${h.slice(0, 40)}")`, h.slice(0, 40));
     request.samplingPeriod = v;
   }
   if (own.explicit && byId('own-target').value === 'explicit') {
@@ -424,7 +418,7 @@ function readRequest() {
       const x = t.trim();
       if (x === '' || x === '?') return null;
       const v = Number(x);
-      if (!Number.isFinite(v)) throw new Error(`noiseStd[${i}] must be a number, or ? to estimate it (got "${x.slice(0, 40)}")`);
+      if (!Number.isFinite(v)) throw invalid(`noiseStd[${i}]`, `must be a number, or ? to estimate it (got "${x.slice(0, 40)}")`, x.slice(0, 40));
       return v;
     });
   }
@@ -447,9 +441,10 @@ function identifyNow(fromLoad) {
   identify(fromLoad).catch((e) => setError(`internal error (please report): ${e?.message ?? e}`));
 }
 
-/** What a refused setting says, and the control it marks. */
-function refuse(message) {
-  markInvalid(message);
+/** What a refused setting says (`error`: an Error or outcome error, or a message), and the control its `field` marks. */
+function refuse(error) {
+  const message = typeof error === 'string' ? error : error?.message ?? String(error);
+  markInvalid(typeof error === 'string' ? null : error?.field);
   setError(`Not updated: ${message}.${own.shown ? ' The result shown is from the last valid setting.' : ''}`);
 }
 
@@ -473,7 +468,7 @@ async function identify(fromLoad) {
       refuse('the computation engine crashed while reading the settings and was restarted; try again');
       return;
     }
-    refuse(e?.message ?? String(e));
+    refuse(e);
     return;
   }
   if (!fromLoad) own.startedAt = performance.now();
@@ -522,13 +517,13 @@ async function identify(fromLoad) {
     return;
   }
   if (outcome.error?.trap) setFileStatus(`${outcome.error.message}. The data and result on screen are the last that worked.`, 'error');
-  refuse(failureText(outcome));
+  refuse(outcome.error ? { ...outcome.error, message: failureText(outcome) } : failureText(outcome));
 }
 
 /** Takes a result (partial or final) and puts it on screen. */
 function accept(shown) {
   if (shown.final) {
-    markInvalid('');
+    markInvalid(null);
     setError('');
     const old = own.good;
     own.good = shown;
@@ -861,8 +856,9 @@ function attachDrop(zone) {
   });
 }
 
-/** Exposes hooks for the browser tests. */
+/** Exposes hooks for the browser tests, only when the page was opened with the test flag (testhooks.js). */
 function exposeHooks() {
+  if (!testHooksWanted()) return;
   window.ddppOwnData = Object.freeze({
     get result() { return own.shown?.result ?? null; },
     get charts() { return own.shown?.charts ?? null; },
@@ -878,7 +874,7 @@ function exposeHooks() {
     get busy() { return own.runner.busy; },
     get lastOutcome() { return own.lastOutcome; },
     get errorText() { return byId('own-error').textContent; },
-    /** Makes the next identification trap the worker's module (a deliberate Rust panic), to test the recovery. */
+    /** Makes the next identification trap the worker's module (testhooks.js trapInstance), to test the recovery. */
     trapOnNextIdentify() { own.trapNext = true; },
     /** ms from the request (or the file) to the identification on screen, and to the final result. */
     get firstMs() { return own.firstMs; },

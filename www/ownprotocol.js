@@ -32,16 +32,17 @@
 //                                                     for the last one of the job
 //   {type: 'json', job, text}                         the export
 //   {type: 'cancelled', job}                          dropped (cancelled, or a newer job came)
-//   {type: 'error', job, reason, message}             reason: 'malformed', 'failed' (the module
-//                                                     refused the input: message names the field
-//                                                     or the line), 'missing' (no data set of
+//   {type: 'error', job, reason, message,             reason: 'malformed', 'failed' (the module
+//    code?, field?, value?}                           refused the input: message names the field
+//                                                     or the line; code, field and value say it
+//                                                     as data, see wire.js), 'missing' (no data set of
 //                                                     that key: a fresh worker), 'trap' (the
 //                                                     module trapped: replace the worker),
 //                                                     'unavailable' (the module did not load)
 // and, once: {type: 'ready'} or {type: 'unavailable', message}.
 
 import { isTrap } from './engine.js';
-import { own } from './protocol.js';
+import { own, isObject, isWhole, describe, messageOf, refusal, errorReplyOf, readErrorData } from './wire.js';
 
 /** Reply reasons of an error message. */
 export const REASONS = Object.freeze(['malformed', 'failed', 'missing', 'trap', 'unavailable']);
@@ -55,29 +56,6 @@ export const MAX_TEXT = 20 * 1024 * 1024;
 export const MAX_NAME = 1000;
 /** The smallest step of the fraction between two progress messages of one stage. */
 export const PROGRESS_STEP = 0.02;
-
-/** True for a plain, non-null, non-array object. */
-function isObject(x) {
-  return x !== null && typeof x === 'object' && !Array.isArray(x);
-}
-
-/** True for a whole number in [low, high]. */
-function isWhole(x, low, high) {
-  return typeof x === 'number' && Number.isSafeInteger(x) && x >= low && x <= high;
-}
-
-/** A short, safe description of a value for an error message. */
-function describe(x) {
-  if (typeof x === 'string') return JSON.stringify(x.length > 40 ? `${x.slice(0, 40)}…` : x);
-  if (typeof x === 'number' || typeof x === 'boolean' || x === null || x === undefined) return String(x);
-  if (Array.isArray(x)) return 'an array';
-  return typeof x === 'object' ? 'an object' : `a ${typeof x}`;
-}
-
-/** The message of an exception, as text. */
-function messageOf(e) {
-  return typeof e?.message === 'string' ? e.message : String(e);
-}
 
 /** The whole number `key` of a message, or null. */
 function wholeOf(message, key) {
@@ -115,42 +93,44 @@ export function cancelMessage(job) {
   return { type: 'cancel', job };
 }
 
-/** Reads a request (own properties only); returns {request} or {error, job} naming what is wrong. */
+/** Reads a request (own properties only); returns {request} or {error, job}: `error` an Error naming the field (wire.js refusal()). */
 export function readRequest(message) {
-  if (!isObject(message)) return { error: `a request must be an object (got ${describe(message)})`, job: null };
+  const bad = (field, text, value, job) => ({ error: refusal(field, text, describe(value)), job });
+  if (!isObject(message)) return bad('request', `a request must be an object (got ${describe(message)})`, message, null);
   const job = jobOf(message);
   const type = own(message, 'type');
-  if (!TYPES.includes(type)) return { error: `unknown request type ${describe(type)}`, job };
+  if (!TYPES.includes(type)) return bad('type', `unknown request type ${describe(type)}`, type, job);
   const key = wholeOf(message, 'key');
-  if (type === 'drop') return key === null ? { error: `key must be a whole number (got ${describe(own(message, 'key'))})`, job } : { request: { type, key } };
-  if (job === null) return { error: `job must be a whole number (got ${describe(own(message, 'job'))})`, job };
+  const badKey = () => bad('key', `key must be a whole number (got ${describe(own(message, 'key'))})`, own(message, 'key'), job);
+  if (type === 'drop') return key === null ? badKey() : { request: { type, key } };
+  if (job === null) return bad('job', `job must be a whole number (got ${describe(own(message, 'job'))})`, own(message, 'job'), job);
   if (type === 'cancel') return { request: { type, job } };
-  if (key === null) return { error: `key must be a whole number (got ${describe(own(message, 'key'))})`, job };
+  if (key === null) return badKey();
   if (type === 'load') {
     const text = own(message, 'text');
     const name = own(message, 'name');
     const delimiter = own(message, 'delimiter') ?? '';
     const blob = typeof Blob === 'function' && text instanceof Blob;
     const size = blob ? text.size : typeof text === 'string' ? text.length : -1;
-    if (size < 0 || size > MAX_TEXT) return { error: `text must be a string or a file of at most ${MAX_TEXT} characters (got ${size >= 0 ? `${size}` : describe(text)})`, job };
-    if (typeof name !== 'string' || name.length > MAX_NAME) return { error: `name must be a string of at most ${MAX_NAME} characters (got ${describe(name)})`, job };
-    if (!DELIMITERS.includes(delimiter)) return { error: `delimiter must be one of ${DELIMITERS.filter(Boolean).join(', ')} (got ${describe(delimiter)})`, job };
+    if (size < 0 || size > MAX_TEXT) return { error: refusal('text', `text must be a string or a file of at most ${MAX_TEXT} characters (got ${size >= 0 ? `${size}` : describe(text)})`, size >= 0 ? `${size}` : describe(text)), job };
+    if (typeof name !== 'string' || name.length > MAX_NAME) return bad('name', `name must be a string of at most ${MAX_NAME} characters (got ${describe(name)})`, name, job);
+    if (!DELIMITERS.includes(delimiter)) return bad('delimiter', `delimiter must be one of ${DELIMITERS.filter(Boolean).join(', ')} (got ${describe(delimiter)})`, delimiter, job);
     return { request: { type, job, key, text, name, delimiter } };
   }
   const raw = own(message, 'validationKey') ?? null;
   const validationKey = raw === null ? null : wholeOf(message, 'validationKey');
-  if (raw !== null && validationKey === null) return { error: `validationKey must be a whole number or null (got ${describe(raw)})`, job };
+  if (raw !== null && validationKey === null) return bad('validationKey', `validationKey must be a whole number or null (got ${describe(raw)})`, raw, job);
   const request = own(message, 'request');
-  if (!isObject(request)) return { error: `request must be an object (got ${describe(request)})`, job };
+  if (!isObject(request)) return bad('request', `request must be an object (got ${describe(request)})`, request, job);
   if (type === 'export') return { request: { type, job, key, validationKey, request } };
   const trap = own(message, 'trap') ?? false;
-  if (typeof trap !== 'boolean') return { error: `trap must be true or false (got ${describe(trap)})`, job };
+  if (typeof trap !== 'boolean') return bad('trap', `trap must be true or false (got ${describe(trap)})`, trap, job);
   return { request: { type, job, key, validationKey, request, trap } };
 }
 
-/** An error reply. */
-export function errorReply(job, reason, message) {
-  return { type: 'error', job, reason, message: String(message) };
+/** An error reply: `error` an exception (its message, code, field and value go with it) or a message. */
+export function errorReply(job, reason, error) {
+  return errorReplyOf({ job }, reason, error);
 }
 
 /**
@@ -191,6 +171,11 @@ export function identificationOnly(request) {
   return { ...request, validation: { ...(isObject(v) ? v : {}), kind: 'none' }, bootstrap: { ...(isObject(b) ? b : {}), resamples: 0 } };
 }
 
+/** The trap of a handler given none: a request's `trap` flag then fails plainly. */
+function noTrap() {
+  throw new Error('this worker has no deliberate trap');
+}
+
 /** A progress callback for the module that posts at most one message per stage and PROGRESS_STEP. */
 function progressPoster(post, job, phase) {
   let lastStage = null;
@@ -206,8 +191,8 @@ function progressPoster(post, job, phase) {
 }
 
 /**
- * The worker's side of the page's messages: `ready` resolves to {api} (the own-data module's
- * exports) once it has loaded, or to null (`failure()` saying why); `post(reply)` posts to the
+ * The worker's side of the page's messages: `ready` resolves to {api, trap} (the own-data module's
+ * exports, and what a request's `trap` flag calls: a deliberate trap, testhooks.js) once it has loaded, or to null (`failure()` saying why); `post(reply)` posts to the
  * page; `pause()` resolves once the messages already queued for the worker have been handled.
  * Jobs run one after the other; a newer job or a 'cancel' makes the job in progress stop before
  * its next phase ('cancelled'). After a trap the module instance is dead: every later job is
@@ -226,7 +211,7 @@ export function createOwnHandler({ ready, post, pause = () => Promise.resolve(),
       return { value: fn() };
     } catch (e) {
       if (isTrap(e)) trapped = true;
-      return { kind: send(post, errorReply(job, isTrap(e) ? 'trap' : 'failed', messageOf(e))) };
+      return { kind: send(post, errorReply(job, isTrap(e) ? 'trap' : 'failed', e)) };
     }
   }
 
@@ -249,7 +234,7 @@ export function createOwnHandler({ ready, post, pause = () => Promise.resolve(),
   }
 
   /** Handles a checked job (the loaded module in `api`). */
-  async function runJob(api, r) {
+  async function runJob({ api, trap = noTrap }, r) {
     const { job } = r;
     if (r.type === 'load') {
       // A file is read here, not on the page: decoding 15 MB of text takes a hundred milliseconds.
@@ -281,7 +266,7 @@ export function createOwnHandler({ ready, post, pause = () => Promise.resolve(),
       return text.value === undefined ? text.kind : send(post, { type: 'json', job, text: text.value });
     }
     if (r.trap) {
-      const t = attempt(job, () => api.trapForTesting());
+      const t = attempt(job, () => trap());
       if (t.kind) return t.kind;
     }
     // A bootstrap setting out of range is left to the module to refuse (naming it) in one run.
@@ -312,7 +297,7 @@ export function createOwnHandler({ ready, post, pause = () => Promise.resolve(),
       if (trapped) return send(post, errorReply(request.job, 'trap', 'the computation engine of this worker crashed earlier'));
       // A load is never skipped: a later job may need its data set.
       if (wanted !== request.job && request.type !== 'load') return send(post, { type: 'cancelled', job: request.job });
-      return runJob(loaded.api, request);
+      return runJob(loaded, request);
     }).catch((e) => {
       // Only posting can throw here; the chain must go on for the next job all the same.
       console.error('ddpp: the own-data worker could not answer', e);
@@ -377,7 +362,7 @@ export function readReply(message) {
   const job = jobOf(message);
   if (type === 'error') {
     const reason = own(message, 'reason');
-    return REASONS.includes(reason) ? { type, job, reason, message: String(own(message, 'message') ?? '') } : null;
+    return REASONS.includes(reason) ? { type, job, reason, message: String(own(message, 'message') ?? ''), ...readErrorData(message) } : null;
   }
   if (job === null) return null;
   if (type === 'cancelled') return { type, job };

@@ -13,6 +13,9 @@
 //   runner.exportJson({key, validationKey, request}); // {status, text}
 //   runner.cancel();                                  // terminates the worker: nothing more of this job
 //
+// A failed outcome's `error` is {message, trap} and, when the module refused an input, the
+// refusal as data: {code, field, value} (wire.js), for the page to mark the control of `field`.
+//
 // One job at a time: starting one supersedes the running one (its outcome says 'superseded'; the
 // worker drops it before its next phase, and any reply of an older job is ignored by its
 // number). A worker whose module traps (or that dies) is replaced, the records are parsed again
@@ -20,6 +23,7 @@
 // the worker; the next job starts a fresh one the same way.
 
 import { loadMessage, identifyMessage, exportMessage, dropMessage, cancelMessage, readReply } from './ownprotocol.js';
+import { messageOf, errorData, notifier } from './wire.js';
 
 /** A module worker running www/ownworker.js; throws when the browser has none. */
 export function createOwnWorker() {
@@ -28,19 +32,7 @@ export function createOwnWorker() {
 }
 
 /** Calls a user callback; an exception in it is logged, not allowed to stop the runner. */
-function notify(callback, ...args) {
-  if (typeof callback !== 'function') return;
-  try {
-    callback(...args);
-  } catch (e) {
-    console.error('ddpp: an own-data callback threw', e);
-  }
-}
-
-/** The message of an exception, as text. */
-function messageOf(e) {
-  return typeof e?.message === 'string' ? e.message : String(e);
-}
+const notify = notifier('an own-data callback');
 
 /** Runs the Own data tab's jobs, one at a time, on a worker. */
 export class OwnRunner {
@@ -243,7 +235,7 @@ export class OwnRunner {
       this.terminateWorker();
       this.fail(job, reply.message, false);
     } else {
-      this.fail(job, reply.reason === 'failed' ? reply.message : `internal error (please report): ${reply.message}`, false);
+      this.fail(job, reply.reason === 'failed' ? reply.message : `internal error (please report): ${reply.message}`, false, reply.reason === 'failed' ? errorData(reply) : {});
     }
   }
 
@@ -278,9 +270,9 @@ export class OwnRunner {
     this.send(job);
   }
 
-  /** Fails the job with `message` (trap: a module trapped). */
-  fail(job, message, trap) {
-    this.end(job, 'failed', { message, trap });
+  /** Fails the job with `message` (trap: a module trapped; `data`: the refusal's code, field and value, when the module refused an input). */
+  fail(job, message, trap, data = {}) {
+    this.end(job, 'failed', { message, trap, ...data });
   }
 
   /** Ends the job and resolves its outcome. */

@@ -8,6 +8,9 @@
 // replaces the worker.
 
 import { createOwnHandler, errorReply } from './ownprotocol.js';
+import { trapInstance } from './testhooks.js';
+import { nextTask } from './wire.js';
+import { loadOwnModule } from './engine.js';
 
 /** Posts a message to the page. */
 function post(message) {
@@ -15,28 +18,15 @@ function post(message) {
 }
 
 let failure = '';
-const ready = import('../pkg/ddpp_own.js').then(async (mod) => {
-  await mod.default();
+const ready = loadOwnModule().then(({ mod, raw }) => {
   post({ type: 'ready' });
-  return { api: { parseDataset: mod.parseDataset, ownSettings: mod.ownSettings, trapForTesting: mod.trapForTesting } };
+  return { api: { parseDataset: mod.parseDataset, ownSettings: mod.ownSettings }, trap: () => trapInstance(raw) };
 }).catch((e) => {
   failure = e?.message ?? String(e);
   post({ type: 'unavailable', message: failure });
   return null;
 });
 
-/** Resolves once the messages already queued for this worker have been handled (a task of its own, without a timer's clamping). */
-function pause() {
-  return new Promise((resolve) => {
-    const channel = new MessageChannel();
-    channel.port1.onmessage = () => {
-      channel.port1.close();
-      resolve();
-    };
-    channel.port2.postMessage(null);
-  });
-}
-
-const handler = createOwnHandler({ ready, post, pause, failure: () => failure });
+const handler = createOwnHandler({ ready, post, pause: nextTask, failure: () => failure });
 self.addEventListener('message', (event) => handler.onMessage(event.data));
 self.addEventListener('messageerror', () => post(errorReply(null, 'malformed', 'the request could not be read (it did not survive structured cloning)')));

@@ -19,8 +19,10 @@
 //                                                     run's trajectory in one Float64Array
 //                                                     (transferred, not copied)
 //   {type: 'cancelled', job}                          dropped (cancelled, or a newer job came)
-//   {type: 'error', job, reason, message}             reason: 'malformed' (the request was not
-//                                                     valid), 'failed' (the module refused it),
+//   {type: 'error', job, reason, message,             reason: 'malformed' (the request was not
+//    code?, field?, value?}                           valid), 'failed' (the module refused it;
+//                                                     code, field and value say how, as data:
+//                                                     see wire.js),
 //                                                     'trap' (the module trapped: this worker's
 //                                                     instance is dead, replace the worker),
 //                                                     'unavailable' (the module did not load)
@@ -32,35 +34,12 @@
 // did before it takes the trajectories (Lab.adoptValidation refuses any other).
 
 import { isTrap } from './engine.js';
-import { own } from './protocol.js';
+import { own, isObject, isWhole, describe, messageOf, refusal, errorReplyOf, readErrorData } from './wire.js';
 
 /** Reply reasons of an error message. */
 export const REASONS = Object.freeze(['malformed', 'failed', 'trap', 'unavailable']);
 /** Most gains of one validation (the module applies the model gain, F0 and a handful of solves). */
 export const MAX_GAINS = 64;
-
-/** True for a plain, non-null, non-array object. */
-function isObject(x) {
-  return x !== null && typeof x === 'object' && !Array.isArray(x);
-}
-
-/** True for a whole number in [low, high]. */
-function isWhole(x, low, high) {
-  return typeof x === 'number' && Number.isSafeInteger(x) && x >= low && x <= high;
-}
-
-/** A short, safe description of a value for an error message. */
-function describe(x) {
-  if (typeof x === 'string') return JSON.stringify(x.length > 40 ? `${x.slice(0, 40)}…` : x);
-  if (typeof x === 'number' || typeof x === 'boolean' || x === null || x === undefined) return String(x);
-  if (Array.isArray(x)) return 'an array';
-  return typeof x === 'object' ? 'an object' : `a ${typeof x}`;
-}
-
-/** The message of an exception, as text. */
-function messageOf(e) {
-  return typeof e?.message === 'string' ? e.message : String(e);
-}
 
 /** The job number of a message, or null unless it is a whole number. */
 export function jobOf(message) {
@@ -78,26 +57,27 @@ export function cancelMessage(job) {
   return { type: 'cancel', job };
 }
 
-/** Reads a request (own properties only); returns {request} or {error, job} naming what is wrong. */
+/** Reads a request (own properties only); returns {request} or {error, job}: `error` an Error naming the field (wire.js refusal()). */
 export function readRequest(message) {
   const job = jobOf(message);
-  if (!isObject(message)) return { error: `a request must be an object (got ${describe(message)})`, job: null };
+  const bad = (field, text, value, at = job) => ({ error: refusal(field, text, describe(value)), job: at });
+  if (!isObject(message)) return bad('request', `a request must be an object (got ${describe(message)})`, message, null);
   const type = own(message, 'type');
-  if (type !== 'validate' && type !== 'cancel') return { error: `unknown request type ${describe(type)}`, job };
-  if (job === null) return { error: `job must be a whole number (got ${describe(own(message, 'job'))})`, job };
+  if (type !== 'validate' && type !== 'cancel') return bad('type', `unknown request type ${describe(type)}`, type);
+  if (job === null) return bad('job', `job must be a whole number (got ${describe(own(message, 'job'))})`, own(message, 'job'));
   if (type === 'cancel') return { request: { type, job } };
   const config = own(message, 'config');
-  if (!isObject(config)) return { error: `config must be an object (got ${describe(config)})`, job };
+  if (!isObject(config)) return bad('config', `config must be an object (got ${describe(config)})`, config);
   const settings = own(message, 'settings');
-  if (!isObject(settings)) return { error: `settings must be an object (got ${describe(settings)})`, job };
+  if (!isObject(settings)) return bad('settings', `settings must be an object (got ${describe(settings)})`, settings);
   const trap = own(message, 'trap') ?? false;
-  if (typeof trap !== 'boolean') return { error: `trap must be true or false (got ${describe(trap)})`, job };
+  if (typeof trap !== 'boolean') return bad('trap', `trap must be true or false (got ${describe(trap)})`, trap);
   return { request: { type, job, config, settings, trap } };
 }
 
-/** An error reply. */
-export function errorReply(job, reason, message) {
-  return { type: 'error', job, reason, message: String(message) };
+/** An error reply: `error` an exception (its message, code, field and value go with it) or a message. */
+export function errorReply(job, reason, error) {
+  return errorReplyOf({ job }, reason, error);
 }
 
 /** Every trajectory one after the other, in one array. */
@@ -115,7 +95,7 @@ export function concatStates(parts) {
  * The worker's handler for one checked 'validate' request: runs `request.config` on `lab` (the
  * worker's Lab), posts the plan's progress, then for each gain waits for `pause()`, stops with
  * 'cancelled' if `wanted()` is false, computes the gain and posts progress; at the end posts the
- * result, transferring the trajectories. `trap()` (the module's trapForTesting) is called first
+ * result, transferring the trajectories. `trap()` (a deliberate trap of the module, testhooks.js) is called first
  * when the request asks for it. Never throws: a refusal of the module and a trap are replies.
  * Resolves to the reply's kind ('result', 'cancelled' or the error reason).
  */
@@ -127,7 +107,7 @@ export async function runValidation(lab, request, post, { wanted = () => true, p
     lab.runFast(config);
     plan = lab.validationPlan(settings);
   } catch (e) {
-    return send(post, errorReply(job, isTrap(e) ? 'trap' : 'failed', messageOf(e)));
+    return send(post, errorReply(job, isTrap(e) ? 'trap' : 'failed', e));
   }
   const total = plan.total;
   if (!isWhole(total, 0, MAX_GAINS)) return send(post, errorReply(job, 'failed', `internal error (please report): a plan of ${describe(total)} gains`));
@@ -141,7 +121,7 @@ export async function runValidation(lab, request, post, { wanted = () => true, p
     try {
       gain = lab.validateGain(settings, i);
     } catch (e) {
-      return send(post, errorReply(job, isTrap(e) ? 'trap' : 'failed', messageOf(e)));
+      return send(post, errorReply(job, isTrap(e) ? 'trap' : 'failed', e));
     }
     runs.push({ label: gain.label, kind: gain.kind, gains: gain.gains, samples: gain.samples });
     parts.push(gain.states);
@@ -153,7 +133,8 @@ export async function runValidation(lab, request, post, { wanted = () => true, p
 }
 
 /**
- * The worker's side of the page's messages: `ready` resolves to {api, lab} once the module has
+ * The worker's side of the page's messages: `ready` resolves to {api, lab, trap} (trap: what a
+ * request's `trap` flag calls, a deliberate trap of the module, testhooks.js) once the module has
  * loaded (or to null, `failure()` saying why); `post(reply, transfer)` posts to the page;
  * `pause()` resolves once the messages already queued for the worker have been handled. Jobs
  * run one after the other, each waiting for the one before to stop; a newer 'validate' or a
@@ -177,7 +158,7 @@ export function createWorkerHandler({ ready, post, pause, failure = () => '' }) 
       const kind = await runValidation(loaded.lab, request, post, {
         wanted: () => wanted === request.job,
         pause,
-        trap: () => loaded.api.trapForTesting(),
+        trap: loaded.trap,
       });
       if (kind === 'trap') trapped = true;
       return kind;
@@ -231,7 +212,7 @@ export function readReply(message) {
   const job = jobOf(message);
   if (type === 'error') {
     const reason = own(message, 'reason');
-    return REASONS.includes(reason) ? { type, job, reason, message: String(own(message, 'message') ?? '') } : null;
+    return REASONS.includes(reason) ? { type, job, reason, message: String(own(message, 'message') ?? ''), ...readErrorData(message) } : null;
   }
   if (job === null) return null;
   if (type === 'cancelled') return { type, job };

@@ -20,6 +20,7 @@
 
 import { validateMessage, cancelMessage, readReply, concatStates } from './plantprotocol.js';
 import { isTrap } from './engine.js';
+import { messageOf, errorData, notifier } from './wire.js';
 
 /** Milliseconds of main-thread work per animation frame when there are no workers. */
 export const SLICE_BUDGET_MS = 8;
@@ -37,19 +38,7 @@ function defaultFrame(callback) {
 }
 
 /** Calls a user callback; an exception in it is logged, not allowed to stop the runner. */
-function notify(callback, ...args) {
-  if (typeof callback !== 'function') return;
-  try {
-    callback(...args);
-  } catch (e) {
-    console.error('ddpp: a validation callback threw', e);
-  }
-}
-
-/** The message of an exception, as text. */
-function messageOf(e) {
-  return typeof e?.message === 'string' ? e.message : String(e);
-}
+const notify = notifier('a validation callback');
 
 /** Runs the robot tab's validations, one at a time, on a worker (or the page without one). */
 export class ValidationRunner {
@@ -98,7 +87,8 @@ export class ValidationRunner {
    * and for the tests a trap of the worker's module first); supersedes the running job.
    * Resolves to the outcome (never rejects): {status: 'done' | 'cancelled' | 'superseded' |
    * 'failed', job, transfer, states (done: what Lab.adoptValidation takes), done, total, mode,
-   * restarts, elapsedMs, error: {message, trap, where: 'worker' | 'page'}}.
+   * restarts, elapsedMs, error: {message, trap, where: 'worker' | 'page', and for a refused input
+   * code, field, value (wire.js)}}.
    */
   start(request, callbacks = {}) {
     if (this.current) this.end(this.current, 'superseded', null);
@@ -214,7 +204,7 @@ export class ValidationRunner {
     } else if (reply.reason === 'unavailable') {
       this.onUnavailable(slot, reply.message);
     } else {
-      this.fail(job, reply.reason === 'malformed' ? `internal error (please report): ${reply.message}` : reply.message, false, 'worker');
+      this.fail(job, reply.reason === 'malformed' ? `internal error (please report): ${reply.message}` : reply.message, false, 'worker', reply.reason === 'failed' ? errorData(reply) : {});
     }
   }
 
@@ -258,9 +248,9 @@ export class ValidationRunner {
     this.send(job);
   }
 
-  /** Fails the job with `message` (trap: a module trapped; where: 'page' (the page's instance) or 'worker'). */
-  fail(job, message, trap, where = 'page') {
-    this.end(job, 'failed', { message, trap, where });
+  /** Fails the job with `message` (trap: a module trapped; where: 'page' (the page's instance) or 'worker'; data: a refusal's code, field and value). */
+  fail(job, message, trap, where = 'page', data = {}) {
+    this.end(job, 'failed', { message, trap, where, ...data });
   }
 
   /** Ends the job and resolves its outcome. */
@@ -286,7 +276,7 @@ export class ValidationRunner {
       if (!lab) throw new Error('internal error (please report): no lab to validate on');
       plan = lab.validationPlan(settings);
     } catch (e) {
-      return this.fail(job, messageOf(e), isTrap(e), 'page');
+      return this.fail(job, messageOf(e), isTrap(e), 'page', errorData(e));
     }
     job.total = plan.total;
     notify(job.callbacks.onProgress, { done: 0, total: job.total, mode: job.mode });
@@ -305,7 +295,7 @@ export class ValidationRunner {
           if (this.now() - start >= this.sliceBudgetMs) break;
         }
       } catch (e) {
-        return this.fail(job, messageOf(e), isTrap(e), 'page');
+        return this.fail(job, messageOf(e), isTrap(e), 'page', errorData(e));
       }
       if (job.finished) return;
       if (runs.length < job.total) return this.frame(step);

@@ -6,7 +6,9 @@
 // loaded, or {type: 'unavailable', message} if it cannot be. After a trap its instance is dead:
 // every later request is answered with a trap too, until the page replaces the worker.
 
-import { loadEngine } from './engine.js';
+import { loadEngine, rawExportsOf } from './engine.js';
+import { trapInstance } from './testhooks.js';
+import { nextTask } from './wire.js';
 import { createWorkerHandler, errorReply } from './plantprotocol.js';
 
 /** Posts a message to the page, transferring `transfer`. */
@@ -18,25 +20,13 @@ let failure = '';
 const ready = loadEngine().then((api) => {
   const lab = new api.Lab();
   post({ type: 'ready' });
-  return { api, lab };
+  return { api, lab, trap: () => trapInstance(rawExportsOf(api)) };
 }, (e) => {
   failure = e?.message ?? String(e);
   post({ type: 'unavailable', message: failure });
   return null;
 });
 
-/** Resolves once the messages already queued for this worker have been handled (a task of its own, without a timer's clamping). */
-function pause() {
-  return new Promise((resolve) => {
-    const channel = new MessageChannel();
-    channel.port1.onmessage = () => {
-      channel.port1.close();
-      resolve();
-    };
-    channel.port2.postMessage(null);
-  });
-}
-
-const handler = createWorkerHandler({ ready, post, pause, failure: () => failure });
+const handler = createWorkerHandler({ ready, post, pause: nextTask, failure: () => failure });
 self.addEventListener('message', (event) => handler.onMessage(event.data));
 self.addEventListener('messageerror', () => post(errorReply(null, 'malformed', 'the request could not be read (it did not survive structured cloning)')));

@@ -25,28 +25,24 @@
 // (the pole clouds keep the first seeds), and the page merges them in seed order (InOrder).
 
 import { isTrap } from './engine.js';
+import { schema } from './schema.js';
+import { own, isObject, isWhole, describe, messageOf, invalid, refusal, errorReplyOf, readErrorData } from './wire.js';
 
-/** Most seeds of one study (the module's and the CLI's limit). */
-export const MAX_SEEDS = 10000;
-/** Most values of one sweep (the module's limit). */
-export const MAX_VALUES = 200;
 /**
- * Most runs (values × seeds) of one sweep: the main thread keeps ~0.9 KB per run and the sweep's
- * summary copies it all, so 100 000 runs already take ~180 MB of the module's memory (and ~45 s
- * on two cores); the module's limits (200 values, 10 000 seeds) would allow 2 million runs,
- * which would exhaust its memory and trap the page's instance.
+ * Most runs (values × seeds) of one sweep, a limit of the page's own: the main thread keeps
+ * ~0.9 KB per run and the sweep's summary copies it all, so 100 000 runs already take ~180 MB of
+ * the module's memory (and ~45 s on two cores); the module's limits (schema().studies: 200
+ * values, 10 000 seeds) would allow 2 million runs, which would exhaust its memory and trap the
+ * page's instance.
  */
 export const MAX_SWEEP_RUNS = 100000;
-/** Largest seed index the module takes (u32). */
-export const MAX_SEED_INDEX = 4294967295;
-/** Which seed a Monte Carlo study varies. */
-export const VARY = Object.freeze(['noise', 'excitation', 'both']);
-/** What a sweep moves. */
-export const AXES = Object.freeze(['prefilterOrder', 'noiseScale']);
 /** Reply reasons of an error message. */
 export const REASONS = Object.freeze(['malformed', 'failed', 'trap', 'unavailable']);
-/** The module exports the studies use. */
-export const STUDY_EXPORTS = Object.freeze(['runSeeds', 'sweepChunk', 'noiseValues', 'MonteCarlo', 'Sweep', 'validateConfig', 'trapForTesting']);
+
+/** The module's limits of a study (schema().studies: maxSeeds, maxValues, maxSeedIndex, vary, axes). */
+export function studyLimits() {
+  return schema().studies;
+}
 
 /**
  * Target runs of the pipeline per chunk, by what a run costs: a noise-only run reuses the chunk's
@@ -57,32 +53,10 @@ const RUNS_PER_CHUNK = { noise: 50, simulate: 10, sweep: 100 };
 /** Chunks per worker at least, so that uneven chunks balance out at the end. */
 const CHUNKS_PER_WORKER = 4;
 
-/** True for a plain, non-null, non-array object. */
-function isObject(x) {
-  return x !== null && typeof x === 'object' && !Array.isArray(x);
-}
-
-/** The own property `key` of `obj`, or undefined (never an inherited one). */
-export function own(obj, key) {
-  return isObject(obj) && Object.hasOwn(obj, key) ? obj[key] : undefined;
-}
-
-/** True for a whole number in [low, high]. */
-function isWhole(x, low, high) {
-  return typeof x === 'number' && Number.isSafeInteger(x) && x >= low && x <= high;
-}
-
-/** A short, safe description of a value for an error message. */
-function describe(x) {
-  if (typeof x === 'string') return JSON.stringify(x.length > 40 ? `${x.slice(0, 40)}…` : x);
-  if (typeof x === 'number' || typeof x === 'boolean' || x === null || x === undefined) return String(x);
-  if (Array.isArray(x)) return 'an array';
-  return typeof x === 'object' ? 'an object' : `a ${typeof x}`;
-}
-
 /** Checks the seed count of a study; returns it or throws an Error naming `seeds`. */
 export function checkSeeds(seeds) {
-  if (!isWhole(seeds, 1, MAX_SEEDS)) throw new Error(`seeds must be a whole number from 1 to ${MAX_SEEDS} (got ${describe(seeds)})`);
+  const { maxSeeds } = studyLimits();
+  if (!isWhole(seeds, 1, maxSeeds)) throw invalid('seeds', `must be a whole number from 1 to ${maxSeeds} (got ${describe(seeds)})`, seeds);
   return seeds;
 }
 
@@ -93,37 +67,45 @@ function isList(x) {
 
 /** Checks the values of a sweep along `axis`; returns them as a new plain array or throws an Error naming `values`. */
 export function checkValues(axis, values) {
-  if (!isList(values) || values.length < 1 || values.length > MAX_VALUES) {
-    throw new Error(`values must be a list of 1 to ${MAX_VALUES} numbers (got ${isList(values) ? `${values.length} values` : describe(values)})`);
+  const { maxValues, maxSeedIndex } = studyLimits();
+  if (!isList(values) || values.length < 1 || values.length > maxValues) {
+    const got = isList(values) ? `${values.length} values` : describe(values);
+    throw invalid('values', `must be a list of 1 to ${maxValues} numbers (got ${got})`, got);
   }
   const copy = Array.from(values);
   copy.forEach((x, i) => {
-    const ok = axis === 'prefilterOrder' ? isWhole(x, 1, MAX_SEED_INDEX) : typeof x === 'number' && Number.isFinite(x) && x > 0;
-    if (!ok) throw new Error(`values[${i}] must be ${axis === 'prefilterOrder' ? 'a whole prefilter order of at least 1' : 'a positive noise factor'} (got ${describe(x)})`);
+    const ok = axis === 'prefilterOrder' ? isWhole(x, 1, maxSeedIndex) : typeof x === 'number' && Number.isFinite(x) && x > 0;
+    if (!ok) throw invalid(`values[${i}]`, `must be ${axis === 'prefilterOrder' ? 'a whole prefilter order of at least 1' : 'a positive noise factor'} (got ${describe(x)})`, describe(x));
   });
   return copy;
 }
 
 /** Checks a study's options and returns the study ({kind, config, seeds, vary} or {kind, config, axis, values, seeds}); throws an Error naming the bad option. */
 export function normalizeStudy(kind, options) {
-  if (!isObject(options)) throw new Error(`the ${kind} options must be an object`);
+  if (!isObject(options)) throw refusal('options', `the ${kind} options must be an object`, describe(options));
   const config = own(options, 'config') ?? {};
-  if (!isObject(config)) throw new Error('config must be an object');
+  if (!isObject(config)) throw invalid('config', `must be an object (got ${describe(config)})`, describe(config));
+  const { vary: varies, axes } = studyLimits();
   if (kind === 'montecarlo') {
     const vary = own(options, 'vary') ?? 'noise';
-    if (!VARY.includes(vary)) throw new Error(`vary must be noise, excitation or both (got ${describe(vary)})`);
+    if (!varies.includes(vary)) throw invalid('vary', `must be ${oneOf(varies)} (got ${describe(vary)})`, describe(vary));
     return { kind, config, seeds: checkSeeds(own(options, 'seeds') ?? 200), vary };
   }
   if (kind === 'sweep') {
     const axis = own(options, 'axis');
-    if (!AXES.includes(axis)) throw new Error(`axis must be prefilterOrder or noiseScale (got ${describe(axis)})`);
+    if (!axes.includes(axis)) throw invalid('axis', `must be ${oneOf(axes)} (got ${describe(axis)})`, describe(axis));
     const study = { kind, config, axis, values: checkValues(axis, own(options, 'values')), seeds: checkSeeds(own(options, 'seeds') ?? 100) };
     if (study.values.length * study.seeds > MAX_SWEEP_RUNS) {
-      throw new Error(`a sweep may run at most ${MAX_SWEEP_RUNS} experiments, values × seeds (got ${study.values.length} × ${study.seeds}): use fewer seeds or values`);
+      throw refusal('seeds', `a sweep may run at most ${MAX_SWEEP_RUNS} experiments, values × seeds (got ${study.values.length} × ${study.seeds}): use fewer seeds or values`, `${study.values.length} × ${study.seeds}`);
     }
     return study;
   }
-  throw new Error(`unknown study ${describe(kind)}`);
+  throw refusal('kind', `unknown study ${describe(kind)}`, describe(kind));
+}
+
+/** "a, b or c". */
+function oneOf(names) {
+  return names.length > 1 ? `${names.slice(0, -1).join(', ')} or ${names.at(-1)}` : names.join('');
 }
 
 /** Seeds per chunk for `study` on `workers` workers: a few milliseconds of work, at least a few chunks per worker. */
@@ -137,7 +119,8 @@ export function chunkSize(study, workers = 1) {
 
 /** Splits seeds 0 … total−1 into consecutive chunks {index, from, to} (to exclusive) of at most `size` seeds. */
 export function planChunks(total, size) {
-  if (!isWhole(total, 0, MAX_SEED_INDEX) || !isWhole(size, 1, MAX_SEED_INDEX)) throw new Error(`cannot plan ${describe(total)} seeds in chunks of ${describe(size)}`);
+  const { maxSeedIndex } = studyLimits();
+  if (!isWhole(total, 0, maxSeedIndex) || !isWhole(size, 1, maxSeedIndex)) throw new Error(`cannot plan ${describe(total)} seeds in chunks of ${describe(size)}`);
   const chunks = [];
   for (let from = 0; from < total; from += size) chunks.push({ index: chunks.length, from, to: Math.min(total, from + size) });
   return chunks;
@@ -156,36 +139,37 @@ export function messageIds(message) {
   return { study: isWhole(study, 0, Number.MAX_SAFE_INTEGER) ? study : null, chunk: isWhole(chunk, 0, Number.MAX_SAFE_INTEGER) ? chunk : null };
 }
 
-/** Reads a request (own properties only); returns {request} or {error, study, chunk} naming what is wrong. */
+/** Reads a request (own properties only); returns {request} or {error, study, chunk}: `error` an Error naming the field (see wire.js invalid()). */
 export function readRequest(message) {
-  if (!isObject(message)) return { error: `a request must be an object (got ${describe(message)})`, study: null, chunk: null };
+  if (!isObject(message)) return { error: refusal('request', `a request must be an object (got ${describe(message)})`, describe(message)), study: null, chunk: null };
   const study = own(message, 'study');
   const chunk = own(message, 'chunk');
   const ids = messageIds(message);
-  const fail = (error) => ({ error, ...ids });
+  const fail = (field, what, value) => ({ error: invalid(field, what, describe(value)), ...ids });
   const type = own(message, 'type');
-  if (type !== 'montecarlo' && type !== 'sweep') return fail(`unknown request type ${describe(type)}`);
-  if (ids.study === null) return fail(`study must be a whole number (got ${describe(study)})`);
-  if (ids.chunk === null) return fail(`chunk must be a whole number (got ${describe(chunk)})`);
+  if (type !== 'montecarlo' && type !== 'sweep') return { error: refusal('type', `unknown request type ${describe(type)}`, describe(type)), ...ids };
+  if (ids.study === null) return fail('study', `must be a whole number (got ${describe(study)})`, study);
+  if (ids.chunk === null) return fail('chunk', `must be a whole number (got ${describe(chunk)})`, chunk);
   const config = own(message, 'config');
-  if (!isObject(config)) return fail(`config must be an object (got ${describe(config)})`);
+  if (!isObject(config)) return fail('config', `must be an object (got ${describe(config)})`, config);
   const from = own(message, 'from');
   const to = own(message, 'to');
-  if (!isWhole(from, 0, MAX_SEED_INDEX) || !isWhole(to, 0, MAX_SEED_INDEX) || to <= from || to - from > MAX_SEEDS) {
-    return fail(`from and to must be seed indices with from < to and at most ${MAX_SEEDS} seeds (got ${describe(from)}, ${describe(to)})`);
+  const { maxSeeds, maxSeedIndex, vary: varies, axes } = studyLimits();
+  if (!isWhole(from, 0, maxSeedIndex) || !isWhole(to, 0, maxSeedIndex) || to <= from || to - from > maxSeeds) {
+    return { error: invalid('from', `and to must be seed indices with from < to and at most ${maxSeeds} seeds (got ${describe(from)}, ${describe(to)})`, `${describe(from)}, ${describe(to)}`), ...ids };
   }
   const request = { type, ...ids, config, from, to };
   if (type === 'montecarlo') {
     const vary = own(message, 'vary');
-    if (!VARY.includes(vary)) return fail(`vary must be noise, excitation or both (got ${describe(vary)})`);
+    if (!varies.includes(vary)) return fail('vary', `must be ${oneOf(varies)} (got ${describe(vary)})`, vary);
     return { request: { ...request, vary } };
   }
   const axis = own(message, 'axis');
-  if (!AXES.includes(axis)) return fail(`axis must be prefilterOrder or noiseScale (got ${describe(axis)})`);
+  if (!axes.includes(axis)) return fail('axis', `must be ${oneOf(axes)} (got ${describe(axis)})`, axis);
   try {
     return { request: { ...request, axis, values: checkValues(axis, own(message, 'values')) } };
   } catch (e) {
-    return fail(e.message);
+    return { error: e, ...ids };
   }
 }
 
@@ -205,14 +189,9 @@ export function transferList(records) {
   return [...buffers];
 }
 
-/** An error reply. */
-export function errorReply(study, chunk, reason, message) {
-  return { type: 'error', study, chunk, reason, message: String(message) };
-}
-
-/** The message of an exception, as text. */
-function messageOf(e) {
-  return typeof e?.message === 'string' ? e.message : String(e);
+/** An error reply: `error` an exception (its message, code, field and value go with it) or a message. */
+export function errorReply(study, chunk, reason, error) {
+  return errorReplyOf({ study, chunk }, reason, error);
 }
 
 /**
@@ -235,7 +214,7 @@ export function handleMessage(api, message, post) {
     records = runRequest(api, request);
   } catch (e) {
     const reason = isTrap(e) ? 'trap' : 'failed';
-    return send(post, errorReply(request.study, request.chunk, reason, messageOf(e)));
+    return send(post, errorReply(request.study, request.chunk, reason, e));
   }
   const reply = { type: 'result', study: request.study, chunk: request.chunk, from: request.from, to: request.to, records };
   return send(post, reply, transferList(records));
@@ -266,7 +245,7 @@ export function readReply(message) {
   const ids = messageIds(message);
   if (type === 'error') {
     const reason = own(message, 'reason');
-    return REASONS.includes(reason) ? { type, ...ids, reason, message: String(own(message, 'message') ?? '') } : null;
+    return REASONS.includes(reason) ? { type, ...ids, reason, message: String(own(message, 'message') ?? ''), ...readErrorData(message) } : null;
   }
   if (type !== 'result' || ids.study === null || ids.chunk === null) return null;
   const records = own(message, 'records');
@@ -299,26 +278,4 @@ export class InOrder {
   get pending() {
     return this.waiting.size;
   }
-}
-
-/**
- * `engine` (what engine.js's loadEngine() resolved to) with the study exports of the same module
- * instance added. engine.js passes on only the names the page used before the studies existed,
- * so the rest are taken from the same glue module record: the URL loadEngine imported for that
- * generation, already initialised (importing it again gives the same instance, not a new one).
- */
-export async function studyApi(engine) {
-  if (STUDY_EXPORTS.every((name) => typeof own(engine, name) === 'function')) return engine;
-  const generation = own(engine, 'generation');
-  if (!isWhole(generation, 1, Number.MAX_SAFE_INTEGER)) throw new Error('studyApi needs the exports that loadEngine() resolved to');
-  const url = new URL('../pkg/ddpp.js', import.meta.url);
-  if (generation > 1) url.search = `?instance=${generation}`;
-  const mod = await import(url.href);
-  const api = { ...engine };
-  for (const name of STUDY_EXPORTS) {
-    const value = own(engine, name) ?? (Object.hasOwn(mod, name) ? mod[name] : undefined);
-    if (typeof value !== 'function') throw new Error(`the module has no ${name} export: pkg/ is older than the studies`);
-    api[name] = value;
-  }
-  return Object.freeze(api);
 }

@@ -5,7 +5,7 @@
 // code, so the same seeds give the same numbers), at most every SUMMARY_INTERVAL_MS while the
 // study runs and once at the end.
 //
-//   const runner = new StudyRunner(api);          // api: the study exports (protocol.studyApi)
+//   const runner = new StudyRunner(api);          // api: the study exports (engine.js loadEngine)
 //   const outcome = await runner.runMonteCarlo({config, seeds: 200, vary: 'noise'}, {
 //     onProgress: ({done, total, merged}) => …,    // after every chunk (or slice)
 //     onSummary: (summary, {seeds, done, total, final}) => …,
@@ -21,6 +21,7 @@
 
 import { normalizeStudy, chunkSize, planChunks, chunkMessage, readReply, InOrder } from './protocol.js';
 import { isTrap } from './engine.js';
+import { messageOf, errorData, notifier } from './wire.js';
 
 /** Most milliseconds between two partial summaries. */
 export const SUMMARY_INTERVAL_MS = 150;
@@ -51,20 +52,8 @@ function defaultFrame(callback) {
   else setTimeout(callback, 0);
 }
 
-/** Calls a user callback; an exception in it is logged, not allowed to stop the study. */
-function notify(callback, ...args) {
-  if (typeof callback !== 'function') return;
-  try {
-    callback(...args);
-  } catch (e) {
-    console.error('ddpp: a study callback threw', e);
-  }
-}
-
-/** The message of an exception, as text. */
-function messageOf(e) {
-  return typeof e?.message === 'string' ? e.message : String(e);
-}
+/** Calls a user callback; an exception in it is logged, not allowed to stop the runner. */
+const notify = notifier('a study callback');
 
 /** "seeds 20–39" for a chunk. */
 function seedText(chunk) {
@@ -75,7 +64,7 @@ function seedText(chunk) {
 export class StudyRunner {
   /**
    * `api`: the main thread's study exports ({MonteCarlo, Sweep, runSeeds, sweepChunk, …}, see
-   * protocol.studyApi). `options`: {workers (pool size, default poolSize()), createWorker (a
+   * engine.js loadEngine). `options`: {workers (pool size, default poolSize()), createWorker (a
    * function returning a Worker-like object, default createStudyWorker), chunkSeeds (seeds per
    * chunk, default protocol.chunkSize), summaryIntervalMs,
    * sliceBudgetMs, frame (schedules a callback after the next animation frame), now (ms)}.
@@ -168,7 +157,7 @@ export class StudyRunner {
         run.total = run.study.seeds;
         run.acc = this.accumulator(run.study);
       } catch (e) {
-        this.end(run, 'failed', { message: messageOf(e), trap: isTrap(e) });
+        this.end(run, 'failed', { message: messageOf(e), trap: isTrap(e), ...errorData(e) });
         return;
       }
       const workers = this.workersBroken ? 1 : this.size;
@@ -284,7 +273,7 @@ export class StudyRunner {
       slot.chunk = chunk;
       this.onUnavailable(run, slot, reply.message);
     } else {
-      this.fail(run, reply.reason === 'malformed' ? `internal error (please report): ${reply.message}` : reply.message, false);
+      this.fail(run, reply.reason === 'malformed' ? `internal error (please report): ${reply.message}` : reply.message, false, 'page', reply.reason === 'failed' ? errorData(reply) : {});
     }
   }
 
@@ -403,9 +392,9 @@ export class StudyRunner {
     if (this.summarise(run, true)) this.end(run, 'done', null);
   }
 
-  /** Fails the study with `message` (trap: a module trapped; where: 'page' (the main thread's instance) or 'worker'). */
-  fail(run, message, trap, where = 'page') {
-    this.end(run, 'failed', { message, trap, where });
+  /** Fails the study with `message` (trap: a module trapped; where: 'page' (the main thread's instance) or 'worker'; data: a refusal's code, field and value, wire.js). */
+  fail(run, message, trap, where = 'page', data = {}) {
+    this.end(run, 'failed', { message, trap, where, ...data });
   }
 
   /** Ends the study: stops its timer, frees the accumulator, terminates the workers unless it is done, and resolves. */
@@ -487,7 +476,7 @@ export class StudyRunner {
         s.values = this.nextSliceSize(this.now() - t0, n, study.values.length);
       }
     } catch (e) {
-      return this.fail(run, messageOf(e), isTrap(e));
+      return this.fail(run, messageOf(e), isTrap(e), 'page', errorData(e));
     }
     if (seedsDone === 0) return;
     s.seed += seedsDone;

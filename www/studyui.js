@@ -6,21 +6,19 @@
 // failure never blanks them.
 
 import { StudyRunner } from './studies.js';
-import { MAX_SEEDS, MAX_VALUES, MAX_SWEEP_RUNS } from './protocol.js';
+import { MAX_SWEEP_RUNS, studyLimits } from './protocol.js';
+import { schema } from './schema.js';
 import { sizeCanvas, drawn, drawMessage } from './figures.js';
 import { download, exportPng } from './exports.js';
 import { isTrap } from './engine.js';
 import { el } from './tables.js';
 import { fmt } from './format.js';
+import { byId, say, fieldError, drawIfChanged } from './ui.js';
 
-const byId = (id) => document.getElementById(id);
-
-/** Metrics of the studies, as the module indexes them (src/studies: METRIC_KEYS). */
-export const METRICS = ['δλ(Ad)', 'ΔA', 'ΔB', 'δλ(A)', 'ΔG'];
-/** The metrics the sweep draws (rows of its figure): δλ(Ad), ΔA, ΔG. */
-export const SWEEP_METRICS = [0, 1, 4];
-/** Most values of a noise sweep (the module's and the CLI's limit). */
-export const MAX_NOISE_STEPS = 100;
+/** The symbol of study metric `k` as the module indexes them (δλ(Ad), ΔA, ΔB, δλ(A), ΔG: schema().metrics). */
+function metricSymbol(k) {
+  return schema().metrics[k]?.symbol ?? '';
+}
 
 /** A whole number in [lo, hi] from an input's text, or an error message naming `name`. */
 export function readWhole(text, name, lo, hi) {
@@ -43,21 +41,437 @@ function duration(ms) {
   return ms >= 1000 ? `${(ms / 1000).toFixed(2)} s` : `${Math.round(ms)} ms`;
 }
 
-/** Sets the text (and kind) of a status line only when it changes (a live region speaks each change). */
-function say(node, text, kind = 'info') {
-  if (node.textContent !== text) node.textContent = text;
-  if (node.dataset.kind !== kind) node.dataset.kind = kind;
+// The tab's state: plain module variables, set once by attachStudies() (the page has one studies
+// tab); every function below reads them.
+/** The page's side of the tab: {api(), lab(), config(), guarded(fn), onTrap(error, during), setPrefilterOrder(m), visible()}. */
+let host = null;
+/** The StudyRunner (studies.js) the seeds run on. */
+let runner = null;
+/** Each study's accumulator and what it shows: {montecarlo, sweep}, as attachStudies creates them. */
+let studies = null;
+
+/** Replaces a study's accumulator (the old one is freed unless its module instance is gone). */
+function adopt(study, acc) {
+  if (study.acc && study.acc !== acc && study.generation === host.api().generation) {
+    try {
+      study.acc.free();
+    } catch {
+      // already freed or its instance trapped
+    }
+  }
+  study.acc = acc;
+  study.generation = host.api().generation;
 }
 
-/** Marks a field's input and error line. */
-function fieldError(id, message) {
-  const input = byId(id);
-  const err = byId(`${id}-error`);
-  if (err) err.textContent = message ?? '';
-  if (input) {
-    if (message) input.setAttribute('aria-invalid', 'true');
-    else input.removeAttribute('aria-invalid');
+/** Whether a study's accumulator may be used now (same module instance as the page's lab). */
+function usable(study) {
+  return study.acc !== null && study.generation === host.api().generation;
+}
+
+function sameConfig(a, b) {
+  return a !== null && b !== null && JSON.stringify(a) === JSON.stringify(b);
+}
+
+// ---- Monte Carlo ----
+
+function readMonteCarlo() {
+  const seeds = readWhole(byId('mc-seeds').value, 'Seeds K', 1, studyLimits().maxSeeds);
+  fieldError('mc-seeds', seeds.error);
+  return seeds.error ? null : { seeds: seeds.value, vary: byId('mc-vary').value };
+}
+
+function runMonteCarlo() {
+  const status = byId('mc-status');
+  if (host.restarting()) {
+    say(status, 'Not started: the computation engine is restarting; try again in a moment.', 'error');
+    return;
   }
+  const opts = readMonteCarlo();
+  if (!opts) {
+    say(status, `Not started: ${byId('mc-seeds-error').textContent}.${studies.montecarlo.summary ? ' The results shown are of the last study.' : ''}`, 'error');
+    return;
+  }
+  const config = host.config();
+  if (!config) {
+    say(status, 'Not started: there is no valid setting on screen yet.', 'error');
+    return;
+  }
+  const study = studies.montecarlo;
+  setRunning('mc', true);
+  say(status, `Monte Carlo of ${opts.seeds} seeds started (varying ${opts.vary === 'both' ? 'both seeds' : `the ${opts.vary} seed`}).`);
+  const started = { config, seeds: opts.seeds, vary: opts.vary };
+  runner.runMonteCarlo({ config, seeds: opts.seeds, vary: opts.vary }, {
+    keepAccumulator: true,
+    onProgress: (p) => progress('mc', p, runner),
+    onSummary: host.guarded((summary, info) => {
+      takeSummary(study, summary, info, started);
+      drawMonteCarlo(true);
+      refresh();
+    }),
+    onEnd: host.guarded((outcome) => {
+      setRunning('mc', false);
+      study.outcome = outcome;
+      finish(study, outcome, () => drawMonteCarlo(true));
+      say(status, endWords('Monte Carlo', outcome, started.seeds), outcome.status === 'failed' ? 'error' : 'info');
+      progress('mc', { done: outcome.done, total: outcome.total }, runner, outcome.status);
+      if (outcome.error?.trap && outcome.error.where !== 'worker') host.onTrap(new WebAssembly.RuntimeError(outcome.error.message), 'running the Monte Carlo study');
+      refresh();
+    }),
+  });
+}
+
+/** Writes `text` on the canvases of a study that has nothing to show (yet, or any more). */
+function placeholders(ids, text, force) {
+  for (const id of ids) {
+    const canvas = byId(id);
+    if (canvas) drawStudyCanvas(canvas, `placeholder|${text}`, force, () => {
+      drawMessage(canvas, text);
+      return { layout: null, kind: 'placeholder', index: '' };
+    });
+  }
+}
+
+function drawMonteCarlo(force) {
+  const study = studies.montecarlo;
+  if (!host.visible()) return;
+  if (!usable(study)) {
+    if (!study.summary) placeholders(['fig-mc-dist-sub1', 'fig-mc-dist-sub2', 'fig-mc-cloud-sub1', 'fig-mc-cloud-sub2'], 'press “Run Monte Carlo” to fill this', force);
+    return;
+  }
+  const k = Number(byId('mc-metric').value) || 0;
+  const zoom = byId('mc-zoom').checked;
+  const lab = host.lab();
+  renderMcTable(study, k);
+  renderMcNotes(study);
+  for (const s of [0, 1]) {
+    const dist = byId(`fig-mc-dist-sub${s + 1}`);
+    drawStudyCanvas(dist, `${study.version}|${k}`, force, (dpr) => ({ layout: study.acc.drawDistribution(dist, s, k, lab, dpr), kind: 'montecarlo-', index: s + 1 }));
+    const cloud = byId(`fig-mc-cloud-sub${s + 1}`);
+    drawStudyCanvas(cloud, `${study.version}|${zoom}`, force, (dpr) => ({ layout: study.acc.drawCloud(cloud, s, zoom, dpr), kind: 'montecarlo-poles-', index: s + 1 }));
+  }
+}
+
+/** The study's notes in words: seeds whose gain is unstable, and printed values of Table 2 outside the seeds' distribution. */
+function renderMcNotes(study) {
+  const box = byId('mc-notes');
+  const list = byId('mc-note-list');
+  const key = `${study.version}`;
+  if (!box || !list || list.dataset.key === key || !study.summary) return;
+  list.dataset.key = key;
+  const stability = Array.isArray(study.summary.stabilityNotes) ? study.summary.stabilityNotes : [];
+  const paper = Array.isArray(study.summary.paperNotes) ? study.summary.paperNotes : [];
+  const items = [
+    ...stability.map((t) => el('li', { cls: 'warning', text: `⚠ ${t}` })),
+    ...paper.map((n) => el('li', { cls: n.position === 'belowAll' || n.position === 'aboveAll' ? 'warning' : 'note', text: String(n.text) })),
+  ];
+  list.replaceChildren(...items);
+  box.hidden = items.length === 0;
+}
+
+/** The numbers behind the distributions, as a table (the figures' text alternative). */
+function renderMcTable(study, k) {
+  const table = byId('mc-table');
+  const key = `${study.version}|${k}`;
+  if (!table || table.dataset.key === key || !study.summary) return;
+  table.dataset.key = key;
+  const cell = (sub) => {
+    const q = sub?.metrics?.[k];
+    const failed = `${sub?.failures ? ` (${sub.failures} failed)` : ''}${sub?.unstable ? ` (${sub.unstable} unstable)` : ''}`;
+    return el('td', { text: q ? `${fmt(q.median)} [${fmt(q.p10)}, ${fmt(q.p90)}]${failed}` : `–${failed}` });
+  };
+  const name = metricSymbol(k);
+  table.replaceChildren(
+    el('caption', { text: `${name} per solve: median [10 %, 90 %] over ${study.summary.seeds} seeds` }),
+    el('thead', {}, [el('tr', {}, [el('th', { text: 'solve', attrs: { scope: 'col' } }), el('th', { text: 'subsystem 1', attrs: { scope: 'col' } }), el('th', { text: 'subsystem 2', attrs: { scope: 'col' } })])]),
+    el('tbody', {}, study.summary.solves.map((sv) => el('tr', {}, [el('th', { text: sv.label, attrs: { scope: 'row' } }), cell(sv.subsystems?.[0]), cell(sv.subsystems?.[1])]))),
+  );
+}
+
+// ---- sweeps ----
+
+function syncSweepAxis() {
+  const noise = byId('sweep-axis').value === 'noiseScale';
+  byId('sweep-steps-field').hidden = !noise;
+  byId('sweep-from-label').textContent = noise ? 'From factor' : 'From M';
+  byId('sweep-to-label').textContent = noise ? 'To factor' : 'To M';
+  const from = byId('sweep-from');
+  const to = byId('sweep-to');
+  if (from.dataset.axis !== byId('sweep-axis').value) {
+    from.value = noise ? '0.1' : '1';
+    to.value = noise ? '10' : '50';
+    from.dataset.axis = byId('sweep-axis').value;
+  }
+  for (const id of ['sweep-from', 'sweep-to', 'sweep-steps']) fieldError(id, null);
+}
+
+/**
+ * A prefilter order read by readWhole, checked against the setting as the module checks it
+ * (M ≤ the window length, by validateConfig): `read` unchanged, or an error naming `name`.
+ */
+function orderOf(config, read, name) {
+  if (read.error) return read;
+  try {
+    host.api().validateConfig({ ...config, solver: { ...config.solver, prefilter: { ...config.solver.prefilter, order: read.value } } });
+  } catch (e) {
+    if (isTrap(e)) throw e;
+    if (e?.field === 'solver.prefilter.order') return { error: `${name} ${String(e.message).replace(/^solver\.prefilter\.order /, '')}` };
+  }
+  return read;
+}
+
+function readSweep(config) {
+  const axis = byId('sweep-axis').value === 'noiseScale' ? 'noiseScale' : 'prefilterOrder';
+  const errors = [];
+  const { maxSeeds, maxValues, maxNoiseSteps } = studyLimits();
+  const seeds = readWhole(byId('sweep-seeds').value, 'Seeds per point', 1, maxSeeds);
+  fieldError('sweep-seeds', seeds.error);
+  if (seeds.error) errors.push(seeds.error);
+  let values = null;
+  if (axis === 'prefilterOrder') {
+    const from = orderOf(config, readWhole(byId('sweep-from').value, 'From M', 1, maxValues), 'From M');
+    const to = orderOf(config, readWhole(byId('sweep-to').value, 'To M', 1, maxValues), 'To M');
+    fieldError('sweep-from', from.error);
+    fieldError('sweep-to', to.error ?? (!from.error && to.value < from.value ? `To M must be at least From M (${from.value}; got ${to.value})` : null));
+    if (from.error || to.error) errors.push(from.error ?? to.error);
+    else if (to.value < from.value) errors.push(byId('sweep-to-error').textContent);
+    else values = Array.from({ length: to.value - from.value + 1 }, (_, i) => from.value + i);
+  } else {
+    const low = readPositive(byId('sweep-from').value, 'From factor', 1000);
+    const high = readPositive(byId('sweep-to').value, 'To factor', 1000);
+    const steps = readWhole(byId('sweep-steps').value, 'Steps', 2, maxNoiseSteps);
+    fieldError('sweep-from', low.error);
+    fieldError('sweep-to', high.error ?? (!low.error && high.value <= low.value ? `To factor must be above From factor (${low.value}; got ${high.value})` : null));
+    fieldError('sweep-steps', steps.error);
+    const bad = low.error ?? high.error ?? steps.error ?? (high.value <= low.value ? byId('sweep-to-error').textContent : null);
+    if (bad) errors.push(bad);
+    else {
+      try {
+        values = Array.from(host.api().noiseValues(low.value, high.value, steps.value));
+      } catch (e) {
+        if (isTrap(e)) throw e;
+        errors.push(e?.message ?? String(e));
+      }
+    }
+  }
+  if (!errors.length && values && values.length * seeds.value > MAX_SWEEP_RUNS) {
+    const message = `Seeds per point × values must be at most ${MAX_SWEEP_RUNS.toLocaleString('en-US').replace(/,/g, ' ')} runs (got ${values.length} × ${seeds.value})`;
+    fieldError('sweep-seeds', message);
+    errors.push(message);
+  }
+  return errors.length ? { error: errors[0] } : { axis, values, seeds: seeds.value };
+}
+
+function runSweep() {
+  const status = byId('sweep-status');
+  if (host.restarting()) {
+    say(status, 'Not started: the computation engine is restarting; try again in a moment.', 'error');
+    return;
+  }
+  const config = host.config();
+  if (!config) {
+    say(status, 'Not started: there is no valid setting on screen yet.', 'error');
+    return;
+  }
+  const opts = readSweep(config);
+  if (opts.error) {
+    say(status, `Not started: ${opts.error}.${studies.sweep.summary ? ' The results shown are of the last sweep.' : ''}`, 'error');
+    return;
+  }
+  const study = studies.sweep;
+  setRunning('sweep', true);
+  const what = opts.axis === 'prefilterOrder' ? `M = ${opts.values[0]} … ${opts.values.at(-1)}` : `noise × ${opts.values[0]} … ${opts.values.at(-1)}`;
+  say(status, `Sweep of ${what} (${opts.values.length} values × ${opts.seeds} seeds) started.`);
+  const started = { config, ...opts };
+  runner.runSweep({ config, axis: opts.axis, values: opts.values, seeds: opts.seeds }, {
+    keepAccumulator: true,
+    onProgress: (p) => progress('sweep', p, runner),
+    onSummary: host.guarded((summary, info) => {
+      takeSummary(study, summary, info, started);
+      showBest(summary);
+      drawSweep(true);
+      refresh();
+    }),
+    onEnd: host.guarded((outcome) => {
+      setRunning('sweep', false);
+      study.outcome = outcome;
+      finish(study, outcome, () => {
+        showBest(study.summary);
+        drawSweep(true);
+      });
+      say(status, endWords('Sweep', outcome, started.seeds), outcome.status === 'failed' ? 'error' : 'info');
+      progress('sweep', { done: outcome.done, total: outcome.total }, runner, outcome.status);
+      if (outcome.error?.trap && outcome.error.where !== 'worker') host.onTrap(new WebAssembly.RuntimeError(outcome.error.message), 'running the sweep');
+      refresh();
+    }),
+  });
+}
+
+function showBest(summary) {
+  const row = byId('sweep-best-row');
+  const best = summary?.best;
+  if (best === undefined || best === null) {
+    row.hidden = true;
+    return;
+  }
+  const order = summary.axis === 'prefilterOrder';
+  byId('sweep-best').textContent = order
+    ? `Best prefilter order: M = ${Math.round(best)} (smallest median δλ(Ad1) of TLS+PF over ${summary.seeds} seeds).`
+    : `Smallest median δλ(Ad1) of TLS+PF at noise × ${Number(best.toPrecision(3))}.`;
+  const use = byId('sweep-use-best');
+  use.hidden = !order;
+  use.textContent = `Use M = ${Math.round(best)}`;
+  use.dataset.order = String(Math.round(best));
+  row.hidden = false;
+}
+
+function drawSweep(force) {
+  const study = studies.sweep;
+  if (!host.visible()) return;
+  if (!usable(study)) {
+    if (!study.summary) placeholders(schema().studies.sweepMetrics.flatMap((k) => [1, 2].map((s) => `fig-sweep-${k}-sub${s}`)), 'press “Run sweep” to fill this', force);
+    return;
+  }
+  renderSweepTable(study);
+  for (const k of schema().studies.sweepMetrics) {
+    for (const s of [0, 1]) {
+      const canvas = byId(`fig-sweep-${k}-sub${s + 1}`);
+      drawStudyCanvas(canvas, `${study.version}`, force, (dpr) => ({ layout: study.acc.draw(canvas, s, k, dpr), kind: `sweep-${metricSymbol(k)}-`, index: s + 1 }));
+    }
+  }
+}
+
+/** The medians behind the sweep's δλ(Ad) curves, one row per value (the figures' text alternative). */
+function renderSweepTable(study) {
+  const table = byId('sweep-table');
+  const summary = study.summary;
+  const key = `${study.version}`;
+  if (!table || table.dataset.key === key || !summary || !Array.isArray(summary.points)) return;
+  table.dataset.key = key;
+  const byM = summary.axis === 'prefilterOrder';
+  const labels = summary.points[0]?.curves?.map((c) => String(c.label)) ?? [];
+  const median = (curve, s) => curve?.subsystems?.[s]?.metrics?.[0]?.median;
+  const value = (p) => {
+    const v = byM ? `M = ${p.value}` : `${fmt(p.value)}×`;
+    const marks = [byM && p.value === summary.best ? 'best' : null, p.value === summary.current ? 'current' : null].filter(Boolean);
+    return marks.length ? `${v} (${marks.join(', ')})` : v;
+  };
+  const cell = (curve) => {
+    const [a, b] = [median(curve, 0), median(curve, 1)];
+    return el('td', { text: `${typeof a === 'number' ? fmt(a) : '–'} · ${typeof b === 'number' ? fmt(b) : '–'}` });
+  };
+  table.replaceChildren(
+    el('caption', { text: `δλ(Ad), median over ${summary.seeds} seeds at each ${byM ? 'prefilter order' : 'noise factor'}: subsystem 1 · subsystem 2` }),
+    el('thead', {}, [el('tr', {}, [el('th', { text: byM ? 'prefilter order' : 'noise factor', attrs: { scope: 'col' } }), ...labels.map((l) => el('th', { text: l, attrs: { scope: 'col' } }))])]),
+    el('tbody', {}, summary.points.map((p) => el('tr', {}, [el('th', { text: value(p), attrs: { scope: 'row' } }), ...labels.map((l) => cell(p.curves?.find((c) => c.label === l)))]))),
+  );
+}
+
+// ---- shared ----
+
+/** Draws a canvas unless it already shows `key` at its size, or is hidden. */
+function drawStudyCanvas(canvas, key, force, draw) {
+  drawIfChanged(canvas, key, force, () => {
+    const dpr = sizeCanvas(canvas);
+    const d = draw(dpr);
+    if (d.layout) drawn.set(canvas, { ...d, dpr });
+    else drawn.delete(canvas);
+  });
+}
+
+/** Takes a partial or final summary of a running study, with the accumulator it draws from. */
+function takeSummary(study, summary, info, started) {
+  adopt(study, info.accumulator);
+  study.summary = summary;
+  study.config = started.config;
+  study.started = started;
+  study.version += 1;
+}
+
+/** Takes a study's outcome: its last summary (every merged seed) and the accumulator it kept, or none after the page's module trapped. */
+function finish(study, outcome, redraw) {
+  if (outcome.error?.trap && outcome.error.where !== 'worker') {
+    study.acc = null; // freed by the runner; the instance is being replaced
+    study.generation = 0;
+    return;
+  }
+  if (outcome.accumulator && outcome.summary) {
+    adopt(study, outcome.accumulator);
+    study.summary = outcome.summary;
+    study.version += 1;
+    redraw();
+  }
+}
+
+/** One study at a time (starting one would cancel the other): both Run buttons wait; focus follows the enabled button. */
+function setRunning(prefix, running) {
+  const run = byId(`${prefix}-run`);
+  const cancel = byId(`${prefix}-cancel`);
+  const focused = document.activeElement;
+  for (const id of ['mc-run', 'sweep-run']) byId(id).disabled = running;
+  cancel.disabled = !running;
+  if (running && focused === run) cancel.focus();
+  else if (!running && focused === cancel) run.focus();
+  syncExports();
+}
+
+/** Export buttons work only when there is a figure to export. */
+function syncExports() {
+  const mc = usable(studies.montecarlo);
+  const sw = usable(studies.sweep);
+  for (const b of document.querySelectorAll('#card-montecarlo button[data-study-export]')) b.disabled = !mc;
+  for (const b of document.querySelectorAll('#card-sweep button[data-study-export]')) b.disabled = !sw;
+  byId('mc-json').disabled = !studies.montecarlo.summary;
+}
+
+function progress(prefix, p, r, ended) {
+  const bar = byId(`${prefix}-progress`);
+  const total = Math.max(1, p.total ?? 1);
+  bar.max = total;
+  bar.value = Math.min(total, p.done ?? 0);
+  const mode = r.mode === 'main-thread' || (!ended && r.workerCount === 0) ? 'on the page (no workers)' : `${r.workerCount || r.size} worker${(r.workerCount || r.size) === 1 ? '' : 's'}`;
+  const text = ended ? '' : `${p.done ?? 0} of ${p.total} seeds · ${mode}`;
+  byId(`${prefix}-progress-text`).textContent = text;
+}
+
+function endWords(what, outcome, seeds) {
+  const t = duration(outcome.elapsedMs ?? 0);
+  const shown = outcome.summary?.seeds ?? 0;
+  if (outcome.status === 'done') return `${what} done: ${shown} seeds in ${t}${outcome.mode === 'main-thread' ? ' (on the page: this browser gave no workers)' : ''}.`;
+  if (outcome.status === 'cancelled') return shown > 0 ? `${what} cancelled after ${shown} of ${seeds} seeds; the results shown are of those seeds.` : `${what} cancelled before any seed finished.`;
+  const kept = outcome.summary ? ` The results shown are of the ${shown} seeds that finished.` : '';
+  return `${what} failed: ${String(outcome.error?.message ?? 'unknown error').replace(/\.\s*$/, '')}.${kept}`;
+}
+
+/** Says when a study's results are for another setting than the one on screen. */
+function refresh() {
+  const config = host.config();
+  for (const [name, study] of Object.entries(studies)) {
+    const status = byId(name === 'montecarlo' ? 'mc-status' : 'sweep-status');
+    if (!study.summary || runner.busy) continue;
+    const stale = !sameConfig(study.config, config);
+    if (stale && status.dataset.kind !== 'error') say(status, `These results are for an earlier setting: run the ${name === 'montecarlo' ? 'Monte Carlo' : 'sweep'} again to update them.`, 'stale');
+    else if (!stale && status.dataset.kind === 'stale') say(status, `These results are for the setting on screen.`, 'info');
+  }
+}
+
+function exportStudy(button) {
+  const canvas = byId(button.dataset.canvas);
+  if (!canvas || !/^fig-(mc|sweep)-/.test(canvas.id)) return; // the plant tab's own buttons are plant.js's
+  if (button.dataset.studyExport === 'png') {
+    if (drawn.get(canvas)) exportPng(canvas);
+    return;
+  }
+  const id = canvas.id;
+  let svg = null;
+  let name = '';
+  if (id.startsWith('fig-mc-') && usable(studies.montecarlo)) {
+    name = id.startsWith('fig-mc-cloud') ? 'montecarlo-poles.svg' : 'montecarlo.svg';
+    svg = studies.montecarlo.acc.svg(name, host.lab());
+  } else if (id.startsWith('fig-sweep-') && usable(studies.sweep)) {
+    name = studies.sweep.summary?.axis === 'noiseScale' ? 'sweep-noise.svg' : 'sweep-prefilter.svg';
+    svg = studies.sweep.acc.svg();
+  }
+  if (svg) download(new Blob([svg], { type: 'image/svg+xml' }), `ddpp-${name}`);
 }
 
 /**
@@ -65,424 +479,16 @@ function fieldError(id, message) {
  * onTrap(error, during), setPrefilterOrder(m), visible() (the tab is shown)}. Returns
  * {draw(force), refresh(), reset(api), runner, state}.
  */
-export function attachStudies(host) {
-  const runner = new StudyRunner(host.api());
-  const studies = {
+export function attachStudies(hostArg) {
+  host = hostArg;
+  const limits = studyLimits();
+  for (const id of ['mc-seeds', 'sweep-seeds']) byId(id).max = String(limits.maxSeeds);
+  byId('sweep-steps').max = String(limits.maxNoiseSteps);
+  runner = new StudyRunner(host.api());
+  studies = {
     montecarlo: { acc: null, summary: null, config: null, generation: 0, version: 0, outcome: null },
     sweep: { acc: null, summary: null, config: null, generation: 0, version: 0, outcome: null, axis: null },
   };
-  const drawnVersion = new WeakMap();
-
-  /** Replaces a study's accumulator (the old one is freed unless its module instance is gone). */
-  function adopt(study, acc) {
-    if (study.acc && study.acc !== acc && study.generation === host.api().generation) {
-      try {
-        study.acc.free();
-      } catch {
-        // already freed or its instance trapped
-      }
-    }
-    study.acc = acc;
-    study.generation = host.api().generation;
-  }
-
-  /** Whether a study's accumulator may be used now (same module instance as the page's lab). */
-  function usable(study) {
-    return study.acc !== null && study.generation === host.api().generation;
-  }
-
-  function sameConfig(a, b) {
-    return a !== null && b !== null && JSON.stringify(a) === JSON.stringify(b);
-  }
-
-  // ---- Monte Carlo ----
-
-  function readMonteCarlo() {
-    const seeds = readWhole(byId('mc-seeds').value, 'Seeds K', 1, MAX_SEEDS);
-    fieldError('mc-seeds', seeds.error);
-    return seeds.error ? null : { seeds: seeds.value, vary: byId('mc-vary').value };
-  }
-
-  function runMonteCarlo() {
-    const status = byId('mc-status');
-    if (host.restarting()) {
-      say(status, 'Not started: the computation engine is restarting; try again in a moment.', 'error');
-      return;
-    }
-    const opts = readMonteCarlo();
-    if (!opts) {
-      say(status, `Not started: ${byId('mc-seeds-error').textContent}.${studies.montecarlo.summary ? ' The results shown are of the last study.' : ''}`, 'error');
-      return;
-    }
-    const config = host.config();
-    if (!config) {
-      say(status, 'Not started: there is no valid setting on screen yet.', 'error');
-      return;
-    }
-    const study = studies.montecarlo;
-    setRunning('mc', true);
-    say(status, `Monte Carlo of ${opts.seeds} seeds started (varying ${opts.vary === 'both' ? 'both seeds' : `the ${opts.vary} seed`}).`);
-    const started = { config, seeds: opts.seeds, vary: opts.vary };
-    runner.runMonteCarlo({ config, seeds: opts.seeds, vary: opts.vary }, {
-      keepAccumulator: true,
-      onProgress: (p) => progress('mc', p, runner),
-      onSummary: host.guarded((summary, info) => {
-        takeSummary(study, summary, info, started);
-        drawMonteCarlo(true);
-        refresh();
-      }),
-      onEnd: host.guarded((outcome) => {
-        setRunning('mc', false);
-        study.outcome = outcome;
-        finish(study, outcome, () => drawMonteCarlo(true));
-        say(status, endWords('Monte Carlo', outcome, started.seeds), outcome.status === 'failed' ? 'error' : 'info');
-        progress('mc', { done: outcome.done, total: outcome.total }, runner, outcome.status);
-        if (outcome.error?.trap && outcome.error.where !== 'worker') host.onTrap(new WebAssembly.RuntimeError(outcome.error.message), 'running the Monte Carlo study');
-        refresh();
-      }),
-    });
-  }
-
-  /** Writes `text` on the canvases of a study that has nothing to show (yet, or any more). */
-  function placeholders(ids, text, force) {
-    for (const id of ids) {
-      const canvas = byId(id);
-      if (canvas) drawStudyCanvas(canvas, `placeholder|${text}`, force, () => {
-        drawMessage(canvas, text);
-        return { layout: null, kind: 'placeholder', index: '' };
-      });
-    }
-  }
-
-  function drawMonteCarlo(force) {
-    const study = studies.montecarlo;
-    if (!host.visible()) return;
-    if (!usable(study)) {
-      if (!study.summary) placeholders(['fig-mc-dist-sub1', 'fig-mc-dist-sub2', 'fig-mc-cloud-sub1', 'fig-mc-cloud-sub2'], 'press “Run Monte Carlo” to fill this', force);
-      return;
-    }
-    const k = Number(byId('mc-metric').value) || 0;
-    const zoom = byId('mc-zoom').checked;
-    const lab = host.lab();
-    renderMcTable(study, k);
-    renderMcNotes(study);
-    for (const s of [0, 1]) {
-      const dist = byId(`fig-mc-dist-sub${s + 1}`);
-      drawStudyCanvas(dist, `${study.version}|${k}`, force, (dpr) => ({ layout: study.acc.drawDistribution(dist, s, k, lab, dpr), kind: 'montecarlo-', index: s + 1 }));
-      const cloud = byId(`fig-mc-cloud-sub${s + 1}`);
-      drawStudyCanvas(cloud, `${study.version}|${zoom}`, force, (dpr) => ({ layout: study.acc.drawCloud(cloud, s, zoom, dpr), kind: 'montecarlo-poles-', index: s + 1 }));
-    }
-  }
-
-  /** The study's notes in words: seeds whose gain is unstable, and printed values of Table 2 outside the seeds' distribution. */
-  function renderMcNotes(study) {
-    const box = byId('mc-notes');
-    const list = byId('mc-note-list');
-    const key = `${study.version}`;
-    if (!box || !list || list.dataset.key === key || !study.summary) return;
-    list.dataset.key = key;
-    const stability = Array.isArray(study.summary.stabilityNotes) ? study.summary.stabilityNotes : [];
-    const paper = Array.isArray(study.summary.paperNotes) ? study.summary.paperNotes : [];
-    const items = [
-      ...stability.map((t) => el('li', { cls: 'warning', text: `⚠ ${t}` })),
-      ...paper.map((n) => el('li', { cls: n.position === 'belowAll' || n.position === 'aboveAll' ? 'warning' : 'note', text: String(n.text) })),
-    ];
-    list.replaceChildren(...items);
-    box.hidden = items.length === 0;
-  }
-
-  /** The numbers behind the distributions, as a table (the figures' text alternative). */
-  function renderMcTable(study, k) {
-    const table = byId('mc-table');
-    const key = `${study.version}|${k}`;
-    if (!table || table.dataset.key === key || !study.summary) return;
-    table.dataset.key = key;
-    const cell = (sub) => {
-      const q = sub?.metrics?.[k];
-      const failed = `${sub?.failures ? ` (${sub.failures} failed)` : ''}${sub?.unstable ? ` (${sub.unstable} unstable)` : ''}`;
-      return el('td', { text: q ? `${fmt(q.median)} [${fmt(q.p10)}, ${fmt(q.p90)}]${failed}` : `–${failed}` });
-    };
-    const name = METRICS[k] ?? '';
-    table.replaceChildren(
-      el('caption', { text: `${name} per solve: median [10 %, 90 %] over ${study.summary.seeds} seeds` }),
-      el('thead', {}, [el('tr', {}, [el('th', { text: 'solve', attrs: { scope: 'col' } }), el('th', { text: 'subsystem 1', attrs: { scope: 'col' } }), el('th', { text: 'subsystem 2', attrs: { scope: 'col' } })])]),
-      el('tbody', {}, study.summary.solves.map((sv) => el('tr', {}, [el('th', { text: sv.label, attrs: { scope: 'row' } }), cell(sv.subsystems?.[0]), cell(sv.subsystems?.[1])]))),
-    );
-  }
-
-  // ---- sweeps ----
-
-  function syncSweepAxis() {
-    const noise = byId('sweep-axis').value === 'noiseScale';
-    byId('sweep-steps-field').hidden = !noise;
-    byId('sweep-from-label').textContent = noise ? 'From factor' : 'From M';
-    byId('sweep-to-label').textContent = noise ? 'To factor' : 'To M';
-    const from = byId('sweep-from');
-    const to = byId('sweep-to');
-    if (from.dataset.axis !== byId('sweep-axis').value) {
-      from.value = noise ? '0.1' : '1';
-      to.value = noise ? '10' : '50';
-      from.dataset.axis = byId('sweep-axis').value;
-    }
-    for (const id of ['sweep-from', 'sweep-to', 'sweep-steps']) fieldError(id, null);
-  }
-
-  function readSweep(config) {
-    const axis = byId('sweep-axis').value === 'noiseScale' ? 'noiseScale' : 'prefilterOrder';
-    const errors = [];
-    const seeds = readWhole(byId('sweep-seeds').value, 'Seeds per point', 1, MAX_SEEDS);
-    fieldError('sweep-seeds', seeds.error);
-    if (seeds.error) errors.push(seeds.error);
-    let values = null;
-    if (axis === 'prefilterOrder') {
-      const top = Math.min(MAX_VALUES, config.experiment.window.length);
-      const from = readWhole(byId('sweep-from').value, 'From M', 1, top);
-      const to = readWhole(byId('sweep-to').value, 'To M', 1, top);
-      fieldError('sweep-from', from.error);
-      fieldError('sweep-to', to.error ?? (!from.error && to.value < from.value ? `To M must be at least From M (${from.value}; got ${to.value})` : null));
-      if (from.error || to.error) errors.push(from.error ?? to.error);
-      else if (to.value < from.value) errors.push(byId('sweep-to-error').textContent);
-      else values = Array.from({ length: to.value - from.value + 1 }, (_, i) => from.value + i);
-    } else {
-      const low = readPositive(byId('sweep-from').value, 'From factor', 1000);
-      const high = readPositive(byId('sweep-to').value, 'To factor', 1000);
-      const steps = readWhole(byId('sweep-steps').value, 'Steps', 2, MAX_NOISE_STEPS);
-      fieldError('sweep-from', low.error);
-      fieldError('sweep-to', high.error ?? (!low.error && high.value <= low.value ? `To factor must be above From factor (${low.value}; got ${high.value})` : null));
-      fieldError('sweep-steps', steps.error);
-      const bad = low.error ?? high.error ?? steps.error ?? (high.value <= low.value ? byId('sweep-to-error').textContent : null);
-      if (bad) errors.push(bad);
-      else {
-        try {
-          values = Array.from(host.api().noiseValues(low.value, high.value, steps.value));
-        } catch (e) {
-          if (isTrap(e)) throw e;
-          errors.push(e?.message ?? String(e));
-        }
-      }
-    }
-    if (!errors.length && values && values.length * seeds.value > MAX_SWEEP_RUNS) {
-      const message = `Seeds per point × values must be at most ${MAX_SWEEP_RUNS.toLocaleString('en-US').replace(/,/g, ' ')} runs (got ${values.length} × ${seeds.value})`;
-      fieldError('sweep-seeds', message);
-      errors.push(message);
-    }
-    return errors.length ? { error: errors[0] } : { axis, values, seeds: seeds.value };
-  }
-
-  function runSweep() {
-    const status = byId('sweep-status');
-    if (host.restarting()) {
-      say(status, 'Not started: the computation engine is restarting; try again in a moment.', 'error');
-      return;
-    }
-    const config = host.config();
-    if (!config) {
-      say(status, 'Not started: there is no valid setting on screen yet.', 'error');
-      return;
-    }
-    const opts = readSweep(config);
-    if (opts.error) {
-      say(status, `Not started: ${opts.error}.${studies.sweep.summary ? ' The results shown are of the last sweep.' : ''}`, 'error');
-      return;
-    }
-    const study = studies.sweep;
-    setRunning('sweep', true);
-    const what = opts.axis === 'prefilterOrder' ? `M = ${opts.values[0]} … ${opts.values.at(-1)}` : `noise × ${opts.values[0]} … ${opts.values.at(-1)}`;
-    say(status, `Sweep of ${what} (${opts.values.length} values × ${opts.seeds} seeds) started.`);
-    const started = { config, ...opts };
-    runner.runSweep({ config, axis: opts.axis, values: opts.values, seeds: opts.seeds }, {
-      keepAccumulator: true,
-      onProgress: (p) => progress('sweep', p, runner),
-      onSummary: host.guarded((summary, info) => {
-        takeSummary(study, summary, info, started);
-        showBest(summary);
-        drawSweep(true);
-        refresh();
-      }),
-      onEnd: host.guarded((outcome) => {
-        setRunning('sweep', false);
-        study.outcome = outcome;
-        finish(study, outcome, () => {
-          showBest(study.summary);
-          drawSweep(true);
-        });
-        say(status, endWords('Sweep', outcome, started.seeds), outcome.status === 'failed' ? 'error' : 'info');
-        progress('sweep', { done: outcome.done, total: outcome.total }, runner, outcome.status);
-        if (outcome.error?.trap && outcome.error.where !== 'worker') host.onTrap(new WebAssembly.RuntimeError(outcome.error.message), 'running the sweep');
-        refresh();
-      }),
-    });
-  }
-
-  function showBest(summary) {
-    const row = byId('sweep-best-row');
-    const best = summary?.best;
-    if (best === undefined || best === null) {
-      row.hidden = true;
-      return;
-    }
-    const order = summary.axis === 'prefilterOrder';
-    byId('sweep-best').textContent = order
-      ? `Best prefilter order: M = ${Math.round(best)} (smallest median δλ(Ad1) of TLS+PF over ${summary.seeds} seeds).`
-      : `Smallest median δλ(Ad1) of TLS+PF at noise × ${Number(best.toPrecision(3))}.`;
-    const use = byId('sweep-use-best');
-    use.hidden = !order;
-    use.textContent = `Use M = ${Math.round(best)}`;
-    use.dataset.order = String(Math.round(best));
-    row.hidden = false;
-  }
-
-  function drawSweep(force) {
-    const study = studies.sweep;
-    if (!host.visible()) return;
-    if (!usable(study)) {
-      if (!study.summary) placeholders(SWEEP_METRICS.flatMap((k) => [1, 2].map((s) => `fig-sweep-${k}-sub${s}`)), 'press “Run sweep” to fill this', force);
-      return;
-    }
-    renderSweepTable(study);
-    for (const k of SWEEP_METRICS) {
-      for (const s of [0, 1]) {
-        const canvas = byId(`fig-sweep-${k}-sub${s + 1}`);
-        drawStudyCanvas(canvas, `${study.version}`, force, (dpr) => ({ layout: study.acc.draw(canvas, s, k, dpr), kind: `sweep-${METRICS[k]}-`, index: s + 1 }));
-      }
-    }
-  }
-
-  /** The medians behind the sweep's δλ(Ad) curves, one row per value (the figures' text alternative). */
-  function renderSweepTable(study) {
-    const table = byId('sweep-table');
-    const summary = study.summary;
-    const key = `${study.version}`;
-    if (!table || table.dataset.key === key || !summary || !Array.isArray(summary.points)) return;
-    table.dataset.key = key;
-    const byM = summary.axis === 'prefilterOrder';
-    const labels = summary.points[0]?.curves?.map((c) => String(c.label)) ?? [];
-    const median = (curve, s) => curve?.subsystems?.[s]?.metrics?.[0]?.median;
-    const value = (p) => {
-      const v = byM ? `M = ${p.value}` : `${fmt(p.value)}×`;
-      const marks = [byM && p.value === summary.best ? 'best' : null, p.value === summary.current ? 'current' : null].filter(Boolean);
-      return marks.length ? `${v} (${marks.join(', ')})` : v;
-    };
-    const cell = (curve) => {
-      const [a, b] = [median(curve, 0), median(curve, 1)];
-      return el('td', { text: `${typeof a === 'number' ? fmt(a) : '–'} · ${typeof b === 'number' ? fmt(b) : '–'}` });
-    };
-    table.replaceChildren(
-      el('caption', { text: `δλ(Ad), median over ${summary.seeds} seeds at each ${byM ? 'prefilter order' : 'noise factor'}: subsystem 1 · subsystem 2` }),
-      el('thead', {}, [el('tr', {}, [el('th', { text: byM ? 'prefilter order' : 'noise factor', attrs: { scope: 'col' } }), ...labels.map((l) => el('th', { text: l, attrs: { scope: 'col' } }))])]),
-      el('tbody', {}, summary.points.map((p) => el('tr', {}, [el('th', { text: value(p), attrs: { scope: 'row' } }), ...labels.map((l) => cell(p.curves?.find((c) => c.label === l)))]))),
-    );
-  }
-
-  // ---- shared ----
-
-  /** Draws a canvas unless it already shows `key` at its size, or is hidden. */
-  function drawStudyCanvas(canvas, key, force, draw) {
-    if (!canvas || canvas.clientWidth === 0) return;
-    const full = `${key}|${canvas.clientWidth}x${canvas.clientHeight}@${window.devicePixelRatio}`;
-    if (!force && drawnVersion.get(canvas) === full) return;
-    const dpr = sizeCanvas(canvas);
-    const d = draw(dpr);
-    if (d.layout) drawn.set(canvas, { ...d, dpr });
-    else drawn.delete(canvas);
-    drawnVersion.set(canvas, full);
-  }
-
-  /** Takes a partial or final summary of a running study, with the accumulator it draws from. */
-  function takeSummary(study, summary, info, started) {
-    adopt(study, info.accumulator);
-    study.summary = summary;
-    study.config = started.config;
-    study.started = started;
-    study.version += 1;
-  }
-
-  /** Takes a study's outcome: its last summary (every merged seed) and the accumulator it kept, or none after the page's module trapped. */
-  function finish(study, outcome, redraw) {
-    if (outcome.error?.trap && outcome.error.where !== 'worker') {
-      study.acc = null; // freed by the runner; the instance is being replaced
-      study.generation = 0;
-      return;
-    }
-    if (outcome.accumulator && outcome.summary) {
-      adopt(study, outcome.accumulator);
-      study.summary = outcome.summary;
-      study.version += 1;
-      redraw();
-    }
-  }
-
-  /** One study at a time (starting one would cancel the other): both Run buttons wait; focus follows the enabled button. */
-  function setRunning(prefix, running) {
-    const run = byId(`${prefix}-run`);
-    const cancel = byId(`${prefix}-cancel`);
-    const focused = document.activeElement;
-    for (const id of ['mc-run', 'sweep-run']) byId(id).disabled = running;
-    cancel.disabled = !running;
-    if (running && focused === run) cancel.focus();
-    else if (!running && focused === cancel) run.focus();
-    syncExports();
-  }
-
-  /** Export buttons work only when there is a figure to export. */
-  function syncExports() {
-    const mc = usable(studies.montecarlo);
-    const sw = usable(studies.sweep);
-    for (const b of document.querySelectorAll('#card-montecarlo button[data-study-export]')) b.disabled = !mc;
-    for (const b of document.querySelectorAll('#card-sweep button[data-study-export]')) b.disabled = !sw;
-    byId('mc-json').disabled = !studies.montecarlo.summary;
-  }
-
-  function progress(prefix, p, r, ended) {
-    const bar = byId(`${prefix}-progress`);
-    const total = Math.max(1, p.total ?? 1);
-    bar.max = total;
-    bar.value = Math.min(total, p.done ?? 0);
-    const mode = r.mode === 'main-thread' || (!ended && r.workerCount === 0) ? 'on the page (no workers)' : `${r.workerCount || r.size} worker${(r.workerCount || r.size) === 1 ? '' : 's'}`;
-    const text = ended ? '' : `${p.done ?? 0} of ${p.total} seeds · ${mode}`;
-    byId(`${prefix}-progress-text`).textContent = text;
-  }
-
-  function endWords(what, outcome, seeds) {
-    const t = duration(outcome.elapsedMs ?? 0);
-    const shown = outcome.summary?.seeds ?? 0;
-    if (outcome.status === 'done') return `${what} done: ${shown} seeds in ${t}${outcome.mode === 'main-thread' ? ' (on the page: this browser gave no workers)' : ''}.`;
-    if (outcome.status === 'cancelled') return shown > 0 ? `${what} cancelled after ${shown} of ${seeds} seeds; the results shown are of those seeds.` : `${what} cancelled before any seed finished.`;
-    const kept = outcome.summary ? ` The results shown are of the ${shown} seeds that finished.` : '';
-    return `${what} failed: ${String(outcome.error?.message ?? 'unknown error').replace(/\.\s*$/, '')}.${kept}`;
-  }
-
-  /** Says when a study's results are for another setting than the one on screen. */
-  function refresh() {
-    const config = host.config();
-    for (const [name, study] of Object.entries(studies)) {
-      const status = byId(name === 'montecarlo' ? 'mc-status' : 'sweep-status');
-      if (!study.summary || runner.busy) continue;
-      const stale = !sameConfig(study.config, config);
-      if (stale && status.dataset.kind !== 'error') say(status, `These results are for an earlier setting: run the ${name === 'montecarlo' ? 'Monte Carlo' : 'sweep'} again to update them.`, 'stale');
-      else if (!stale && status.dataset.kind === 'stale') say(status, `These results are for the setting on screen.`, 'info');
-    }
-  }
-
-  function exportStudy(button) {
-    const canvas = byId(button.dataset.canvas);
-    if (!canvas || !/^fig-(mc|sweep)-/.test(canvas.id)) return; // the plant tab's own buttons are plant.js's
-    if (button.dataset.studyExport === 'png') {
-      if (drawn.get(canvas)) exportPng(canvas);
-      return;
-    }
-    const id = canvas.id;
-    let svg = null;
-    let name = '';
-    if (id.startsWith('fig-mc-') && usable(studies.montecarlo)) {
-      name = id.startsWith('fig-mc-cloud') ? 'montecarlo-poles.svg' : 'montecarlo.svg';
-      svg = studies.montecarlo.acc.svg(name, host.lab());
-    } else if (id.startsWith('fig-sweep-') && usable(studies.sweep)) {
-      name = studies.sweep.summary?.axis === 'noiseScale' ? 'sweep-noise.svg' : 'sweep-prefilter.svg';
-      svg = studies.sweep.acc.svg();
-    }
-    if (svg) download(new Blob([svg], { type: 'image/svg+xml' }), `ddpp-${name}`);
-  }
 
   byId('mc-run').addEventListener('click', host.guarded(runMonteCarlo));
   byId('sweep-run').addEventListener('click', host.guarded(runSweep));

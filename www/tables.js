@@ -1,30 +1,17 @@
 // The page's tables: Table 2 metrics, pole values, identified matrices and diagnostics.
 
 import { fmt, fmtComplex } from './format.js';
+import { schema } from './schema.js';
+import { own } from './wire.js';
 
-/** Rows of Table 2: subsystem index, metric key of the RunResult, key of paperTable(), label. */
-export const METRIC_ROWS = [
-  { sub: 0, key: 'poleError', paper: 'dlAd1', label: 'δλ(Ad1)' },
-  { sub: 0, key: 'aError', paper: 'dA1', label: 'ΔA1' },
-  { sub: 0, key: 'bError', paper: 'dB1', label: 'ΔB1' },
-  { sub: 0, key: 'modelPoleError', paper: 'dlA1', label: 'δλ(A1)' },
-  { sub: 0, key: 'impulseError', paper: 'dG1', label: 'ΔG1' },
-  { sub: 1, key: 'poleError', paper: 'dlAd2', label: 'δλ(Ad2)' },
-  { sub: 1, key: 'aError', paper: 'dA2', label: 'ΔA2' },
-  { sub: 1, key: 'bError', paper: 'dB2', label: 'ΔB2' },
-  { sub: 1, key: 'modelPoleError', paper: 'dlA2', label: 'δλ(A2)' },
-  { sub: 1, key: 'impulseError', paper: 'dG2', label: 'ΔG2' },
-];
-
-const SUB_TITLES = ['Subsystem 1 (θw, θb, θ̇w, θ̇b)', 'Subsystem 2 (φ, φ̇)'];
+/** "Subsystem 1 (θw, θb, θ̇w, θ̇b)": the title of subsystem `sub`, from the module's states. */
+function subsystemTitle(sub) {
+  const s = schema();
+  return `Subsystem ${sub + 1} (${s.subsystems[sub].map((i) => s.states[i].name).join(', ')})`;
+}
 
 /** Attribute names el() may set: fixed names the code uses, never text from a user or a link. */
 const ATTRIBUTE_NAME = /^(?:scope|colspan|rowspan|title|role|data-(?:col|metric|preset)|aria-(?:label|pressed|hidden))$/;
-
-/** An own property of `opts`, or undefined (an inherited one, e.g. a polluted prototype, is ignored). */
-function own(opts, key) {
-  return opts !== null && typeof opts === 'object' && Object.hasOwn(opts, key) ? opts[key] : undefined;
-}
 
 /**
  * Creates an element with optional class, text and attributes. Reads only own properties of
@@ -187,9 +174,9 @@ function stabilityRow(result, sub, labels, paperColumn) {
 export function renderMetrics(table, result, paperColumn) {
   const labels = solveLabels(result);
   const body = el('tbody');
-  METRIC_ROWS.forEach((row, r) => {
+  schema().table2.forEach((row, r) => {
     const first = r % 5 === 0;
-    if (first) body.append(el('tr', { cls: 'group' }, [el('th', { text: SUB_TITLES[row.sub], attrs: { colspan: String(labels.length + 2 + (paperColumn ? 1 : 0)), scope: 'colgroup' } })]));
+    if (first) body.append(el('tr', { cls: 'group' }, [el('th', { text: subsystemTitle(row.sub), attrs: { colspan: String(labels.length + 2 + (paperColumn ? 1 : 0)), scope: 'colgroup' } })]));
     const init = result.subsystems[row.sub].initial[row.key];
     const tr = el('tr', {}, [
       el('th', { text: row.label, attrs: { scope: 'row' } }),
@@ -255,7 +242,7 @@ export function renderMatrices(container, result) {
   const blocks = result.subsystems.map((sub, s) => {
     const n = s + 1;
     const sel = sub.solves.find((v) => v.label === result.selected);
-    const box = el('div', { cls: 'matrix-group' }, [el('h3', { text: SUB_TITLES[s] })]);
+    const box = el('div', { cls: 'matrix-group' }, [el('h3', { text: subsystemTitle(s) })]);
     if (!sel?.outcome) {
       box.append(el('p', { cls: 'failed', text: `${result.selected} failed: ${sel?.error ?? 'no solve'}` }));
       return box;
@@ -286,7 +273,7 @@ export function renderDiagnostics(table, list, result) {
   const head = el('thead', {}, [el('tr', {}, [el('th', { text: '', attrs: { scope: 'col' } }), ...labels.map((l) => el('th', { cls: l === result.selected ? 'selected' : '', text: l, attrs: { scope: 'col' } }))])]);
   const body = el('tbody');
   result.subsystems.forEach((sub, s) => {
-    body.append(el('tr', { cls: 'group' }, [el('th', { text: SUB_TITLES[s], attrs: { colspan: String(labels.length + 1), scope: 'colgroup' } })]));
+    body.append(el('tr', { cls: 'group' }, [el('th', { text: subsystemTitle(s), attrs: { colspan: String(labels.length + 1), scope: 'colgroup' } })]));
     for (const row of DIAG_ROWS) {
       const tr = el('tr', {}, [el('th', { text: row.label, attrs: { scope: 'row' } })]);
       for (const label of labels) {

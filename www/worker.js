@@ -5,7 +5,7 @@
 // every later request is answered with a trap too, until the page replaces the worker.
 
 import { loadEngine } from './engine.js';
-import { handleMessage, studyApi, errorReply, messageIds } from './protocol.js';
+import { handleMessage, errorReply, messageIds } from './protocol.js';
 
 /** Posts a message to the page, transferring `transfer`. */
 function post(message, transfer = []) {
@@ -15,7 +15,6 @@ function post(message, transfer = []) {
 /** The module's study API, or null when it did not load (with the reason in `failure`). */
 let failure = '';
 const ready = loadEngine()
-  .then(studyApi)
   .then((api) => {
     warmUp(api);
     post({ type: 'ready' });

@@ -299,7 +299,7 @@ async function run(browser, url) {
         });
       });
       const own = [];
-      const copy = await openPage(browser, `http://127.0.0.1:${port}/www/`, own);
+      const copy = await openPage(browser, `http://127.0.0.1:${port}/www/?test-hooks`, own);
       const cells = await columnTexts(copy, 'TLS+PF');
       assert(Number.isFinite(Number(cells.dlAd1)), `δλ(Ad1) shows "${cells.dlAd1}"`);
       assert(own.length === 0, own.join('; '));

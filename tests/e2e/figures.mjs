@@ -196,7 +196,10 @@ export async function runFigures(browser, url) {
     const navigated = host.waitForEvent('framenavigated', { predicate: (f) => f !== host.mainFrame() && f.url().includes('embed=') });
     await host.setContent(`<!doctype html><h1>Lecture 7</h1>${text.replace('height="700"', 'height="900"')}`);
     const frame = await navigated;
-    await frame.waitForFunction(() => window.ddpp && window.ddpp.renderCount > 0, null, { timeout: TIMEOUT });
+    // The snippet's address has no test flag (www/testhooks.js): the embedded page is the shipped
+    // one, without window.ddpp, so its first result is waited for in the table itself.
+    await frame.waitForFunction(() => document.querySelectorAll('#metrics td[data-col="TLS+PF"]:not([data-metric^="stability"])').length === 10, null, { timeout: TIMEOUT });
+    assert(await frame.evaluate(() => window.ddpp === undefined && window.ddppOwnData === undefined), 'the page without the test flag has test hooks');
     const vis = await frame.evaluate(() => Object.fromEntries(['card-poles', 'card-metrics', 'controls', 'card-noise', 'card-diagnostics', 'card-montecarlo'].map((id) => {
       const e = document.getElementById(id);
       return [id, Boolean(e && e.offsetParent !== null && e.getClientRects().length)];

@@ -20,7 +20,11 @@ export const CHROMIUM_ARGS = [
   '--disable-component-update', '--disable-sync', '--disable-dev-shm-usage',
 ];
 
-/** Starts scripts/serve.mjs with PORT=0 (any free port) and resolves to {url, stop}. */
+/**
+ * Starts scripts/serve.mjs with PORT=0 (any free port) and resolves to {url, stop}: `url` is the
+ * page's address with the test flag (`?test-hooks`, see www/testhooks.js), which installs the
+ * page's window.ddpp and window.ddppOwnData; `${url}#…` adds a setting.
+ */
 export function startServer() {
   return new Promise((resolve, reject) => {
     const child = spawn(process.execPath, [path.join(ROOT, 'scripts', 'serve.mjs')], {
@@ -36,7 +40,7 @@ export function startServer() {
       const m = /running at (http:\/\/\S+)/.exec(out);
       if (m) {
         clearTimeout(timer);
-        resolve({ url: m[1], stop: () => child.kill() });
+        resolve({ url: `${m[1]}?test-hooks`, stop: () => child.kill() });
       }
     });
   });

@@ -163,6 +163,18 @@ export async function runOwnData(browser, url) {
     assert((await page.getAttribute('#own-start', 'aria-invalid')) === 'true', 'start is not marked invalid');
     assert((await page.getAttribute('#own-poles', 'aria-invalid')) === null, 'the pole field is still marked invalid');
     assertSame(before, await screenState(page), 'bad start');
+    // The start back and a fold count the page refuses itself (the module's range): the control
+    // its error's field names is marked, the others not.
+    await page.evaluate(() => {
+      document.getElementById('own-start').value = '0';
+      const folds = document.getElementById('own-folds');
+      folds.value = '1';
+      folds.dispatchEvent(new Event('input', { bubbles: true }));
+    });
+    await page.waitForFunction(() => document.getElementById('own-error').textContent.includes('validation.folds'), null, { timeout: TIMEOUT });
+    assert((await page.getAttribute('#own-folds', 'aria-invalid')) === 'true', 'the folds field is not marked invalid');
+    assert((await page.getAttribute('#own-start', 'aria-invalid')) === null, 'start is still marked invalid');
+    assertSame(before, await screenState(page), 'bad folds');
     const restarts = await page.evaluate(() => window.ddppOwnData.instances);
     assert(restarts === 1, `the module was replaced ${restarts - 1} times`);
     await page.close();

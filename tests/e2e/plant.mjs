@@ -287,7 +287,7 @@ export async function runPlant(browser, url) {
   });
 
   await check('plant: no console errors or page errors besides the deliberate panic', async () => {
-    const unexpected = problems.filter((p) => !/panicked at|trapForTesting/.test(p));
+    const unexpected = problems.filter((p) => !/panicked at|memory access out of bounds/.test(p));
     assert(unexpected.length === 0, unexpected.join('; '));
   });
   await page?.close();

@@ -4,7 +4,6 @@
 // is ready, which is what lib.mjs's openPage waits for.
 
 import { loadEngine } from '../../www/engine.js';
-import { studyApi } from '../../www/protocol.js';
 import { StudyRunner, createStudyWorker } from '../../www/studies.js';
 
 const status = document.getElementById('status');
@@ -47,7 +46,7 @@ function factories() {
   };
 }
 
-const api = await studyApi(await loadEngine());
+const api = await loadEngine();
 const runners = {};
 for (const [name, factory] of Object.entries(factories())) runners[name] = new StudyRunner(api, { createWorker: tracked(factory, name) });
 

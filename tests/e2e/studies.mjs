@@ -187,8 +187,8 @@ export async function runStudies(browser, url) {
     assert(outcome.error?.trap === true && /crashed twice on seeds \d+–\d+/.test(outcome.error.message), `error ${JSON.stringify(outcome.error)}`);
     const state = await trapPage.evaluate(() => window.studiesTest.state('trapAlways'));
     assert(state.workerCount === 0 && state.terminated === state.created, `${state.workerCount} workers alive after the failure`);
-    // The only console errors are the panics' own messages in the trapping workers.
-    const unexpected = trapProblems.filter((p) => !/trapForTesting was called|panicked at/.test(p));
+    // The only console errors, if any, are the traps' own messages in the trapping workers.
+    const unexpected = trapProblems.filter((p) => !/memory access out of bounds|panicked at/.test(p));
     assert(unexpected.length === 0, unexpected.join('; '));
   });
 

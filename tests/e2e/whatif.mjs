@@ -328,7 +328,7 @@ export async function runWhatIf(browser, url) {
   });
 
   await check('what-if: no console errors or page errors on the what-if tabs', async () => {
-    const unexpected = problems.filter((p) => !/panicked at|trapForTesting/.test(p));
+    const unexpected = problems.filter((p) => !/panicked at|memory access out of bounds/.test(p));
     assert(unexpected.length === 0, unexpected.join('; '));
   });
   await page.close();

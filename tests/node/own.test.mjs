@@ -13,6 +13,7 @@ import path from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import { createOwnHandler, readReply, loadMessage, identifyMessage, exportMessage, cancelMessage, identificationOnly } from '../../www/ownprotocol.js';
 import { OwnRunner } from '../../www/ownrunner.js';
+import { trapInstance } from '../../www/testhooks.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 const WASM = fs.readFileSync(path.join(ROOT, 'pkg', 'ddpp_own_bg.wasm'));
@@ -21,13 +22,19 @@ const RIG = fs.readFileSync(path.join(ROOT, 'www', 'samples', 'rig.csv'), 'utf8'
 const TWO_MASS = fs.readFileSync(path.join(ROOT, 'www', 'samples', 'two-mass.csv'), 'utf8');
 let instances = 0;
 
+/** The raw WebAssembly exports of each instance, for its deliberate trap. */
+const raws = new Map();
+
 /** A fresh instance of the own-data module (its own memory: a trap in it leaves the others alive). */
 async function instance() {
   instances += 1;
   const mod = await import(`${GLUE}?instance=${instances}`);
-  mod.initSync({ module: WASM });
+  raws.set(mod, mod.initSync({ module: WASM }));
   return mod;
 }
+
+/** What the own-data worker's handler gets once `mod` has loaded: its exports and its deliberate trap. */
+const loadedOf = (mod) => ({ api: mod, trap: () => trapInstance(raws.get(mod)) });
 
 const api = await instance();
 
@@ -37,7 +44,7 @@ const flush = () => new Promise((resolve) => setImmediate(resolve));
 /** A handler on module `mod` whose posts are collected (cloned as postMessage would). */
 function handlerOn(mod = api) {
   const posted = [];
-  const handler = createOwnHandler({ ready: Promise.resolve({ api: mod }), post: (reply) => posted.push(structuredClone(reply)), pause: flush });
+  const handler = createOwnHandler({ ready: Promise.resolve(loadedOf(mod)), post: (reply) => posted.push(structuredClone(reply)), pause: flush });
   return { handler, posted };
 }
 
@@ -101,15 +108,17 @@ test('a bad validation setting is refused naming the field before anything is po
   const request = requestOf(TWO_MASS, 'two-mass.csv');
   handler.onMessage(loadMessage(1, 1, TWO_MASS, 'two-mass.csv'));
   await handler.idle();
+  // Each with the field the reply names as data (what the page marks) and the bad value.
   const cases = [
-    [{ ...request, validation: { kind: 'folds', folds: 1 } }, /^validation\.folds must be between 2 and 20 \(got 1\)/],
-    [{ ...request, validation: { kind: 'holdout', horizon: 0 } }, /^validation\.horizon/],
-    [{ ...request, bootstrap: { resamples: 1e6 } }, /bootstrap\.resamples must be between 0 and 5000/],
-    [{ ...request, instrumentLag: 51 }, /^instrumentLag must be between 0 and 50/],
-    [{ ...request, validation: { kind: 'none', __proto__x: 1 } }, /__proto__x/],
+    [{ ...request, validation: { kind: 'folds', folds: 1 } }, /^validation\.folds must be between 2 and 20 \(got 1\)/, 'validation.folds', '1'],
+    [{ ...request, validation: { kind: 'holdout', horizon: 0 } }, /^validation\.horizon/, 'validation.horizon', '0'],
+    [{ ...request, bootstrap: { resamples: 1e6 } }, /bootstrap\.resamples must be between 0 and 5000/, 'bootstrap.resamples', '1000000'],
+    [{ ...request, instrumentLag: 51 }, /^instrumentLag must be between 0 and 50/, 'instrumentLag', '51'],
+    [{ ...request, poles: [0.5] }, /^poles /, 'poles', undefined],
+    [{ ...request, validation: { kind: 'none', __proto__x: 1 } }, /__proto__x/, 'request', undefined],
   ];
   let job = 2;
-  for (const [r, message] of cases) {
+  for (const [r, message, field, value] of cases) {
     const before = posted.length;
     handler.onMessage(identifyMessage(job, 1, null, r));
     await handler.idle();
@@ -118,6 +127,9 @@ test('a bad validation setting is refused naming the field before anything is po
     assert.equal(replies[0].type, 'error');
     assert.equal(replies[0].reason, 'failed');
     assert.match(replies[0].message, message);
+    const reply = readReply(replies[0]);
+    assert.deepEqual([reply.code, reply.field], ['invalid', field], reply.message);
+    if (value !== undefined) assert.equal(reply.value, value, reply.message);
     job += 1;
   }
   // A JSON own key "__proto__" reaches the module as a field, and is refused as unknown.
@@ -179,7 +191,7 @@ function fakeWorkers() {
     const emit = (type, event) => setImmediate(() => {
       if (!worker.terminated) for (const f of listeners[type]) f(event);
     });
-    const loaded = instance().then((m) => ({ api: m }));
+    const loaded = instance().then(loadedOf);
     const handler = createOwnHandler({ ready: loaded, post: (reply) => emit('message', { data: structuredClone(reply) }), pause: flush });
     const worker = {
       terminated: false,

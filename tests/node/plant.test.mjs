@@ -11,6 +11,8 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
+import { trapInstance } from '../../www/testhooks.js';
+import { installSchema } from '../../www/schema.js';
 import { createWorkerHandler, readRequest, readReply, runValidation, validateMessage, cancelMessage, concatStates } from '../../www/plantprotocol.js';
 import { ValidationRunner } from '../../www/plantrunner.js';
 
@@ -19,15 +21,22 @@ const WASM = fs.readFileSync(path.join(ROOT, 'pkg', 'ddpp_bg.wasm'));
 const GLUE = pathToFileURL(path.join(ROOT, 'pkg', 'ddpp.js')).href;
 let instances = 0;
 
+/** The raw WebAssembly exports of each instance, for its deliberate trap. */
+const raws = new Map();
+
 /** A fresh instance of the module (its own memory: a trap in it leaves the others alive). */
 async function instance() {
   instances += 1;
   const mod = await import(`${GLUE}?instance=${instances}`);
-  mod.initSync({ module: WASM });
+  raws.set(mod, mod.initSync({ module: WASM }));
   return mod;
 }
 
+/** Traps instance `mod` on purpose (what a request's trap flag asks of the worker). */
+const trapOf = (mod) => () => trapInstance(raws.get(mod));
+
 const api = await instance();
+installSchema(api.schema());
 const config = api.defaults();
 const SETTINGS = { tiltDeg: -7, horizon: 30, boundDeg: 30 };
 
@@ -41,7 +50,7 @@ function pageLab(c = config) {
 /** What the worker's handler posts for one request, cloned as postMessage would, on a fresh lab of `mod`. */
 async function workerReplies(request, { mod = api, lab = new mod.Lab(), wanted, pause } = {}) {
   const posted = [];
-  const kind = await runValidation(lab, readRequest(request).request, (reply, transfer) => posted.push(structuredClone(reply, { transfer })), { wanted, pause, trap: () => mod.trapForTesting() });
+  const kind = await runValidation(lab, readRequest(request).request, (reply, transfer) => posted.push(structuredClone(reply, { transfer })), { wanted, pause, trap: trapOf(mod) });
   return { kind, posted, result: posted.find((p) => p.type === 'result') };
 }
 
@@ -143,6 +152,7 @@ test('malformed requests are answered with an error reply, never an exception', 
   }
   assert.equal(posted[9].reply.job, null);
   assert.match(posted[12].reply.message, /config must be an object/);
+  assert.deepEqual([posted[12].reply.code, posted[12].reply.field], ['invalid', 'config'], 'the malformed field as data');
   assert.equal(posted[12].reply.job, 4, 'the job of a malformed request is echoed when it is a whole number');
   // The good message works (the bad ones differ from it in one field).
   handler.onMessage(good);
@@ -154,18 +164,21 @@ test('settings the module refuses are a "failed" reply naming the field; a trap 
   const refused = await workerReplies(validateMessage(5, config, { ...SETTINGS, horizon: 1e9 }));
   assert.deepEqual([refused.kind, refused.posted.length, refused.posted[0].reason, refused.posted[0].job], ['failed', 1, 'failed', 5]);
   assert.match(refused.posted[0].message, /^validation\.horizon must be between 0.5 and 120/);
+  // The refusal as data, which the robot tab marks its control from.
+  const reply = readReply(refused.posted[0]);
+  assert.deepEqual([reply.code, reply.field], ['invalid', 'validation.horizon'], reply.message);
   const unknown = await workerReplies(validateMessage(6, { nonsense: 1 }, SETTINGS));
   assert.match(unknown.posted[0].message, /unknown field `nonsense`/);
 
   const doomed = await instance(); // its own memory: the trap does not reach the other tests' module
   const posted = [];
-  const handler = createWorkerHandler({ ready: Promise.resolve({ api: doomed, lab: new doomed.Lab() }), post: (reply) => posted.push(reply), pause: flush });
+  const handler = createWorkerHandler({ ready: Promise.resolve({ api: doomed, lab: new doomed.Lab(), trap: trapOf(doomed) }), post: (reply) => posted.push(reply), pause: flush });
   handler.onMessage(validateMessage(7, config, SETTINGS, true));
   await handler.idle();
   handler.onMessage(validateMessage(8, config, SETTINGS));
   await handler.idle();
   assert.deepEqual(posted.map((r) => [r.type, r.reason, r.job]), [['error', 'trap', 7], ['error', 'trap', 8]]);
-  assert.match(posted[0].message, /unreachable|trapForTesting/);
+  assert.match(posted[0].message, /memory access out of bounds/);
   assert.match(posted[1].message, /crashed earlier/);
 });
 
@@ -224,7 +237,7 @@ function fakeWorkers({ mod = () => api, ready = true } = {}) {
       if (!worker.terminated) for (const f of listeners[type]) f(event);
     });
     const m = mod(number);
-    const loaded = ready === true ? Promise.resolve({ api: m, lab: new m.Lab() }) : Promise.resolve(null);
+    const loaded = ready === true ? Promise.resolve({ api: m, lab: new m.Lab(), trap: trapOf(m) }) : Promise.resolve(null);
     const handler = createWorkerHandler({
       ready: loaded,
       post: (reply, transfer) => emit('message', { data: structuredClone(reply, { transfer }) }),
@@ -356,7 +369,7 @@ test('a worker whose module traps is replaced and the validation run again; the 
   assertSameAsValidate(outcome);
   assert.equal(outcome.restarts, 1);
   assert.equal(log.restarts.length, 1);
-  assert.match(log.restarts[0].message, /unreachable|trapForTesting/);
+  assert.match(log.restarts[0].message, /memory access out of bounds/);
   assert.deepEqual([runner.workersCreated, fakes.made[0].terminated, fakes.made[1].terminated], [2, true, false]);
   assert.deepEqual(fakes.made.map((w) => w.received[0].trap), [true, false], 'the trap was asked of the first attempt only');
 });

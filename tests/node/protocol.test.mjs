@@ -10,14 +10,16 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import {
-  planChunks, chunkSize, normalizeStudy, chunkMessage, readRequest, handleMessage, readReply, transferList, InOrder, studyApi,
-  MAX_SEEDS, MAX_VALUES, MAX_SWEEP_RUNS,
+  planChunks, chunkSize, normalizeStudy, chunkMessage, readRequest, handleMessage, readReply, transferList, InOrder,
+  MAX_SWEEP_RUNS,
 } from '../../www/protocol.js';
+import { installSchema } from '../../www/schema.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 const api = await import(path.join(ROOT, 'pkg', 'ddpp.js'));
 api.initSync({ module: fs.readFileSync(path.join(ROOT, 'pkg', 'ddpp_bg.wasm')) });
 const config = api.defaults();
+const { maxSeeds: MAX_SEEDS, maxValues: MAX_VALUES } = installSchema(api.schema()).studies;
 
 /** A deterministic pseudo-random generator (for shuffles). */
 function rng(seed) {
@@ -350,7 +352,7 @@ test('readReply accepts the handler\'s replies and refuses malformed ones', () =
   handleMessage(api, { type: 'montecarlo', study: 1, chunk: 0, config, vary: 'noise', from: 0, to: 1 }, (r) => replies.push(r));
   handleMessage(api, { type: 'nope', study: 1, chunk: 0 }, (r) => replies.push(r));
   assert.equal(readReply(replies[0]).type, 'result');
-  assert.deepEqual(readReply(replies[1]), { type: 'error', study: 1, chunk: 0, reason: 'malformed', message: replies[1].message });
+  assert.deepEqual(readReply(replies[1]), { type: 'error', study: 1, chunk: 0, reason: 'malformed', message: replies[1].message, code: 'invalid', field: 'type', value: '"nope"' });
   assert.deepEqual(readReply({ type: 'ready' }), { type: 'ready' });
   assert.equal(readReply({ type: 'unavailable', message: 'x' }).message, 'x');
   for (const bad of [null, 1, {}, { type: 'result', study: 1, chunk: 0, records: [] }, { type: 'result', study: 1, chunk: 0, records: [{ data: [1] }] },
@@ -378,8 +380,61 @@ test('InOrder releases values in index order and refuses repeats', () => {
   assert.throws(() => b.push(5, 'e') && b.push(5, 'f'));
 });
 
-test('studyApi returns an engine that already has the study exports, and refuses one without a generation', async () => {
-  const full = { ...api, generation: 1 };
-  assert.equal(await studyApi(full), full);
-  await assert.rejects(studyApi({ Lab: api.Lab }), /studyApi needs the exports that loadEngine\(\) resolved to/);
+test('error replies carry the field and the bad value as data, whether protocol.js or the module refused', () => {
+  const good = { type: 'montecarlo', study: 1, chunk: 0, config, vary: 'noise', from: 0, to: 2 };
+  const goodSweep = { type: 'sweep', study: 1, chunk: 0, config, axis: 'prefilterOrder', values: [1, 2], from: 0, to: 1 };
+  const cases = [
+    // refused by protocol.js
+    [{ ...good, vary: 'all' }, 'malformed', 'vary', '"all"'],
+    [{ ...goodSweep, axis: 'order' }, 'malformed', 'axis', '"order"'],
+    [{ ...goodSweep, values: [1, 2.5] }, 'malformed', 'values[1]', '2.5'],
+    [{ ...good, config: 'defaults' }, 'malformed', 'config', '"defaults"'],
+    // refused by the module (js_err: code, field, value)
+    [{ ...good, config: { ...config, experiment: { ...config.experiment, noiseScale: -1 } } }, 'failed', 'experiment.noiseScale', '-1'],
+    [{ ...goodSweep, values: [1, 100000] }, 'failed', 'solver.prefilter.order', '100000'],
+  ];
+  for (const [message, reason, field, value] of cases) {
+    const posted = [];
+    handleMessage(api, message, (reply) => posted.push(structuredClone(reply)));
+    const reply = readReply(posted[0]);
+    assert.equal(reply.reason, reason, JSON.stringify(posted[0]));
+    assert.equal(reply.code, 'invalid', reply.message);
+    assert.equal(reply.field, field, reply.message);
+    assert.equal(reply.value, value, reply.message);
+    assert.ok(reply.message.startsWith(field), reply.message);
+  }
+  // The boundary's own refusals name their field too (they never reach the core).
+  const refusal = (fn) => { try { fn(); } catch (e) { return { code: e.code, field: e.field, value: e.value, message: e.message }; } return null; };
+  assert.deepEqual(refusal(() => api.sweepChunk(config, 'method', [1], 0, 1)), { code: 'invalid', field: 'axis', value: 'method', message: 'axis must be prefilterOrder or noiseScale (got "method")' });
+  assert.deepEqual(refusal(() => api.runSeeds(config, 'noise', 0, MAX_SEEDS + 1)), { code: 'invalid', field: 'seeds', value: `0..${MAX_SEEDS + 1}`, message: `seeds must be a range FROM..TO of at most ${MAX_SEEDS} seeds (got 0..${MAX_SEEDS + 1})` });
+  assert.equal(refusal(() => api.sweepChunk(config, 'noiseScale', Array(MAX_VALUES + 1).fill(1), 0, 1))?.field, 'values');
+  assert.deepEqual(refusal(() => new api.Sweep(config, 'noiseScale', Array(MAX_VALUES + 1).fill(1))), { code: 'invalid', field: 'values', value: String(MAX_VALUES + 1), message: `values must hold at most ${MAX_VALUES} values (got ${MAX_VALUES + 1})` });
+  assert.equal(refusal(() => new api.Sweep(config, 'noiseScale', Array(MAX_VALUES).fill(1))), null, 'the limit itself is allowed');
+  // A reply's data are read as strings only (a malformed reply's are dropped).
+  const forged = readReply({ type: 'error', study: 1, chunk: 0, reason: 'failed', message: 'x', field: { evil: 1 }, value: 3, code: 'invalid' });
+  assert.deepEqual([forged.field, forged.value, forged.code], [undefined, undefined, 'invalid']);
+});
+
+test('the schema holds what the page reads from it, from the rules that own it', () => {
+  const s = api.schema();
+  assert.deepEqual(s.studies.vary, ['noise', 'excitation', 'both']);
+  assert.deepEqual(s.studies.axes, ['prefilterOrder', 'noiseScale']);
+  // Every vary and axis the schema lists is one the module takes, and the next count is refused.
+  for (const vary of s.studies.vary) assert.ok(api.runSeeds(config, vary, 0, 1).indices.length === 1, vary);
+  assert.throws(() => normalizeStudy('montecarlo', { config, seeds: s.studies.maxSeeds + 1 }), /seeds must be a whole number from 1 to 10000/);
+  assert.throws(() => api.noiseValues(0.1, 10, s.studies.maxNoiseSteps + 1), /needs between 2 and 100 steps/);
+  assert.equal(api.noiseValues(0.1, 10, s.studies.maxNoiseSteps).length, s.studies.maxNoiseSteps);
+  // Table 2's rows name the keys of a result's metrics and of paperTable().
+  const paper = api.paperTable();
+  const lab = new api.Lab();
+  const result = lab.run(config);
+  assert.deepEqual(s.table2.map((r) => r.paper), paper.metrics);
+  for (const row of s.table2) assert.equal(typeof result.subsystems[row.sub].initial[row.key], 'number', row.key);
+  assert.deepEqual(s.table2.map((r) => r.label), ['δλ(Ad1)', 'ΔA1', 'ΔB1', 'δλ(A1)', 'ΔG1', 'δλ(Ad2)', 'ΔA2', 'ΔB2', 'δλ(A2)', 'ΔG2']);
+  lab.free();
+  assert.deepEqual(s.states.map((x) => x.name), ['θw', 'θb', 'θ̇w', 'θ̇b', 'φ', 'φ̇']);
+  assert.deepEqual(s.subsystems, [[0, 1, 2, 3], [4, 5]]);
+  assert.equal(config.experiment.noiseStd.length, s.states.length);
+  assert.deepEqual(s.validation.map((v) => v.key), ['tiltDeg', 'horizon', 'boundDeg']);
+  assert.ok(s.estimators.some((e) => e.label === 'TLS' && e.name === 'tls'));
 });

@@ -10,10 +10,12 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { handleMessage, transferList } from '../../www/protocol.js';
 import { StudyRunner, poolSize } from '../../www/studies.js';
+import { installSchema } from '../../www/schema.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 const api = await import(path.join(ROOT, 'pkg', 'ddpp.js'));
 api.initSync({ module: fs.readFileSync(path.join(ROOT, 'pkg', 'ddpp_bg.wasm')) });
+installSchema(api.schema());
 const config = api.defaults();
 
 /**
