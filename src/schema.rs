@@ -7,8 +7,6 @@
 //! ranges of the validation on the plant, and the limits of an own-data file. Every entry is
 //! read from the constant that the rule itself checks, so the copies cannot drift apart.
 
-use serde_json::{json, Value};
-
 /// Most values (prefilter orders or noise factors) of one sweep request at the boundary: a
 /// sweep's records are kept for every value, so the boundary refuses longer lists.
 pub const MAX_SWEEP_VALUES: usize = 200;
@@ -26,7 +24,7 @@ pub fn table2_label(symbol: &str, sub: usize) -> String {
     }
 }
 
-/// The schema as one JSON value:
+/// The schema as JSON text:
 ///
 /// ```text
 /// { states:     [{name, unit, what}]                  the six states of x, in order
@@ -41,43 +39,176 @@ pub fn table2_label(symbol: &str, sub: usize) -> String {
 ///   validation: [{key, lo, hi, unit}]                 the settings of the validation on the plant
 ///   dataset:    {maxBytes, maxRows, maxColumns, maxCells, maxStates} }
 /// ```
-pub fn schema() -> Value {
+pub fn schema_json() -> String {
     use crate::figures::from_studies::{METRIC_DESCRIPTIONS, METRIC_SYMBOLS, METRIC_UNITS};
     use crate::studies::METRIC_KEYS;
-    let states: Vec<Value> = (0..6)
-        .map(|i| json!({ "name": crate::robot::STATE_NAMES[i], "unit": crate::robot::STATE_UNITS[i], "what": crate::figures::from_run::STATE_DESCRIPTIONS[i] }))
-        .collect();
-    let metrics: Vec<Value> = (0..5).map(|k| json!({ "key": METRIC_KEYS[k], "symbol": METRIC_SYMBOLS[k], "unit": METRIC_UNITS[k], "what": METRIC_DESCRIPTIONS[k] })).collect();
-    let table2: Vec<Value> = (0..2)
-        .flat_map(|sub| (0..5).map(move |k| json!({ "sub": sub, "key": METRIC_KEYS[k], "paper": crate::studies::METRICS[sub * 5 + k], "label": table2_label(METRIC_SYMBOLS[k], sub) })))
-        .collect();
-    let estimators: Vec<Value> = crate::solver::METHODS.iter().map(|m| json!({ "name": m.name(), "label": m.label() })).collect();
-    let validation: Vec<Value> = crate::studies::SETTING_RANGES.iter().map(|(key, lo, hi, unit)| json!({ "key": key, "lo": lo, "hi": hi, "unit": unit })).collect();
-    json!({
-        "states": states,
-        "subsystems": crate::robot::SUBSYSTEM_STATES,
-        "metrics": metrics,
-        "table2": table2,
-        "estimators": estimators,
-        "panels": crate::urlstate::EMBED_PANELS,
-        "studies": {
-            "maxSeeds": crate::studies::MAX_SEEDS,
-            "maxValues": MAX_SWEEP_VALUES,
-            "maxNoiseSteps": crate::studies::MAX_NOISE_STEPS,
-            "maxSeedIndex": MAX_SEED_INDEX,
-            "vary": ["noise", "excitation", "both"],
-            "axes": ["prefilterOrder", "noiseScale"],
-            "sweepMetrics": crate::figures::compose::STUDY_METRICS,
-        },
-        "validation": validation,
-        "dataset": {
-            "maxBytes": crate::dataset::MAX_BYTES,
-            "maxRows": crate::dataset::MAX_ROWS,
-            "maxColumns": crate::dataset::MAX_COLUMNS,
-            "maxCells": crate::dataset::MAX_CELLS,
-            "maxStates": crate::solver::MAX_STATES,
-        },
-    })
+    let mut w = Json(String::with_capacity(3000));
+    w.open('{');
+    w.key("states");
+    w.open('[');
+    for i in 0..6 {
+        w.open('{');
+        w.text("name", crate::robot::STATE_NAMES[i]);
+        w.text("unit", crate::robot::STATE_UNITS[i]);
+        w.text("what", crate::figures::from_run::STATE_DESCRIPTIONS[i]);
+        w.close('}');
+    }
+    w.close(']');
+    w.key("subsystems");
+    w.open('[');
+    for states in crate::robot::SUBSYSTEM_STATES {
+        w.numbers(states);
+    }
+    w.close(']');
+    w.key("metrics");
+    w.open('[');
+    for k in 0..5 {
+        w.open('{');
+        w.text("key", METRIC_KEYS[k]);
+        w.text("symbol", METRIC_SYMBOLS[k]);
+        w.text("unit", METRIC_UNITS[k]);
+        w.text("what", METRIC_DESCRIPTIONS[k]);
+        w.close('}');
+    }
+    w.close(']');
+    w.key("table2");
+    w.open('[');
+    for sub in 0..2 {
+        for k in 0..5 {
+            w.open('{');
+            w.number("sub", sub as f64);
+            w.text("key", METRIC_KEYS[k]);
+            w.text("paper", crate::studies::METRICS[sub * 5 + k]);
+            w.text("label", &table2_label(METRIC_SYMBOLS[k], sub));
+            w.close('}');
+        }
+    }
+    w.close(']');
+    w.key("estimators");
+    w.open('[');
+    for m in crate::solver::METHODS {
+        w.open('{');
+        w.text("name", m.name());
+        w.text("label", m.label());
+        w.close('}');
+    }
+    w.close(']');
+    w.texts("panels", &crate::urlstate::EMBED_PANELS);
+    w.key("studies");
+    w.open('{');
+    w.number("maxSeeds", crate::studies::MAX_SEEDS as f64);
+    w.number("maxValues", MAX_SWEEP_VALUES as f64);
+    w.number("maxNoiseSteps", crate::studies::MAX_NOISE_STEPS as f64);
+    w.number("maxSeedIndex", f64::from(MAX_SEED_INDEX));
+    w.texts("vary", &VARY);
+    w.texts("axes", &AXES);
+    w.key("sweepMetrics");
+    w.numbers(&crate::figures::compose::STUDY_METRICS);
+    w.close('}');
+    w.key("validation");
+    w.open('[');
+    for (key, lo, hi, unit) in crate::studies::SETTING_RANGES {
+        w.open('{');
+        w.text("key", key);
+        w.number("lo", lo);
+        w.number("hi", hi);
+        w.text("unit", unit);
+        w.close('}');
+    }
+    w.close(']');
+    w.key("dataset");
+    w.open('{');
+    w.number("maxBytes", crate::dataset::MAX_BYTES as f64);
+    w.number("maxRows", crate::dataset::MAX_ROWS as f64);
+    w.number("maxColumns", crate::dataset::MAX_COLUMNS as f64);
+    w.number("maxCells", crate::dataset::MAX_CELLS as f64);
+    w.number("maxStates", crate::solver::MAX_STATES as f64);
+    w.close('}');
+    w.close('}');
+    w.0.pop(); // the separator after the last value
+    w.0
+}
+
+/// What a Monte Carlo study may vary (the names [`crate::studies::Vary::parse`] takes).
+pub const VARY: [&str; 3] = ["noise", "excitation", "both"];
+/// What a sweep may move (the names the boundary's `axis` takes).
+pub const AXES: [&str; 2] = ["prefilterOrder", "noiseScale"];
+
+/// The schema's JSON text as it is written: every value is followed by a comma, which a closing
+/// bracket replaces. Plain pushes rather than serde_json's `Value`, which would cost the module
+/// several times the code; every entry is a fixed name or a finite number.
+struct Json(String);
+
+impl Json {
+    fn open(&mut self, bracket: char) {
+        self.0.push(bracket);
+    }
+
+    fn close(&mut self, bracket: char) {
+        if self.0.ends_with(',') {
+            self.0.pop();
+        }
+        self.0.push(bracket);
+        self.0.push(',');
+    }
+
+    fn key(&mut self, name: &str) {
+        self.string(name);
+        self.0.push(':');
+    }
+
+    /// A JSON string (escaped: quotes, backslashes and control characters).
+    fn string(&mut self, text: &str) {
+        self.0.push('"');
+        for c in text.chars() {
+            match c {
+                '"' => self.0.push_str("\\\""),
+                '\\' => self.0.push_str("\\\\"),
+                c if (c as u32) < 0x20 => self.0.push_str(&format!("\\u{:04x}", c as u32)),
+                c => self.0.push(c),
+            }
+        }
+        self.0.push('"');
+    }
+
+    fn text(&mut self, name: &str, value: &str) {
+        self.key(name);
+        self.string(value);
+        self.0.push(',');
+    }
+
+    fn texts(&mut self, name: &str, values: &[&str]) {
+        self.key(name);
+        self.open('[');
+        for v in values {
+            self.string(v);
+            self.0.push(',');
+        }
+        self.close(']');
+    }
+
+    fn number(&mut self, name: &str, value: f64) {
+        self.key(name);
+        self.value(value);
+    }
+
+    /// A number (the schema's are finite; a non-finite one would be written as null).
+    fn value(&mut self, x: f64) {
+        if x.is_finite() {
+            self.0.push_str(&x.to_string());
+        } else {
+            self.0.push_str("null");
+        }
+        self.0.push(',');
+    }
+
+    fn numbers(&mut self, values: &[usize]) {
+        self.open('[');
+        for &v in values {
+            self.value(v as f64);
+        }
+        self.close(']');
+    }
 }
 
 #[cfg(test)]
@@ -88,6 +219,25 @@ mod tests {
     fn table2_labels_put_the_subsystem_inside_the_parenthesis() {
         assert_eq!(table2_label("δλ(Ad)", 0), "δλ(Ad1)");
         assert_eq!(table2_label("ΔG", 1), "ΔG2");
+    }
+
+    fn schema() -> serde_json::Value {
+        serde_json::from_str(&schema_json()).expect("the schema is JSON")
+    }
+
+    #[test]
+    fn names_and_numbers_are_written_as_json() {
+        let mut w = Json(String::new());
+        w.open('{');
+        w.text("a", "x\"y\\z\n");
+        w.number("b", -60.0);
+        w.number("c", 0.5);
+        w.texts("d", &[]);
+        w.close('}');
+        w.0.pop();
+        assert_eq!(w.0, r#"{"a":"x\"y\\z\u000a","b":-60,"c":0.5,"d":[]}"#);
+        let back: serde_json::Value = serde_json::from_str(&w.0).expect("JSON");
+        assert_eq!(back["a"], "x\"y\\z\n");
     }
 
     #[test]

@@ -95,7 +95,8 @@ fn the_boundarys_own_refusals_name_their_field_and_value_too() {
 #[wasm_bindgen_test]
 fn the_schema_crosses_with_the_rows_and_limits_the_page_reads() {
     let s = from_js(ddpp::wasm::schema().unwrap());
-    assert_eq!(s["table2"], ddpp::schema::schema()["table2"]);
+    let native: serde_json::Value = serde_json::from_str(&ddpp::schema::schema_json()).unwrap();
+    assert_eq!(s["table2"], native["table2"]);
     assert_eq!(s["table2"].as_array().map(Vec::len), Some(10));
     assert_eq!(s["studies"]["maxSeeds"], 10_000);
     assert_eq!(s["studies"]["maxValues"], 200);

@@ -24,7 +24,7 @@
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-use super::{float_array, internal, js_err, plain, refuse, set, to_js, to_json_text, value_from_js, value_to_js};
+use super::{float_array, internal, js_err, plain, refuse, set, to_js, to_json_text, value_from_js};
 
 fn config_from_js(v: JsValue) -> Result<crate::config::Config, JsValue> {
     crate::config::Config::from_value(value_from_js(v, "config")?).map_err(js_err)
@@ -37,11 +37,11 @@ pub fn defaults() -> Result<JsValue, JsValue> {
 }
 
 /// The names, labels and limits the page shows and checks before it asks (see
-/// [`crate::schema::schema`]): states, metrics, Table 2's rows, estimators, panels, the studies'
+/// [`crate::schema::schema_json`]): states, metrics, Table 2's rows, estimators, panels, the studies'
 /// limits, the validation's ranges and the own-data file's limits. The page reads it once.
 #[wasm_bindgen]
 pub fn schema() -> Result<JsValue, JsValue> {
-    value_to_js(&crate::schema::schema())
+    js_sys::JSON::parse(&crate::schema::schema_json()).map_err(|_| internal("the schema is not JSON"))
 }
 
 /// The six Table 2 presets `{id, label, description, config}`.
