@@ -2,21 +2,22 @@
 /* eslint-disable */
 
 /**
- * A stateful lab that caches the pipeline's stages between runs, and keeps the last result for
- * the figures, the exports and the validation on the plant.
+ * The page's lab, `Lab` in JavaScript: the core's caching pipeline ([`crate::experiment::Lab`])
+ * with the last result on screen, for the figures, the exports and the validation on the plant.
+ * Its exports come in three blocks, one per job (see the module's doc).
  */
 export class Lab {
     free(): void;
     [Symbol.dispose](): void;
     /**
-     * Takes a validation computed elsewhere (by a worker's lab, from [`Lab::validate_gain`]):
+     * Takes a validation computed elsewhere (by a worker's lab, from [`PageLab::validate_gain`]):
      * `transfer` is `{config, settings, runs: [{label, kind, gains, samples}], skipped}`,
      * `states` every run's trajectory one after the other, and `settings` the settings on
      * screen. It must be of this lab's last result and of `settings`: the same configuration,
      * the same settings, and runs that [`crate::studies::ValidationPlan::adopt`] finds to be
      * this result's gains with their trajectories; otherwise it is refused (an `Error` saying
      * what does not match) and the lab keeps what it had. Returns the verdicts as
-     * [`Lab::validate`] does; the trajectories stay here for the drawings.
+     * [`PageLab::validate`] does; the trajectories stay here for the drawings.
      */
     adoptValidation(transfer: any, states: Float64Array | number[], settings: any): any;
     /**
@@ -74,11 +75,11 @@ export class Lab {
      */
     resultJson(): string;
     /**
-     * Runs the pipeline like [`Lab::run`], but returns the time series as flat `Float64Array`s
+     * Runs the pipeline like [`PageLab::run`], but returns the time series as flat `Float64Array`s
      * (sample-major: `states[k * 6 + i]` is state i at sample k; `inputs`, `excitation`: 2 per
      * sample) instead of arrays of rows. Copying a typed array is a memcpy, where parsing
      * ~15 000 numbers as JSON costs milliseconds: this is the call the page makes on every
-     * redraw. Everything else has the same shape as [`Lab::run`].
+     * redraw. Everything else has the same shape as [`PageLab::run`].
      */
     runFast(config: any): any;
     /**
@@ -91,22 +92,22 @@ export class Lab {
      */
     simulations(): number;
     /**
-     * Gain number `index` of [`Lab::validation_plan`] on the nonlinear robot: `{label, kind,
+     * Gain number `index` of [`PageLab::validation_plan`] on the nonlinear robot: `{label, kind,
      * gains, samples, states: Float64Array}` (6 states per sample, sample-major, until the end
      * of the horizon or the fall). Keeps nothing: the page's lab takes the runs with
-     * [`Lab::adopt_validation`].
+     * [`PageLab::adopt_validation`].
      */
     validateGain(settings: any, index: number): any;
     /**
      * Every gain of the last result on the nonlinear robot (see
      * [`crate::studies::validate_gains`]); `settings` as `{tiltDeg, horizon, boundDeg}`.
      * Returns `{settings, samples, runs: [{label, kind, gains, verdict, samples}], skipped}`;
-     * the trajectories stay in the lab for [`Lab::draw_responses`], [`Lab::draw_robot`] and
-     * [`Lab::validation_svg`].
+     * the trajectories stay in the lab for [`PageLab::draw_responses`], [`PageLab::draw_robot`] and
+     * [`PageLab::validation_svg`].
      */
     validate(settings: any): any;
     /**
-     * What [`Lab::validate`] would run for the last result, without running it: `{settings,
+     * What [`PageLab::validate`] would run for the last result, without running it: `{settings,
      * samples, total, labels, skipped}` (`samples`: of the time axis; `total`: the gains, in the
      * order of `labels`). Cheap; refuses bad settings as `validate` does, naming
      * `validation.<field>`.
@@ -194,12 +195,6 @@ export class Sweep {
 export function chartSvg(spec: any, width: number, height: number): string;
 
 /**
- * The limits of an own-data file, for the page to check a file's size before it is sent to the
- * worker: `{maxBytes, maxRows, maxColumns, maxCells, maxStates}`.
- */
-export function datasetLimits(): any;
-
-/**
  * Decodes a location hash into `{config, presetId}` against the configuration's allow-list
  * (see [`crate::urlstate`]); throws an `Error` naming the link or the setting.
  */
@@ -272,6 +267,13 @@ export function presets(): any;
 export function runSeeds(config: any, vary: string, from: number, to: number): any;
 
 /**
+ * The names, labels and limits the page shows and checks before it asks (see
+ * [`crate::schema::schema_json`]): states, metrics, Table 2's rows, estimators, panels, the studies'
+ * limits, the validation's ranges and the own-data file's limits. The page reads it once.
+ */
+export function schema(): any;
+
+/**
  * Installs the panic hook (a panic would otherwise show as "unreachable" with no message).
  */
 export function start(): void;
@@ -281,13 +283,6 @@ export function start(): void;
  * (`prefilterOrder` or `noiseScale`); an array of records, one per value.
  */
 export function sweepChunk(config: any, axis: string, values: Float64Array | number[], from: number, to: number): Array<any>;
-
-/**
- * Panics on purpose, so that the browser tests can check that the page survives a trap of the
- * module (the lab's instance is re-instantiated, the own-data worker replaced). Nothing else
- * calls it.
- */
-export function trapForTesting(): void;
 
 /**
  * Validates a configuration; throws an `Error` naming the first bad field.
@@ -307,7 +302,6 @@ export interface InitOutput {
     readonly __wbg_montecarlo_free: (a: number, b: number) => void;
     readonly __wbg_sweep_free: (a: number, b: number) => void;
     readonly chartSvg: (a: any, b: number, c: number) => [number, number, number, number];
-    readonly datasetLimits: () => [number, number, number];
     readonly decodeHash: (a: number, b: number) => [number, number, number];
     readonly defaultPoles: (a: number) => [number, number, number];
     readonly defaults: () => [number, number, number];
@@ -344,6 +338,7 @@ export interface InitOutput {
     readonly parsePoles: (a: number, b: number, c: number, d: number, e: number) => [number, number, number];
     readonly presets: () => [number, number, number];
     readonly runSeeds: (a: any, b: number, c: number, d: number, e: number) => [number, number, number];
+    readonly schema: () => [number, number, number];
     readonly start: () => void;
     readonly sweepChunk: (a: any, b: number, c: number, d: number, e: number, f: number, g: number) => [number, number, number];
     readonly sweep_add: (a: number, b: number, c: any, d: number, e: number) => [number, number];
@@ -351,7 +346,6 @@ export interface InitOutput {
     readonly sweep_new: (a: any, b: number, c: number, d: number, e: number) => [number, number, number];
     readonly sweep_summary: (a: number) => [number, number, number];
     readonly sweep_svg: (a: number) => [number, number, number, number];
-    readonly trapForTesting: () => void;
     readonly validateConfig: (a: any) => [number, number];
     readonly version: () => [number, number];
     readonly __wbindgen_malloc: (a: number, b: number) => number;

@@ -1,8 +1,9 @@
 /* @ts-self-types="./ddpp.d.ts" */
 
 /**
- * A stateful lab that caches the pipeline's stages between runs, and keeps the last result for
- * the figures, the exports and the validation on the plant.
+ * The page's lab, `Lab` in JavaScript: the core's caching pipeline ([`crate::experiment::Lab`])
+ * with the last result on screen, for the figures, the exports and the validation on the plant.
+ * Its exports come in three blocks, one per job (see the module's doc).
  */
 export class Lab {
     __destroy_into_raw() {
@@ -16,14 +17,14 @@ export class Lab {
         wasm.__wbg_lab_free(ptr, 0);
     }
     /**
-     * Takes a validation computed elsewhere (by a worker's lab, from [`Lab::validate_gain`]):
+     * Takes a validation computed elsewhere (by a worker's lab, from [`PageLab::validate_gain`]):
      * `transfer` is `{config, settings, runs: [{label, kind, gains, samples}], skipped}`,
      * `states` every run's trajectory one after the other, and `settings` the settings on
      * screen. It must be of this lab's last result and of `settings`: the same configuration,
      * the same settings, and runs that [`crate::studies::ValidationPlan::adopt`] finds to be
      * this result's gains with their trajectories; otherwise it is refused (an `Error` saying
      * what does not match) and the lab keeps what it had. Returns the verdicts as
-     * [`Lab::validate`] does; the trajectories stay here for the drawings.
+     * [`PageLab::validate`] does; the trajectories stay here for the drawings.
      * @param {any} transfer
      * @param {Float64Array | number[]} states
      * @param {any} settings
@@ -251,11 +252,11 @@ export class Lab {
         }
     }
     /**
-     * Runs the pipeline like [`Lab::run`], but returns the time series as flat `Float64Array`s
+     * Runs the pipeline like [`PageLab::run`], but returns the time series as flat `Float64Array`s
      * (sample-major: `states[k * 6 + i]` is state i at sample k; `inputs`, `excitation`: 2 per
      * sample) instead of arrays of rows. Copying a typed array is a memcpy, where parsing
      * ~15 000 numbers as JSON costs milliseconds: this is the call the page makes on every
-     * redraw. Everything else has the same shape as [`Lab::run`].
+     * redraw. Everything else has the same shape as [`PageLab::run`].
      * @param {any} config
      * @returns {any}
      */
@@ -288,10 +289,10 @@ export class Lab {
         return ret >>> 0;
     }
     /**
-     * Gain number `index` of [`Lab::validation_plan`] on the nonlinear robot: `{label, kind,
+     * Gain number `index` of [`PageLab::validation_plan`] on the nonlinear robot: `{label, kind,
      * gains, samples, states: Float64Array}` (6 states per sample, sample-major, until the end
      * of the horizon or the fall). Keeps nothing: the page's lab takes the runs with
-     * [`Lab::adopt_validation`].
+     * [`PageLab::adopt_validation`].
      * @param {any} settings
      * @param {number} index
      * @returns {any}
@@ -307,8 +308,8 @@ export class Lab {
      * Every gain of the last result on the nonlinear robot (see
      * [`crate::studies::validate_gains`]); `settings` as `{tiltDeg, horizon, boundDeg}`.
      * Returns `{settings, samples, runs: [{label, kind, gains, verdict, samples}], skipped}`;
-     * the trajectories stay in the lab for [`Lab::draw_responses`], [`Lab::draw_robot`] and
-     * [`Lab::validation_svg`].
+     * the trajectories stay in the lab for [`PageLab::draw_responses`], [`PageLab::draw_robot`] and
+     * [`PageLab::validation_svg`].
      * @param {any} settings
      * @returns {any}
      */
@@ -320,7 +321,7 @@ export class Lab {
         return takeFromExternrefTable0(ret[0]);
     }
     /**
-     * What [`Lab::validate`] would run for the last result, without running it: `{settings,
+     * What [`PageLab::validate`] would run for the last result, without running it: `{settings,
      * samples, total, labels, skipped}` (`samples`: of the time axis; `total`: the gains, in the
      * order of `labels`). Cheap; refuses bad settings as `validate` does, naming
      * `validation.<field>`.
@@ -633,19 +634,6 @@ export function chartSvg(spec, width, height) {
 }
 
 /**
- * The limits of an own-data file, for the page to check a file's size before it is sent to the
- * worker: `{maxBytes, maxRows, maxColumns, maxCells, maxStates}`.
- * @returns {any}
- */
-export function datasetLimits() {
-    const ret = wasm.datasetLimits();
-    if (ret[2]) {
-        throw takeFromExternrefTable0(ret[1]);
-    }
-    return takeFromExternrefTable0(ret[0]);
-}
-
-/**
  * Decodes a location hash into `{config, presetId}` against the configuration's allow-list
  * (see [`crate::urlstate`]); throws an `Error` naming the link or the setting.
  * @param {string} hash
@@ -852,6 +840,20 @@ export function runSeeds(config, vary, from, to) {
 }
 
 /**
+ * The names, labels and limits the page shows and checks before it asks (see
+ * [`crate::schema::schema_json`]): states, metrics, Table 2's rows, estimators, panels, the studies'
+ * limits, the validation's ranges and the own-data file's limits. The page reads it once.
+ * @returns {any}
+ */
+export function schema() {
+    const ret = wasm.schema();
+    if (ret[2]) {
+        throw takeFromExternrefTable0(ret[1]);
+    }
+    return takeFromExternrefTable0(ret[0]);
+}
+
+/**
  * Installs the panic hook (a panic would otherwise show as "unreachable" with no message).
  */
 export function start() {
@@ -887,15 +889,6 @@ export function sweepChunk(config, axis, values, from, to) {
         throw takeFromExternrefTable0(ret[1]);
     }
     return takeFromExternrefTable0(ret[0]);
-}
-
-/**
- * Panics on purpose, so that the browser tests can check that the page survives a trap of the
- * module (the lab's instance is re-instantiated, the own-data worker replaced). Nothing else
- * calls it.
- */
-export function trapForTesting() {
-    wasm.trapForTesting();
 }
 
 /**
@@ -1171,6 +1164,10 @@ function __wbg_get_imports() {
         },
         __wbg_next_af5ac6a08bb0a717: function() { return handleError(function (arg0) {
             const ret = arg0.next();
+            return ret;
+        }, arguments); },
+        __wbg_parse_c3f72b5a24f83c01: function() { return handleError(function (arg0, arg1) {
+            const ret = JSON.parse(getStringFromWasm0(arg0, arg1));
             return ret;
         }, arguments); },
         __wbg_prototypesetcall_13162965d1fe7aa3: function(arg0, arg1, arg2) {

@@ -47,12 +47,6 @@ export class Dataset {
 }
 
 /**
- * The limits of an own-data file, for the page to check a file's size before it is sent to the
- * worker: `{maxBytes, maxRows, maxColumns, maxCells, maxStates}`.
- */
-export function datasetLimits(): any;
-
-/**
  * `n` default desired poles as `[[re, im], …]` (distinct, real, inside the unit circle).
  */
 export function defaultPoles(n: number): any;
@@ -82,13 +76,6 @@ export function parseDataset(text: string, name: string, delimiter?: string | nu
 export function start(): void;
 
 /**
- * Panics on purpose, so that the browser tests can check that the page survives a trap of the
- * module (the lab's instance is re-instantiated, the own-data worker replaced). Nothing else
- * calls it.
- */
-export function trapForTesting(): void;
-
-/**
  * The crate version.
  */
 export function version(): string;
@@ -98,7 +85,6 @@ export type InitInput = RequestInfo | URL | Response | BufferSource | WebAssembl
 export interface InitOutput {
     readonly memory: WebAssembly.Memory;
     readonly __wbg_dataset_free: (a: number, b: number) => void;
-    readonly datasetLimits: () => [number, number, number];
     readonly dataset_charts: (a: number) => [number, number, number];
     readonly dataset_hasResult: (a: number) => number;
     readonly dataset_identify: (a: number, b: any, c: number) => [number, number, number];
@@ -110,7 +96,6 @@ export interface InitOutput {
     readonly ownSettings: () => [number, number, number];
     readonly parseDataset: (a: number, b: number, c: number, d: number, e: number, f: number) => [number, number, number];
     readonly start: () => void;
-    readonly trapForTesting: () => void;
     readonly version: () => [number, number];
     readonly __wbindgen_malloc: (a: number, b: number) => number;
     readonly __wbindgen_realloc: (a: number, b: number, c: number, d: number) => number;
