@@ -18,7 +18,8 @@
 //!   (lessons for a lecture: steps, their settings and the claims their captions make),
 //!   [`crossval`] and [`bootstrap`] (validation on data the fit did not see), [`identify`] (own
 //!   data), [`samples`], [`studies`];
-//! - figures: [`figures`] (every chart drawn with plotters: SVG natively, a canvas in the page);
+//! - figures: [`figures`] (every chart drawn with plotters: SVG natively, a canvas in the page),
+//!   and [`schema`] (the names, labels and limits the faces show, gathered from their rules);
 //! - the faces, which never import each other: the WebAssembly boundary (`wasm`, compiled for
 //!   `wasm32` only: the lab module, feature `wasm-lab`, the default, and the own-data module,
 //!   feature `wasm-own`, two packages built from this crate) and the command line (`cli`, on
@@ -95,6 +96,7 @@ pub mod rng;
 pub mod rig;
 pub mod robot;
 pub mod samples;
+pub mod schema;
 pub mod stats;
 pub mod solver;
 pub mod studies;

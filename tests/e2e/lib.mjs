@@ -21,9 +21,9 @@ export const CHROMIUM_ARGS = [
 ];
 
 /**
- * Starts scripts/serve.mjs with PORT=0 (any free port) and resolves to {url, stop}. It serves
- * the tree its copy of the script sits in: `root` (default the checkout) must hold
- * scripts/serve.mjs.
+ * Starts scripts/serve.mjs with PORT=0 (any free port) and resolves to {url, stop}: `url` is the
+ * page's address with the test flag (`?test-hooks`, see www/testhooks.js), which installs the
+ * page's window.ddpp and window.ddppOwnData; `${url}#…` adds a setting.
  */
 export function startServer(root = ROOT) {
   return new Promise((resolve, reject) => {
@@ -40,7 +40,7 @@ export function startServer(root = ROOT) {
       const m = /running at (http:\/\/\S+)/.exec(out);
       if (m) {
         clearTimeout(timer);
-        resolve({ url: m[1], stop: () => child.kill() });
+        resolve({ url: `${m[1]}?test-hooks`, stop: () => child.kill() });
       }
     });
   });
