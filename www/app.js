@@ -3,6 +3,7 @@
 // configuration in the URL hash.
 
 import { drawPoleMap, drawPanel, drawMessage, drawn } from './figures.js';
+import { figureScale } from './projector.js';
 import { attachPoleInteraction, attachCrosshair, polesText } from './interact.js';
 import { exportPng, exportSvg, exportCsv, exportJson } from './exports.js';
 import { attachTabs } from './tabs.js';
@@ -267,7 +268,7 @@ const drawnKeys = new WeakMap();
 /** Calls draw() unless `canvas` already shows `key` at its current size, or is hidden (in another tab). */
 function drawIfChanged(canvas, key, force, draw) {
   if (canvas.clientWidth === 0) return;
-  const full = `${key}|${canvas.clientWidth}x${canvas.clientHeight}@${window.devicePixelRatio}`;
+  const full = `${key}|${canvas.clientWidth}x${canvas.clientHeight}@${window.devicePixelRatio}×${figureScale()}`;
   if (!force && drawnKeys.get(canvas) === full) return;
   draw();
   drawnKeys.set(canvas, full);

@@ -2,6 +2,8 @@
 // it (the drawing itself is Rust: src/figures, through plotters-canvas). What stays here is
 // layout and the record of where each figure put its data (the layouts the interaction uses).
 
+import { figureScale } from './projector.js';
+
 /** State names and units, in the order of the robot state x = [θw, θb, θ̇w, θ̇b, φ, φ̇]. */
 export const STATES = [
   { name: 'θw', unit: 'rad', what: 'wheel angle' },
@@ -29,10 +31,14 @@ export function sizeCanvas(canvas) {
   return dpr;
 }
 
-/** Draws the pole map of subsystem `sub` (0, 1) from the lab's last result; `highlight` is a desired pole's index or -1. */
+/**
+ * Draws the pole map of subsystem `sub` (0, 1) from the lab's last result; `highlight` is a desired pole's index or -1.
+ * The module scales text, lines and markers by the ratio it is given: dpr × figureScale() (larger in projector mode);
+ * the layout it returns is in the canvas's device pixels either way.
+ */
 export function drawPoleMap(lab, canvas, sub, zoom, highlight) {
   const dpr = sizeCanvas(canvas);
-  const layout = lab.drawPoleMap(canvas, sub, zoom, highlight, dpr);
+  const layout = lab.drawPoleMap(canvas, sub, zoom, highlight, dpr * figureScale(canvas));
   drawn.set(canvas, { layout, dpr, kind: 'poles', index: sub, zoom });
   return layout;
 }
@@ -40,7 +46,7 @@ export function drawPoleMap(lab, canvas, sub, zoom, highlight) {
 /** Draws a time-series panel: kind 'noise' | 'excitation' | 'state', with a state or input index. */
 export function drawPanel(lab, canvas, kind, index) {
   const dpr = sizeCanvas(canvas);
-  const layout = lab.drawPanel(canvas, kind, index, dpr);
+  const layout = lab.drawPanel(canvas, kind, index, dpr * figureScale());
   drawn.set(canvas, { layout, dpr, kind, index });
   return layout;
 }

@@ -1,6 +1,7 @@
 // The page's tables: Table 2 metrics, pole values, identified matrices and diagnostics.
 
 import { fmt, fmtComplex } from './format.js';
+import { definition, metricTerm } from './glossary.js';
 
 /** Rows of Table 2: subsystem index, metric key of the RunResult, key of paperTable(), label. */
 export const METRIC_ROWS = [
@@ -165,7 +166,7 @@ function stabilityRow(result, sub, labels, paperColumn) {
   const [r0, rig0] = [spectralRadius(subsystem.initialPoles), subsystem.initialRigSpectralRadius];
   const initialUnstable = !(r0 < 1) || (rig0 !== undefined && rig0 !== null && !(rig0 < 1));
   const tr = el('tr', { cls: 'stability-row' }, [
-    el('th', { text: `closed loop ${sub + 1}`, attrs: { scope: 'row', title: 'ρ = max |eig(A+BF)| on the true model; unstable when ρ ≥ 1' } }),
+    el('th', { text: `closed loop ${sub + 1}`, attrs: { scope: 'row', title: definition('rho') } }),
     el('td', { cls: `stability${initialUnstable ? ' unstable' : ''}`, attrs: { 'data-col': 'initial', 'data-metric': metric } }, stabilityContent(r0, rig0)),
   ]);
   for (const label of labels) {
@@ -192,7 +193,7 @@ export function renderMetrics(table, result, paperColumn) {
     if (first) body.append(el('tr', { cls: 'group' }, [el('th', { text: SUB_TITLES[row.sub], attrs: { colspan: String(labels.length + 2 + (paperColumn ? 1 : 0)), scope: 'colgroup' } })]));
     const init = result.subsystems[row.sub].initial[row.key];
     const tr = el('tr', {}, [
-      el('th', { text: row.label, attrs: { scope: 'row' } }),
+      el('th', { text: row.label, attrs: { scope: 'row', title: definition(metricTerm(row.paper)) } }),
       el('td', { cls: 'num', text: fmt(init), attrs: { 'data-col': 'initial', 'data-metric': row.paper, title: String(init) } }),
     ]);
     for (const label of labels) {
@@ -274,9 +275,9 @@ const DIAG_ROWS = [
   { label: '2nd-smallest singular value of [Χ 𝒰]', get: (o) => o.diagnostics.singularValues.at(-2) },
   { label: 'smallest singular value of [Χ 𝒰]', get: (o) => o.diagnostics.singularValues.at(-1) },
   { label: 'cond(Χ)', get: (o) => o.diagnostics.conditionX },
-  { label: 'cond(T)', get: (o) => o.diagnostics.conditionT },
+  { label: 'cond(T)', term: 'T', get: (o) => o.diagnostics.conditionT },
   { label: 'equations × unknowns', get: (o) => `${o.diagnostics.equations} × ${o.diagnostics.unknowns}`, text: true },
-  { label: 'rank [X0P2; U0] (n + m needed)', get: (o) => (o.diagnostics.informativity ? `${o.diagnostics.informativity.regressorRank} of ${o.diagnostics.informativity.regressorRankNeeded}` : undefined), text: true },
+  { label: 'rank [X0P2; U0] (n + m needed)', term: 'regressor', get: (o) => (o.diagnostics.informativity ? `${o.diagnostics.informativity.regressorRank} of ${o.diagnostics.informativity.regressorRankNeeded}` : undefined), text: true },
   { label: 'order of persistent excitation of u', get: (o) => (o.diagnostics.informativity ? `${o.diagnostics.informativity.excitationOrder} (depth ${o.diagnostics.informativity.excitationDepthTested})` : undefined), text: true },
 ];
 
@@ -288,7 +289,7 @@ export function renderDiagnostics(table, list, result) {
   result.subsystems.forEach((sub, s) => {
     body.append(el('tr', { cls: 'group' }, [el('th', { text: SUB_TITLES[s], attrs: { colspan: String(labels.length + 1), scope: 'colgroup' } })]));
     for (const row of DIAG_ROWS) {
-      const tr = el('tr', {}, [el('th', { text: row.label, attrs: { scope: 'row' } })]);
+      const tr = el('tr', {}, [el('th', { text: row.label, attrs: row.term ? { scope: 'row', title: definition(row.term) } : { scope: 'row' } })]);
       for (const label of labels) {
         const o = sub.solves.find((v) => v.label === label)?.outcome;
         const v = o ? row.get(o) : undefined;
@@ -297,7 +298,7 @@ export function renderDiagnostics(table, list, result) {
       body.append(tr);
     }
     body.append(el('tr', {}, [
-      el('th', { text: 'eq. (46): RMS(VΦ) / RMS(V)', attrs: { scope: 'row' } }),
+      el('th', { text: 'eq. (46): RMS(VΦ) / RMS(V)', attrs: { scope: 'row', title: definition('ratio46') } }),
       el('td', { cls: 'num spanning', text: fmt(sub.excitationRatio, 3), attrs: { colspan: String(labels.length) } }),
     ]));
   });
