@@ -48,8 +48,8 @@ if [ "$browser" = yes ]; then
       sudo apt-get update -qq && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver >/dev/null
     fi
   fi
-  if [ ! -d tests/e2e/node_modules/playwright-core ]; then
-    say "installing playwright-core (uses /usr/bin/chromium; downloads no browser)"
+  if [ ! -d tests/e2e/node_modules/playwright-core ] || [ ! -d tests/e2e/node_modules/axe-core ]; then
+    say "installing playwright-core (uses /usr/bin/chromium; downloads no browser) and axe-core"
     (cd tests/e2e && npm ci --no-audit --no-fund --loglevel=error)
   fi
 fi

@@ -58,7 +58,7 @@ export function syncQuickbar() {
   if (error.textContent !== text) error.textContent = text;
 }
 
-/** Writes `value` into the real control `id` and dispatches `type`, as a user's edit there would. */
+/** Writes `value` into the real control `id` and dispatches `type`, as typing there would. */
 function forward(id, value, type) {
   const real = byId(id);
   if (!real) return;
@@ -79,11 +79,8 @@ export function attachQuickbar() {
       bar.dataset.sent = bar.value;
       forward(realId, bar.value, 'input');
     });
-    bar.addEventListener('change', () => {
-      bar.dataset.sent = bar.value;
-      forward(realId, bar.value, 'change');
-      syncQuickbar();
-    });
+    // The input events already carried the value; on commit the bar shows the control's value again.
+    bar.addEventListener('change', () => syncQuickbar());
   }
   const resync = () => syncQuickbar();
   byId('controls')?.addEventListener('input', resync);

@@ -15,6 +15,8 @@ import { runPlant } from './plant.mjs';
 import { runOwnData } from './owndata.mjs';
 import { runOwnWorker } from './ownworker.mjs';
 import { runStability } from './stability.mjs';
+import { runA11y } from './a11y.mjs';
+import { runReading } from './reading.mjs';
 
 const OUT = path.join(ROOT, 'tests', 'e2e', 'out');
 const METRIC_KEYS = ['dlAd1', 'dA1', 'dB1', 'dlA1', 'dG1', 'dlAd2', 'dA2', 'dB2', 'dlA2', 'dG2'];
@@ -328,6 +330,8 @@ try {
   await runOwnData(browser, server.url);
   await runOwnWorker(browser, server.url);
   await runStability(browser, server.url);
+  await runReading(browser, server.url);
+  await runA11y(browser, server.url);
 } catch (e) {
   results.failed += 1;
   console.log(`FAILED setup: ${e?.message ?? e}`);

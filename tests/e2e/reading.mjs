@@ -151,6 +151,8 @@ export async function runReading(browser, url) {
       await waitForRender(page, n);
       assert((await page.inputValue('#noise-scale')) === '3', 'noise factor not set from the bar');
       // A bad M from the bar: the error shows in the bar, the control is marked, the results stay.
+      await page.focus('#quick-order');
+      await settle(page);
       const metrics = await page.$eval('#metrics', (t) => t.textContent);
       n = await renderCount(page);
       await page.fill('#quick-order', '0');

@@ -2,6 +2,7 @@
 //   bash scripts/screenshots.sh
 // Each shot opens the page at a size and device-pixel ratio, waits for the results and saves a
 // PNG. SHOTS lists them; add one here when the README or a docs page shows a new view.
+// `ONLY=screenshot-projector.png node tests/e2e/screenshots.mjs` takes only the shots named.
 
 import path from 'node:path';
 import { startServer, launchBrowser, waitForRender, ROOT } from './lib.mjs';
@@ -16,6 +17,13 @@ const SHOTS = [
   { file: 'screenshot.png', width: 1400, height: 900, scale: 1, fullPage: true, hash: '' },
   { file: 'screenshot-phone.png', width: 390, height: 844, scale: 2, fullPage: false, hash: '' },
   { file: 'screenshot-lecture.png', width: 1280, height: 720, scale: 1, fullPage: false, hash: '' },
+  {
+    file: 'screenshot-projector.png', width: 1280, height: 720, scale: 1, fullPage: false, hash: '',
+    async prepare(page) {
+      await page.click('#projector');
+      await page.waitForFunction(() => document.documentElement.classList.contains('projector'));
+    },
+  },
   {
     file: 'montecarlo.png', width: 1400, height: 900, scale: 1, element: '#card-montecarlo', hash: '',
     async prepare(page) {
@@ -64,7 +72,9 @@ const SHOTS = [
 const server = await startServer();
 const browser = await launchBrowser();
 try {
-  for (const shot of SHOTS) {
+  // ONLY=a.png,b.png takes just those shots.
+  const only = process.env.ONLY ? process.env.ONLY.split(',') : null;
+  for (const shot of SHOTS.filter((s) => !only || only.includes(s.file))) {
     const page = await browser.newPage({ viewport: { width: shot.width, height: shot.height }, deviceScaleFactor: shot.scale });
     await page.goto(`${server.url}${shot.hash ? `#${shot.hash}` : ''}`);
     await waitForRender(page, 0, 20000);
