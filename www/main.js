@@ -3,6 +3,8 @@
 import { loadEngine } from './engine.js';
 import { start, showFatal } from './app.js';
 import { startOwnData } from './owndata.js';
+// Projector mode, the phone's quick bar, scroll regions, the glossary: they start on import, before the lab.
+import './reading.js';
 
 try {
   await start(await loadEngine(), loadEngine);
