@@ -3,6 +3,7 @@
 // layout and the record of where each figure put its data (the layouts the interaction uses).
 
 import { schema } from './schema.js';
+import { figureScale } from './projector.js';
 
 /** The robot's states {name, unit, what}, in the order of x = [θw, θb, θ̇w, θ̇b, φ, φ̇] (the module's schema). */
 export function states() {
@@ -26,10 +27,14 @@ export function sizeCanvas(canvas) {
   return dpr;
 }
 
-/** Draws the pole map of subsystem `sub` (0, 1) from the lab's last result; `highlight` is a desired pole's index or -1. */
+/**
+ * Draws the pole map of subsystem `sub` (0, 1) from the lab's last result; `highlight` is a desired pole's index or -1.
+ * The module scales text, lines and markers by the ratio it is given: dpr × figureScale() (larger in projector mode);
+ * the layout it returns is in the canvas's device pixels either way.
+ */
 export function drawPoleMap(lab, canvas, sub, zoom, highlight) {
   const dpr = sizeCanvas(canvas);
-  const layout = lab.drawPoleMap(canvas, sub, zoom, highlight, dpr);
+  const layout = lab.drawPoleMap(canvas, sub, zoom, highlight, dpr * figureScale(canvas));
   drawn.set(canvas, { layout, dpr, kind: 'poles', index: sub, zoom });
   return layout;
 }
@@ -37,7 +42,7 @@ export function drawPoleMap(lab, canvas, sub, zoom, highlight) {
 /** Draws a time-series panel: kind 'noise' | 'excitation' | 'state', with a state or input index. */
 export function drawPanel(lab, canvas, kind, index) {
   const dpr = sizeCanvas(canvas);
-  const layout = lab.drawPanel(canvas, kind, index, dpr);
+  const layout = lab.drawPanel(canvas, kind, index, dpr * figureScale());
   drawn.set(canvas, { layout, dpr, kind, index });
   return layout;
 }

@@ -2,6 +2,8 @@
 // lookup, the status lines, the error line beside a field, and redrawing a canvas only when what
 // it shows has changed. DOM only; no module, no state beyond the canvases' last drawings.
 
+import { figureScale } from './projector.js';
+
 /** The element of `id` (or null). */
 export const byId = (id) => document.getElementById(id);
 
@@ -31,7 +33,7 @@ const drawnKeys = new WeakMap();
  */
 export function drawIfChanged(canvas, key, force, draw) {
   if (!canvas || canvas.clientWidth === 0) return;
-  const full = `${key}|${canvas.clientWidth}x${canvas.clientHeight}@${window.devicePixelRatio}`;
+  const full = `${key}|${canvas.clientWidth}x${canvas.clientHeight}@${window.devicePixelRatio}×${figureScale()}`;
   if (!force && drawnKeys.get(canvas) === full) return;
   draw();
   drawnKeys.set(canvas, full);

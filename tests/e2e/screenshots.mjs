@@ -2,7 +2,7 @@
 //   bash scripts/screenshots.sh
 // Each shot opens the page at a size and device-pixel ratio, waits for the results and saves a
 // PNG. SHOTS lists them; add one here when the README or a docs page shows a new view.
-// ONLY=lesson.png takes that one shot alone.
+// `ONLY=screenshot-projector.png node tests/e2e/screenshots.mjs` takes only the shots named.
 
 import path from 'node:path';
 import { startServer, launchBrowser, waitForRender, ROOT } from './lib.mjs';
@@ -21,6 +21,13 @@ const SHOTS = [
     file: 'lesson.png', width: 1280, height: 720, scale: 1, fullPage: false, hash: 'lesson=paper&step=6',
     async prepare(page) {
       await page.waitForFunction(() => window.ddpp.lesson.current?.step === 6 && document.querySelector('#metrics td.lesson-highlight'));
+    },
+  },
+  {
+    file: 'screenshot-projector.png', width: 1280, height: 720, scale: 1, fullPage: false, hash: '',
+    async prepare(page) {
+      await page.click('#projector');
+      await page.waitForFunction(() => document.documentElement.classList.contains('projector'));
     },
   },
   {
@@ -71,7 +78,9 @@ const SHOTS = [
 const server = await startServer();
 const browser = await launchBrowser();
 try {
-  for (const shot of SHOTS.filter((s) => !process.env.ONLY || s.file === process.env.ONLY)) {
+  // ONLY=a.png,b.png takes just those shots.
+  const only = process.env.ONLY ? process.env.ONLY.split(',') : null;
+  for (const shot of SHOTS.filter((s) => !only || only.includes(s.file))) {
     const page = await browser.newPage({ viewport: { width: shot.width, height: shot.height }, deviceScaleFactor: shot.scale });
     await page.goto(`${server.url}${shot.hash ? `#${shot.hash}` : ''}`);
     await waitForRender(page, 0, 20000);
