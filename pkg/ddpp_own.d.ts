@@ -55,12 +55,6 @@ export class Dataset {
 export function checkLesson(text: string): any;
 
 /**
- * The limits of an own-data file, for the page to check a file's size before it is sent to the
- * worker: `{maxBytes, maxRows, maxColumns, maxCells, maxStates}`.
- */
-export function datasetLimits(): any;
-
-/**
  * `n` default desired poles as `[[re, im], …]` (distinct, real, inside the unit circle).
  */
 export function defaultPoles(n: number): any;
@@ -99,13 +93,6 @@ export function reportHtml(request: any): string;
 export function start(): void;
 
 /**
- * Panics on purpose, so that the browser tests can check that the page survives a trap of the
- * module (the lab's instance is re-instantiated, the own-data worker replaced). Nothing else
- * calls it.
- */
-export function trapForTesting(): void;
-
-/**
  * The crate version.
  */
 export function version(): string;
@@ -116,7 +103,6 @@ export interface InitOutput {
     readonly memory: WebAssembly.Memory;
     readonly __wbg_dataset_free: (a: number, b: number) => void;
     readonly checkLesson: (a: number, b: number) => [number, number, number];
-    readonly datasetLimits: () => [number, number, number];
     readonly dataset_charts: (a: number) => [number, number, number];
     readonly dataset_hasResult: (a: number) => number;
     readonly dataset_identify: (a: number, b: any, c: number) => [number, number, number];
@@ -129,7 +115,6 @@ export interface InitOutput {
     readonly parseDataset: (a: number, b: number, c: number, d: number, e: number, f: number) => [number, number, number];
     readonly reportHtml: (a: any) => [number, number, number, number];
     readonly start: () => void;
-    readonly trapForTesting: () => void;
     readonly version: () => [number, number];
     readonly __wbindgen_malloc: (a: number, b: number) => number;
     readonly __wbindgen_realloc: (a: number, b: number, c: number, d: number) => number;

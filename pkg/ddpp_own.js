@@ -134,19 +134,6 @@ export function checkLesson(text) {
 }
 
 /**
- * The limits of an own-data file, for the page to check a file's size before it is sent to the
- * worker: `{maxBytes, maxRows, maxColumns, maxCells, maxStates}`.
- * @returns {any}
- */
-export function datasetLimits() {
-    const ret = wasm.datasetLimits();
-    if (ret[2]) {
-        throw takeFromExternrefTable0(ret[1]);
-    }
-    return takeFromExternrefTable0(ret[0]);
-}
-
-/**
  * `n` default desired poles as `[[re, im], …]` (distinct, real, inside the unit circle).
  * @param {number} n
  * @returns {any}
@@ -250,15 +237,6 @@ export function reportHtml(request) {
  */
 export function start() {
     wasm.start();
-}
-
-/**
- * Panics on purpose, so that the browser tests can check that the page survives a trap of the
- * module (the lab's instance is re-instantiated, the own-data worker replaced). Nothing else
- * calls it.
- */
-export function trapForTesting() {
-    wasm.trapForTesting();
 }
 
 /**

@@ -3,7 +3,6 @@
 export const memory: WebAssembly.Memory;
 export const __wbg_dataset_free: (a: number, b: number) => void;
 export const checkLesson: (a: number, b: number) => [number, number, number];
-export const datasetLimits: () => [number, number, number];
 export const dataset_charts: (a: number) => [number, number, number];
 export const dataset_hasResult: (a: number) => number;
 export const dataset_identify: (a: number, b: any, c: number) => [number, number, number];
@@ -16,7 +15,6 @@ export const ownSettings: () => [number, number, number];
 export const parseDataset: (a: number, b: number, c: number, d: number, e: number, f: number) => [number, number, number];
 export const reportHtml: (a: any) => [number, number, number, number];
 export const start: () => void;
-export const trapForTesting: () => void;
 export const version: () => [number, number];
 export const __wbindgen_malloc: (a: number, b: number) => number;
 export const __wbindgen_realloc: (a: number, b: number, c: number, d: number) => number;

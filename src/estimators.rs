@@ -103,7 +103,10 @@ pub struct OrderData<'r> {
 /// true plant, [`crate::experiment::RunDetails`]; own data's fit to the record,
 /// [`crate::identify::FitDetails`]). Serialised flat: the fields of `details` sit beside `f`,
 /// `t`, `a`, `b`, and are read through the outcome (`outcome.metrics`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+///
+/// `Serialize` is written out ([`OutcomeDetails`]) rather than derived with `flatten`, whose
+/// map-building serialiser is compiled once per serialiser into the size-budgeted lab module.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct SolveOutcome<D> {
     /// Gain F (m × n).
@@ -122,6 +125,33 @@ pub struct SolveOutcome<D> {
     /// What the report adds.
     #[serde(flatten)]
     pub details: D,
+}
+
+/// The fields a report adds to a [`SolveOutcome`], serialised beside F, T, Â, B̂ and the poles, in
+/// declaration order, with the names and skips their `serde` attributes would give.
+pub trait OutcomeDetails {
+    /// How many fields [`OutcomeDetails::serialize_fields`] writes or skips.
+    const FIELDS: usize;
+    /// Writes the fields into the outcome's struct serialiser.
+    ///
+    /// # Errors
+    /// The serialiser's.
+    fn serialize_fields<S: serde::ser::SerializeStruct>(&self, s: &mut S) -> std::result::Result<(), S::Error>;
+}
+
+impl<D: OutcomeDetails> Serialize for SolveOutcome<D> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut s = serializer.serialize_struct("SolveOutcome", 6 + D::FIELDS)?;
+        s.serialize_field("f", &self.f)?;
+        s.serialize_field("t", &self.t)?;
+        s.serialize_field("a", &self.a)?;
+        s.serialize_field("b", &self.b)?;
+        s.serialize_field("closedLoopPoles", &self.closed_loop_poles)?;
+        s.serialize_field("modelPoles", &self.model_poles)?;
+        self.details.serialize_fields(&mut s)?;
+        s.end()
+    }
 }
 
 impl<D> SolveOutcome<D> {

@@ -27,7 +27,7 @@ pub struct MatrixPair {
 /// What the lab reports of a successful solve beside F, T, the model and the poles (see
 /// [`SolveOutcome`]): its closed loop on the true plant, the verdict, the diagnostics and the
 /// Table 2 metrics.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct RunDetails {
     /// Spectral radius of the achieved closed loop, `max |eig(A + BF)|` with the true (A, B).
@@ -46,6 +46,24 @@ pub struct RunDetails {
     pub diagnostics: crate::solver::Diagnostics,
     /// Table 2 metrics.
     pub metrics: Metrics,
+}
+
+impl crate::estimators::OutcomeDetails for RunDetails {
+    const FIELDS: usize = 6;
+    fn serialize_fields<S: serde::ser::SerializeStruct>(&self, s: &mut S) -> std::result::Result<(), S::Error> {
+        s.serialize_field("spectralRadius", &self.spectral_radius)?;
+        match &self.rig_closed_loop_poles {
+            Some(p) => s.serialize_field("rigClosedLoopPoles", p)?,
+            None => s.skip_field("rigClosedLoopPoles")?,
+        }
+        match &self.rig_spectral_radius {
+            Some(r) => s.serialize_field("rigSpectralRadius", r)?,
+            None => s.skip_field("rigSpectralRadius")?,
+        }
+        s.serialize_field("verdict", &self.verdict)?;
+        s.serialize_field("diagnostics", &self.diagnostics)?;
+        s.serialize_field("metrics", &self.metrics)
+    }
 }
 
 /// Whether an identified gain gives the robot a stable closed loop.

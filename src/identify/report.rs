@@ -95,7 +95,7 @@ pub struct Verdict {
 /// What own data report of a successful solve beside F, T, the model and the poles (see
 /// [`SolveOutcome`]; its closed-loop poles are `eig(Â + B̂F)`, sorted as MATLAB does): how well
 /// the model fits the record and how far it is from the main solve's.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct FitDetails {
     /// RMS over the window of each state's residual (see [`Residuals`]).
@@ -109,6 +109,20 @@ pub struct FitDetails {
     /// The channel scaling the solve used (TLS variants with equilibration), if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub scaling: Option<crate::solver::Scaling>,
+}
+
+impl crate::estimators::OutcomeDetails for FitDetails {
+    const FIELDS: usize = 5;
+    fn serialize_fields<S: serde::ser::SerializeStruct>(&self, s: &mut S) -> std::result::Result<(), S::Error> {
+        s.serialize_field("residualRms", &self.residual_rms)?;
+        s.serialize_field("conditionX", &self.condition_x)?;
+        s.serialize_field("conditionT", &self.condition_t)?;
+        s.serialize_field("modelDifference", &self.model_difference)?;
+        match &self.scaling {
+            Some(v) => s.serialize_field("scaling", v),
+            None => s.skip_field("scaling"),
+        }
+    }
 }
 
 /// The residuals of the main solve's data equations over time.
