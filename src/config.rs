@@ -864,3 +864,96 @@ pub fn preset(id: &str) -> Result<Preset> {
         .find(|p| p.id == id)
         .ok_or_else(|| Error::invalid("preset", format!("must be one of initial, a, b, c, d, e (got \"{id}\")")))
 }
+
+/// A robot preset as a configuration runs it: the preset's parameters and the initial gain the
+/// experiment records with.
+///
+/// The gain is the configuration's own (for the defaults, the paper's eq. (64)) when it
+/// stabilises both the preset's true model (eq. (60)) and its nominal model (eq. (61)) at the
+/// configuration's sampling period; otherwise it is the LQR design of the paper's Sec. 4.2
+/// ([`crate::design::lqr_design`] with the default weights) on the preset's nominal model, and
+/// `gainSource` says so. A preset thus never yields an experiment in which the body falls for want
+/// of a gain.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct RobotSetting {
+    /// The preset's identifier (see [`crate::robot::PRESET_IDS`]).
+    pub id: String,
+    /// Short label.
+    pub label: String,
+    /// Which parameters differ from Table 1.
+    pub description: String,
+    /// The parameters.
+    pub robot: RobotParams,
+    /// The initial gains F1, F2.
+    pub initial_gain: PerSubsystem<Vec<f64>>,
+    /// `config` (the configuration's gain stabilises the preset) or `lqr` (designed for it).
+    pub gain_source: String,
+    /// Spectral radii of the true closed loops A + B F with that gain, per subsystem.
+    pub true_spectral_radius: [f64; 2],
+}
+
+/// Spectral radii of `A + B F` on the true and the nominal models of `robot` at the sampling
+/// period and nominal divisor of `base`, with the gains `gain`.
+fn closed_loop_radii(base: &Config, robot: &RobotParams, gain: &PerSubsystem<Vec<f64>>) -> Result<([f64; 2], [f64; 2])> {
+    let truth = crate::robot::discrete_models(robot, 1.0, base.sampling_period)?;
+    let nominal = crate::robot::discrete_models(robot, base.nominal_inertia_divisor, base.sampling_period)?;
+    let mut radii = ([0.0; 2], [0.0; 2]);
+    for (s, g) in gain.pair().into_iter().enumerate() {
+        if g.len() != SUB_STATES[s] {
+            return Err(Error::invalid(format!("initialGain.{}", SUB_NAMES[s]), format!("must have {} entries (got {})", SUB_STATES[s], g.len())));
+        }
+        let f = DMatrix::from_row_slice(1, g.len(), g);
+        radii.0[s] = crate::design::spectral_radius(&(&truth[s].a + &truth[s].b * &f))?;
+        radii.1[s] = crate::design::spectral_radius(&(&nominal[s].a + &nominal[s].b * &f))?;
+    }
+    Ok(radii)
+}
+
+/// Every robot preset of [`crate::robot::presets`] as `base` would run it (see [`RobotSetting`]).
+///
+/// # Errors
+/// When `base`'s sampling period, divisor or gain cannot be used, naming the field.
+pub fn robot_settings(base: &Config) -> Result<Vec<RobotSetting>> {
+    check_number("samplingPeriod", base.sampling_period, 1e-4, 10.0, " s")?;
+    check_number("nominalInertiaDivisor", base.nominal_inertia_divisor, 0.1, 10.0, "")?;
+    crate::robot::presets()
+        .into_iter()
+        .map(|p| {
+            let stable = |r: [f64; 2]| r.iter().all(|x| *x < 1.0);
+            let (truth, nominal) = closed_loop_radii(base, &p.params, &base.initial_gain)?;
+            let (initial_gain, gain_source, truth) = if stable(truth) && stable(nominal) {
+                (base.initial_gain.clone(), "config", truth)
+            } else {
+                let d = crate::design::lqr_design(&p.params, base.nominal_inertia_divisor, base.sampling_period, &crate::design::LqrWeights::default())
+                    .map_err(|e| e.in_field("robotPreset"))?;
+                let gain = PerSubsystem { sub1: d.initial_gain.sub1, sub2: d.initial_gain.sub2 };
+                let (truth, _) = closed_loop_radii(base, &p.params, &gain)?;
+                (gain, "lqr", truth)
+            };
+            Ok(RobotSetting {
+                id: p.id.into(),
+                label: p.label.into(),
+                description: p.description.into(),
+                robot: p.params,
+                initial_gain,
+                gain_source: gain_source.into(),
+                true_spectral_radius: truth,
+            })
+        })
+        .collect()
+}
+
+impl Config {
+    /// This configuration with robot preset `id` (its parameters, and its gain when the
+    /// configuration's does not stabilise it; see [`RobotSetting`]).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] naming `robotPreset` for an unknown identifier, or the field of `self`
+    /// that cannot be used.
+    pub fn with_robot_preset(&self, id: &str) -> Result<Config> {
+        crate::robot::preset(id)?;
+        let setting = robot_settings(self)?.into_iter().find(|s| s.id == id).ok_or_else(|| Error::Internal(format!("robot preset {id} lost")))?;
+        Ok(Config { robot: setting.robot, initial_gain: setting.initial_gain, ..self.clone() })
+    }
+}

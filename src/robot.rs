@@ -206,6 +206,108 @@ impl RobotParams {
     }
 }
 
+/// One parameter of [`RobotParams`] as the page labels it: its JSON key, the symbol of Table 1,
+/// what it is and its unit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ParameterInfo {
+    /// The field's JSON key (`bodyMass`, …).
+    pub key: &'static str,
+    /// The symbol of Table 1 (`M_b`, …).
+    pub symbol: &'static str,
+    /// What the parameter is.
+    pub name: &'static str,
+    /// Its unit (`–` for a pure number).
+    pub unit: &'static str,
+}
+
+/// The sixteen parameters of [`RobotParams`], in the order of its fields (Table 1 of \[SY17\]).
+pub const PARAMETERS: [ParameterInfo; 16] = {
+    const fn p(key: &'static str, symbol: &'static str, name: &'static str, unit: &'static str) -> ParameterInfo {
+        ParameterInfo { key, symbol, name, unit }
+    }
+    [
+        p("gravity", "g", "acceleration due to gravity", "m/s²"),
+        p("bodyMass", "M_b", "mass of the body", "kg"),
+        p("wheelMass", "M_w", "mass of one wheel", "kg"),
+        p("wheelRadius", "r", "wheel radius", "m"),
+        p("wheelInertia", "J_w", "wheel moment of inertia", "kg·m²"),
+        p("width", "w", "vehicle width (w = 2d)", "m"),
+        p("bodyLength", "l", "wheel axle to the body's centre of gravity", "m"),
+        p("bodyPitchInertia", "J_b", "body moment of inertia, pitch", "kg·m²"),
+        p("bodyYawInertia", "J_φ", "body moment of inertia, yaw", "kg·m²"),
+        p("motorInertia", "J_m", "DC motor moment of inertia", "kg·m²"),
+        p("motorResistance", "R_m", "DC motor resistance", "Ω"),
+        p("backEmfConstant", "K_e", "back-EMF constant", "V·s/rad"),
+        p("torqueConstant", "K_t", "torque constant", "N·m/A"),
+        p("gearRatio", "g_r", "gear ratio", "–"),
+        p("motorFriction", "d_m", "wheel–motor friction coefficient", "N·m·s/rad"),
+        p("floorFriction", "d_w", "wheel–floor friction coefficient", "N·m·s/rad"),
+    ]
+};
+
+/// A named robot: Table 1 with some parameters changed, for "what if the robot were …".
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RobotPreset {
+    /// Identifier (`paper`, `heavier`, `smaller-wheels`, `taller`).
+    pub id: &'static str,
+    /// Short label.
+    pub label: &'static str,
+    /// Which parameters differ from Table 1, and how.
+    pub description: &'static str,
+    /// The parameters.
+    pub params: RobotParams,
+}
+
+/// Identifiers of [`presets`], in order.
+pub const PRESET_IDS: [&str; 4] = ["paper", "heavier", "smaller-wheels", "taller"];
+
+/// The robot presets: the paper's robot (Table 1) and three variants, each changing one physical
+/// feature and the inertias that follow from it for a body or wheel of the same shape:
+/// - `heavier`: twice the body mass, so twice the body's pitch and yaw inertias;
+/// - `smaller-wheels`: wheel radius 0.8×, so the wheel inertia (∝ r² at equal mass) 0.64×;
+/// - `taller`: the centre of gravity 1.5× higher (l = 0.16 m), so the pitch inertia about the
+///   centre of gravity (∝ height²) 2.25×; the yaw inertia is unchanged.
+pub fn presets() -> Vec<RobotPreset> {
+    let paper = RobotParams::default();
+    vec![
+        RobotPreset { id: "paper", label: "the paper's robot", description: "Table 1 of the paper", params: paper.clone() },
+        RobotPreset {
+            id: "heavier",
+            label: "a heavier body",
+            description: "body mass 2× (1 kg), body pitch and yaw inertias 2×",
+            params: RobotParams {
+                body_mass: 2.0 * paper.body_mass,
+                body_pitch_inertia: 2.0 * paper.body_pitch_inertia,
+                body_yaw_inertia: 2.0 * paper.body_yaw_inertia,
+                ..paper.clone()
+            },
+        },
+        RobotPreset {
+            id: "smaller-wheels",
+            label: "smaller wheels",
+            description: "wheel radius 0.8× (20 mm), wheel inertia 0.64×",
+            params: RobotParams { wheel_radius: 0.8 * paper.wheel_radius, wheel_inertia: 0.64 * paper.wheel_inertia, ..paper.clone() },
+        },
+        RobotPreset {
+            id: "taller",
+            label: "a taller body",
+            description: "centre of gravity 1.5× higher (l = 0.16 m), body pitch inertia 2.25×",
+            params: RobotParams { body_length: 0.16, body_pitch_inertia: 2.25 * paper.body_pitch_inertia, ..paper.clone() },
+        },
+    ]
+}
+
+/// The robot preset with identifier `id`.
+///
+/// # Errors
+/// [`Error::Invalid`] naming `robotPreset` for an unknown identifier.
+pub fn preset(id: &str) -> Result<RobotPreset> {
+    presets()
+        .into_iter()
+        .find(|p| p.id == id)
+        .ok_or_else(|| Error::invalid("robotPreset", format!("must be one of {} (got \"{}\")", PRESET_IDS.join(", "), id.chars().take(40).collect::<String>())))
+}
+
 /// Constants of eq. (50) derived from [`RobotParams`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Constants {

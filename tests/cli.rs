@@ -679,3 +679,24 @@ fn identify_svg_writes_the_validation_figures_with_the_pages_chart_code() {
     assert!(err.starts_with("error: --svg"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_robot_flag_runs_a_robot_preset_and_robot_presets_lists_them() {
+    let (code, out, err) = ddpp(&["robot-presets"], None);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let ids: Vec<&str> = v.as_array().unwrap().iter().map(|p| p["id"].as_str().unwrap()).collect();
+    assert_eq!(ids, ["paper", "heavier", "smaller-wheels", "taller"]);
+    // --robot applies the preset's parameters (and its gain) after the preset: the result is the
+    // core's run of Config::with_robot_preset, model for model.
+    let (code, out, err) = ddpp(&["run", "--preset", "a", "--robot", "heavier"], None);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let want = ddpp::config::preset("a").unwrap().config.with_robot_preset("heavier").unwrap();
+    let r = ddpp::run(&want).unwrap();
+    assert_eq!(v["subsystems"][0]["trueModel"], serde_json::to_value(&r.subsystems[0].true_model).unwrap());
+    assert_ne!(v["subsystems"][0]["trueModel"], serde_json::to_value(&ddpp::run(&ddpp::config::preset("a").unwrap().config).unwrap().subsystems[0].true_model).unwrap());
+    let (code, _, err) = ddpp(&["run", "--robot", "giant"], None);
+    assert_eq!(code, 2);
+    assert!(err.contains("--robot") && err.contains("giant"), "{err}");
+}

@@ -46,7 +46,7 @@ const HELP_WIDTH: usize = 100;
 const CONFIG_HELP: &str = "\
 CONFIG.json holds any subset of the configuration (missing fields take the paper's defaults,
 `ddpp defaults` prints them all); '-' reads standard input. CONFIG.json, --preset and --link
-apply in the order given, later ones overriding earlier ones; the seeds apply last.";
+apply in the order given, later ones overriding earlier ones; then --robot; the seeds apply last.";
 
 /// The commands.
 #[derive(Debug, Subcommand)]
@@ -104,6 +104,11 @@ pub enum Command {
     Defaults,
     /// Print the Table 2 presets (JSON)
     Presets,
+    /// Print the robot presets (JSON): parameters, the initial gain each runs with, and its source
+    ///
+    /// `config` when the default initial gain (eq. (64)) stabilises the preset, `lqr` when an LQR
+    /// gain was designed on the preset's nominal model instead (the weights of `ddpp lqr`).
+    RobotPresets,
     /// Print a shell completion script
     ///
     /// For example `ddpp completions bash > ~/.local/share/bash-completion/completions/ddpp`,
@@ -127,6 +132,11 @@ pub struct ExperimentArgs {
     /// A setting copied from the page's address bar (the whole address or its #hash)
     #[arg(long, value_name = "URL#HASH")]
     pub link: Option<String>,
+    /// Run on a robot preset (paper, heavier, smaller-wheels, taller; `ddpp robot-presets` lists
+    /// them): its Table 1 parameters, applied after CONFIG.json, --preset and --link, and an LQR
+    /// gain designed for it when the initial gain does not stabilise it
+    #[arg(long, value_name = "ID", value_parser = OneOf::new(|| crate::robot::PRESET_IDS.to_vec(), robot_preset_id))]
+    pub robot: Option<String>,
     /// The excitation and the noise seed; random draws fresh ones and prints them on standard error
     #[arg(long, value_name = "N|random", value_parser = seed, allow_hyphen_values = true)]
     pub seed: Option<Seed>,
@@ -555,6 +565,10 @@ fn seconds(t: &str) -> Result<f64, String> {
 
 fn fraction(t: &str) -> Result<f64, String> {
     t.trim().parse::<f64>().map_err(|_| format!("must be a fraction between 0 and 1, e.g. 0.3 (got \"{}\")", shorten(t)))
+}
+
+fn robot_preset_id(id: &str) -> Result<String, String> {
+    crate::robot::preset(id).map(|_| id.to_string()).map_err(|e| message_of(&e))
 }
 
 fn preset_id(id: &str) -> Result<String, String> {

@@ -80,6 +80,7 @@ fn dispatch(command: Command, m: &ArgMatches, read: &dyn Fn(&str) -> std::io::Re
         Command::Lqr(a) => cmd_lqr(&a, read),
         Command::Defaults => to_json(&Config::default()),
         Command::Presets => to_json(&presets()),
+        Command::RobotPresets => to_json(&crate::config::robot_settings(&Config::default())?),
         Command::Completions(a) => {
             let mut script = Vec::new();
             clap_complete::generate(a.shell, &mut Cli::command(), "ddpp", &mut script);
@@ -142,6 +143,9 @@ fn experiment_config(a: &ExperimentArgs, m: &ArgMatches, read: &dyn Fn(&str) -> 
                 crate::urlstate::decode_hash(hash)?.config
             }
         };
+    }
+    if let Some(id) = &a.robot {
+        cfg = cfg.with_robot_preset(id)?;
     }
     let mut seeds: Vec<(usize, &str, Seed)> = [("seed", "--seed", a.seed), ("seed_excitation", "--seed-excitation", a.seed_excitation), ("seed_noise", "--seed-noise", a.seed_noise)]
         .into_iter()

@@ -166,6 +166,7 @@ fn analyse(
             true_poles: pairs(&eigenvalues(&truth.a)?),
             true_model: MatrixPair { a: rows_of(&truth.a), b: rows_of(&truth.b) },
             nominal_model: MatrixPair { a: rows_of(&nominal.a), b: rows_of(&nominal.b) },
+            nominal_poles: pairs(&eigenvalues(&nominal.a)?),
             target: MatrixPair { a: rows_of(ad), b: rows_of(bd) },
             initial,
             excitation_ratio: ratio,

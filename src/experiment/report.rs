@@ -118,6 +118,8 @@ pub struct SubsystemResult {
     pub true_model: MatrixPair,
     /// Nominal model.
     pub nominal_model: MatrixPair,
+    /// Open-loop poles of the nominal model (the inertias divided by `nominalInertiaDivisor`).
+    pub nominal_poles: Vec<[f64; 2]>,
     /// Target pair (Ad, Bd).
     pub target: MatrixPair,
     /// Table 2 column (initial): nominal model and initial gain against the truth.

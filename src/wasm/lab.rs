@@ -31,6 +31,20 @@ pub fn presets() -> Result<JsValue, JsValue> {
     to_js(&crate::config::presets())
 }
 
+/// The robot's parameters and presets as the page offers them, for `config`'s sampling period,
+/// nominal divisor and initial gain: `{parameters: [{key, symbol, name, unit}], presets: [{id,
+/// label, description, robot, initialGain, gainSource, trueSpectralRadius}]}`.
+#[wasm_bindgen(js_name = robotPresets)]
+pub fn robot_presets(config: JsValue) -> Result<JsValue, JsValue> {
+    #[derive(Serialize)]
+    struct Out {
+        parameters: &'static [crate::robot::ParameterInfo],
+        presets: Vec<crate::config::RobotSetting>,
+    }
+    let c = config_from_js(config)?;
+    to_js(&Out { parameters: &crate::robot::PARAMETERS, presets: crate::config::robot_settings(&c).map_err(js_err)? })
+}
+
 /// The paper's Table 2 values as `{columns, metrics, values}`: `values[c][k]` is metric
 /// `metrics[k]` (the order of [`crate::studies::METRICS`]) of column `columns[c]`.
 #[wasm_bindgen(js_name = paperTable)]

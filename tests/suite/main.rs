@@ -23,6 +23,7 @@ mod placement;
 mod plant;
 mod rig;
 mod robot;
+mod robot_presets;
 mod robustness;
 mod stability;
 mod studies;
