@@ -16,6 +16,7 @@ import { matrixText } from './format.js';
 import { isTrap } from './engine.js';
 import { attachStudies } from './studyui.js';
 import { attachPlant } from './plant.js';
+import { buildRobotParams, syncRobotPreset, renderRobotModels } from './robotparams.js';
 
 const byId = (id) => document.getElementById(id);
 const HASH_DELAY = 250;
@@ -235,6 +236,7 @@ function renderAll(force = false) {
   renderDiagnostics(byId('diagnostics'), byId('warnings'), r);
   byId('model-label').textContent = `${r.selected} solve`;
   renderRigNote(byId('rig-note'), c, r);
+  renderRobotModels(r, c);
   state.studies?.refresh();
   state.studies?.draw(force);
   state.plant?.draw(force);
@@ -368,6 +370,7 @@ function loadConfig(config, presetId) {
   state.modifiedFrom = null;
   clearErrors();
   fillForm(config);
+  syncRobotPreset();
   updatePresetUi();
   scheduleRun();
 }
@@ -620,6 +623,7 @@ export function start(api, reload) {
     state.lab = new api.Lab();
     byId('version').textContent = `v${api.version()}`;
     buildNoiseGrid();
+    buildRobotParams(api, state.defaults);
     buildPresetButtons();
     attachListeners();
     attachFigureTools();

@@ -8,7 +8,7 @@
 
 const GLUE = '../pkg/ddpp.js';
 const EXPORTS = [
-  'Lab', 'defaults', 'presets', 'paperTable', 'parsePoles', 'version', 'decodeHash', 'encodeHash', 'freshSeed', 'trapForTesting',
+  'Lab', 'defaults', 'presets', 'paperTable', 'parsePoles', 'version', 'decodeHash', 'encodeHash', 'freshSeed', 'trapForTesting', 'robotPresets',
   // the studies (protocol.js STUDY_EXPORTS)
   'runSeeds', 'sweepChunk', 'noiseValues', 'MonteCarlo', 'Sweep', 'validateConfig',
 ];

@@ -228,6 +228,7 @@ export function showErrors(errors) {
     const out = byId(`${id}-error`);
     if (out) out.textContent = message;
     byId(id)?.setAttribute('aria-invalid', 'true');
+    byId(id)?.closest('details:not([open])')?.setAttribute('open', ''); // an error is shown where it can be seen
   }
 }
 

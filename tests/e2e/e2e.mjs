@@ -15,6 +15,7 @@ import { runPlant } from './plant.mjs';
 import { runOwnData } from './owndata.mjs';
 import { runOwnWorker } from './ownworker.mjs';
 import { runStability } from './stability.mjs';
+import { runRobotParams } from './robotparams.mjs';
 
 const OUT = path.join(ROOT, 'tests', 'e2e', 'out');
 const METRIC_KEYS = ['dlAd1', 'dA1', 'dB1', 'dlA1', 'dG1', 'dlAd2', 'dA2', 'dB2', 'dlA2', 'dG2'];
@@ -328,6 +329,7 @@ try {
   await runOwnData(browser, server.url);
   await runOwnWorker(browser, server.url);
   await runStability(browser, server.url);
+  await runRobotParams(browser, server.url);
 } catch (e) {
   results.failed += 1;
   console.log(`FAILED setup: ${e?.message ?? e}`);
