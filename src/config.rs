@@ -9,7 +9,7 @@ use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use crate::design::{is_controllable, validate_poles, Pole};
-use crate::error::{Error, Num, Result};
+use crate::error::{Error, Num, Result, Sig};
 use crate::integrator::Integrator;
 use crate::linalg::{eigenvalues, C64};
 use crate::robot::RobotParams;
@@ -870,10 +870,9 @@ pub fn preset(id: &str) -> Result<Preset> {
 ///
 /// The gain is the configuration's own (for the defaults, the paper's eq. (64)) when it
 /// stabilises both the preset's true model (eq. (60)) and its nominal model (eq. (61)) at the
-/// configuration's sampling period; otherwise it is the LQR design of the paper's Sec. 4.2
-/// ([`crate::design::lqr_design`] with the default weights) on the preset's nominal model, and
-/// `gainSource` says so. A preset thus never yields an experiment in which the body falls for want
-/// of a gain.
+/// configuration's sampling period; otherwise it is the preset's gain of [`PRESET_GAINS`], the
+/// LQR design of the paper's Sec. 4.2 on the preset's nominal model, and `gainSource` says so. A
+/// preset thus never yields an experiment in which the body falls for want of a gain.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(rename_all = "camelCase")]
 pub struct RobotSetting {
@@ -892,6 +891,14 @@ pub struct RobotSetting {
     /// Spectral radii of the true closed loops A + B F with that gain, per subsystem.
     pub true_spectral_radius: [f64; 2],
 }
+
+/// The initial gains (F1, F2) of the robot presets that the paper's gain (eq. (64)) does not
+/// stabilise: [`crate::design::lqr_design`] with [`crate::design::LqrWeights::default`] (the
+/// weights that give eq. (64)) on the preset's nominal model at h = 0.1 s and J ÷ 1.1, as `ddpp
+/// lqr` prints it for `{"robot": …}` of the preset (a test recomputes each). They are stored, not
+/// designed at run time, so that the LQR iteration stays out of the page's module.
+pub const PRESET_GAINS: [(&str, [f64; 4], [f64; 2]); 1] =
+    [("taller", [1.6658099924819019, 175.14410578326957, 2.5994588537236827, 31.670632844738208], [-6.27613212136065, -0.06458741171240549])];
 
 /// Spectral radii of `A + B F` on the true and the nominal models of `robot` at the sampling
 /// period and nominal divisor of `base`, with the gains `gain`.
@@ -917,31 +924,41 @@ fn closed_loop_radii(base: &Config, robot: &RobotParams, gain: &PerSubsystem<Vec
 pub fn robot_settings(base: &Config) -> Result<Vec<RobotSetting>> {
     check_number("samplingPeriod", base.sampling_period, 1e-4, 10.0, " s")?;
     check_number("nominalInertiaDivisor", base.nominal_inertia_divisor, 0.1, 10.0, "")?;
-    crate::robot::presets()
-        .into_iter()
-        .map(|p| {
-            let stable = |r: [f64; 2]| r.iter().all(|x| *x < 1.0);
-            let (truth, nominal) = closed_loop_radii(base, &p.params, &base.initial_gain)?;
-            let (initial_gain, gain_source, truth) = if stable(truth) && stable(nominal) {
-                (base.initial_gain.clone(), "config", truth)
-            } else {
-                let d = crate::design::lqr_design(&p.params, base.nominal_inertia_divisor, base.sampling_period, &crate::design::LqrWeights::default())
-                    .map_err(|e| e.in_field("robotPreset"))?;
-                let gain = PerSubsystem { sub1: d.initial_gain.sub1, sub2: d.initial_gain.sub2 };
-                let (truth, _) = closed_loop_radii(base, &p.params, &gain)?;
-                (gain, "lqr", truth)
-            };
-            Ok(RobotSetting {
-                id: p.id.into(),
-                label: p.label.into(),
-                description: p.description.into(),
-                robot: p.params,
-                initial_gain,
-                gain_source: gain_source.into(),
-                true_spectral_radius: truth,
-            })
-        })
-        .collect()
+    crate::robot::presets().into_iter().map(|p| robot_setting(base, p)).collect()
+}
+
+/// One robot preset as `base` would run it (see [`RobotSetting`]).
+fn robot_setting(base: &Config, p: crate::robot::RobotPreset) -> Result<RobotSetting> {
+    let stable = |r: [f64; 2]| r.iter().all(|x| *x < 1.0);
+    let (truth, nominal) = closed_loop_radii(base, &p.params, &base.initial_gain)?;
+    let (initial_gain, gain_source, truth) = if stable(truth) && stable(nominal) {
+        (base.initial_gain.clone(), "config", truth)
+    } else {
+        let stored = PRESET_GAINS.iter().find(|(id, _, _)| *id == p.id).map(|(_, g1, g2)| PerSubsystem { sub1: g1.to_vec(), sub2: g2.to_vec() });
+        let designed_for = base.sampling_period == 0.1 && base.nominal_inertia_divisor == 1.1;
+        let gain = stored.filter(|_| designed_for).ok_or_else(|| {
+            Error::invalid(
+                "initialGain",
+                format!(
+                    "does not stabilise the robot preset \"{}\" (true closed-loop spectral radii {}, {}); design one for it with `ddpp lqr`",
+                    p.id,
+                    Sig(truth[0], 3),
+                    Sig(truth[1], 3)
+                ),
+            )
+        })?;
+        let (truth, _) = closed_loop_radii(base, &p.params, &gain)?;
+        (gain, "lqr", truth)
+    };
+    Ok(RobotSetting {
+        id: p.id.into(),
+        label: p.label.into(),
+        description: p.description.into(),
+        robot: p.params,
+        initial_gain,
+        gain_source: gain_source.into(),
+        true_spectral_radius: truth,
+    })
 }
 
 impl Config {
@@ -952,8 +969,10 @@ impl Config {
     /// [`Error::Invalid`] naming `robotPreset` for an unknown identifier, or the field of `self`
     /// that cannot be used.
     pub fn with_robot_preset(&self, id: &str) -> Result<Config> {
-        crate::robot::preset(id)?;
-        let setting = robot_settings(self)?.into_iter().find(|s| s.id == id).ok_or_else(|| Error::Internal(format!("robot preset {id} lost")))?;
+        let preset = crate::robot::preset(id)?;
+        check_number("samplingPeriod", self.sampling_period, 1e-4, 10.0, " s")?;
+        check_number("nominalInertiaDivisor", self.nominal_inertia_divisor, 0.1, 10.0, "")?;
+        let setting = robot_setting(self, preset)?;
         Ok(Config { robot: setting.robot, initial_gain: setting.initial_gain, ..self.clone() })
     }
 }

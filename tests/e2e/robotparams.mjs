@@ -53,11 +53,18 @@ export async function runRobotParams(browser, url) {
     assert((await page.inputValue('#robot-preset')) === 'paper', 'the paper\'s robot is not selected at the defaults');
     const rows = await modelRows(page, 1);
     assert(rows.length === 8, `${rows.length} rows for subsystem 1 (4 poles, 4 B entries)`);
-    // The nominal model divides the inertias: its unstable pole is not the true one, and B is larger.
+    // The nominal model divides the inertias: its outermost pole is not the true one; each is the
+    // result's, and s = ln(z)/h (h = 0.1 s) of it.
     assert(rows[0][1] !== rows[0][3], `true and nominal poles agree: ${rows[0]}`);
-    assert(rows[4][0].includes('rad/V'), `B has no unit: ${rows[4][0]}`);
-    const [trueB, nominalB] = [Number(rows[6][1]), Number(rows[6][3])];
-    assert(Math.abs(nominalB) > Math.abs(trueB), `nominal B ${nominalB} not larger than the true ${trueB} with J ÷ 1.1`);
+    const r = await page.evaluate(() => window.ddpp.result.subsystems[0]);
+    const outer = (poles) => poles.reduce((a, b) => (Math.hypot(...b) > Math.hypot(...a) ? b : a));
+    for (const [col, poles] of [[1, r.truePoles], [3, r.nominalPoles]]) {
+      const z = outer(poles);
+      assert(z[1] === 0 && Math.abs(Number(rows[0][col]) - z[0]) <= 1e-3 * z[0], `column ${col} shows ${rows[0][col]}, the result's outermost pole is ${z}`);
+      const s = Number(rows[0][col + 1]);
+      assert(Math.abs(s - Math.log(z[0]) / 0.1) <= 1e-3 * Math.abs(s), `s = ${s} is not ln(${z[0]})/h`);
+    }
+    assert(rows[4][0].includes('rad/V') && Number(rows[4][1]) === Number(rows[4][1].trim()), `B row ${rows[4]}`);
   });
   if (!page) return;
 

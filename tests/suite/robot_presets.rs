@@ -85,14 +85,22 @@ fn the_paper_gain_is_kept_where_it_stabilises_and_an_lqr_gain_designed_where_it_
     }
     // The paper's gain is the paper's robot's.
     assert_eq!(settings[0].gain_source, "config");
-    // A gain that stabilises nothing (zero feedback leaves the pitch unstable) is replaced on every preset.
-    let zero = Config { initial_gain: PerSubsystem { sub1: vec![0.0; 4], sub2: vec![0.0; 2] }, ..Config::default() };
-    for s in robot_settings(&zero).unwrap() {
-        assert_eq!(s.gain_source, "lqr", "{}", s.id);
-        let c = zero.with_robot_preset(&s.id).unwrap();
-        assert_eq!(c.initial_gain, s.initial_gain);
-        assert_eq!(c.robot, s.robot);
+    // The stored gains are the LQR design on each preset's nominal model, recomputed here.
+    for (id, g1, g2) in ddpp::config::PRESET_GAINS {
+        let d = lqr_design(&ddpp::robot::preset(id).unwrap().params, 1.1, 0.1, &LqrWeights::default()).unwrap();
+        for (a, b) in d.initial_gain.sub1.iter().chain(&d.initial_gain.sub2).zip(g1.iter().chain(&g2)) {
+            assert!((a - b).abs() <= 1e-9 * b.abs(), "{id}: stored {b}, designed {a}");
+        }
     }
+    // A gain that stabilises nothing (zero feedback leaves the pitch unstable): the preset with a
+    // stored gain takes it, the others are refused naming initialGain, never run to a fall.
+    let zero = Config { initial_gain: PerSubsystem { sub1: vec![0.0; 4], sub2: vec![0.0; 2] }, ..Config::default() };
+    let e = robot_settings(&zero).unwrap_err().to_string();
+    assert!(e.starts_with("initialGain") && e.contains("does not stabilise the robot preset \"paper\""), "{e}");
+    let c = zero.with_robot_preset("paper").unwrap_err().to_string();
+    assert!(c.starts_with("initialGain"), "{c}");
+    let taller = zero.with_robot_preset("taller").unwrap();
+    assert_eq!(taller.initial_gain.sub1, ddpp::config::PRESET_GAINS[0].1.to_vec());
 }
 
 #[test]
