@@ -265,6 +265,13 @@ export function parsePoles(text: string, count: number, field: string): any;
 export function presets(): any;
 
 /**
+ * The robot's parameters and presets as the page offers them, for `config`'s sampling period,
+ * nominal divisor and initial gain: `{parameters: [{key, symbol, name, unit}], presets: [{id,
+ * label, description, robot, initialGain, gainSource, trueSpectralRadius}]}`.
+ */
+export function robotPresets(config: any): any;
+
+/**
  * One worker's share of a Monte Carlo study: seeds `from .. to` of `config` varying `vary`
  * (`noise`, `excitation` or `both`), as `{solves, labels, poleCounts, indices, failedRuns,
  * data: Float64Array}` (see [`crate::studies::Outcomes`]).
@@ -343,6 +350,7 @@ export interface InitOutput {
     readonly paperTable: () => [number, number, number];
     readonly parsePoles: (a: number, b: number, c: number, d: number, e: number) => [number, number, number];
     readonly presets: () => [number, number, number];
+    readonly robotPresets: (a: any) => [number, number, number];
     readonly runSeeds: (a: any, b: number, c: number, d: number, e: number) => [number, number, number];
     readonly start: () => void;
     readonly sweepChunk: (a: any, b: number, c: number, d: number, e: number, f: number, g: number) => [number, number, number];

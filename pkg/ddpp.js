@@ -830,6 +830,21 @@ export function presets() {
 }
 
 /**
+ * The robot's parameters and presets as the page offers them, for `config`'s sampling period,
+ * nominal divisor and initial gain: `{parameters: [{key, symbol, name, unit}], presets: [{id,
+ * label, description, robot, initialGain, gainSource, trueSpectralRadius}]}`.
+ * @param {any} config
+ * @returns {any}
+ */
+export function robotPresets(config) {
+    const ret = wasm.robotPresets(config);
+    if (ret[2]) {
+        throw takeFromExternrefTable0(ret[1]);
+    }
+    return takeFromExternrefTable0(ret[0]);
+}
+
+/**
  * One worker's share of a Monte Carlo study: seeds `from .. to` of `config` varying `vary`
  * (`noise`, `excitation` or `both`), as `{solves, labels, poleCounts, indices, failedRuns,
  * data: Float64Array}` (see [`crate::studies::Outcomes`]).

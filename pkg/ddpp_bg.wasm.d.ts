@@ -41,6 +41,7 @@ export const ownSettings: () => [number, number, number];
 export const paperTable: () => [number, number, number];
 export const parsePoles: (a: number, b: number, c: number, d: number, e: number) => [number, number, number];
 export const presets: () => [number, number, number];
+export const robotPresets: (a: any) => [number, number, number];
 export const runSeeds: (a: any, b: number, c: number, d: number, e: number) => [number, number, number];
 export const start: () => void;
 export const sweepChunk: (a: any, b: number, c: number, d: number, e: number, f: number, g: number) => [number, number, number];
