@@ -935,7 +935,7 @@ fn robot_setting(base: &Config, p: crate::robot::RobotPreset) -> Result<RobotSet
         (base.initial_gain.clone(), "config", truth)
     } else {
         let stored = PRESET_GAINS.iter().find(|(id, _, _)| *id == p.id).map(|(_, g1, g2)| PerSubsystem { sub1: g1.to_vec(), sub2: g2.to_vec() });
-        let designed_for = base.sampling_period == 0.1 && base.nominal_inertia_divisor == 1.1;
+        let designed_for = (base.sampling_period - 0.1).abs() < 1e-12 && (base.nominal_inertia_divisor - 1.1).abs() < 1e-12;
         let gain = stored.filter(|_| designed_for).ok_or_else(|| {
             Error::invalid(
                 "initialGain",
