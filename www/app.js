@@ -20,6 +20,7 @@ import { attachStudies } from './studyui.js';
 import { attachPlant } from './plant.js';
 import { attachLesson, isLessonHash } from './lesson.js';
 import { byId, drawIfChanged } from './ui.js';
+import { buildRobotParams, syncRobotPreset, renderRobotModels } from './robotparams.js';
 
 const HASH_DELAY = 250;
 
@@ -278,6 +279,7 @@ function renderAll(force = false) {
   renderDiagnostics(byId('diagnostics'), byId('warnings'), r);
   byId('model-label').textContent = `${r.selected} solve`;
   renderRigNote(byId('rig-note'), c, r);
+  renderRobotModels(r, c);
   state.studies?.refresh();
   state.studies?.draw(force);
   state.plant?.draw(force);
@@ -414,6 +416,7 @@ function loadConfig(config, presetId) {
   state.modifiedFrom = null;
   clearErrors();
   fillForm(config);
+  syncRobotPreset();
   updatePresetUi();
   scheduleRun();
 }
@@ -671,6 +674,7 @@ export function start(api, reload) {
     state.lab = new api.Lab();
     byId('version').textContent = `v${api.version()}`;
     buildNoiseGrid();
+    buildRobotParams(api, state.defaults);
     buildPresetButtons();
     attachListeners();
     attachFigureTools();

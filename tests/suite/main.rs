@@ -25,6 +25,7 @@ mod plant;
 mod report;
 mod rig;
 mod robot;
+mod robot_presets;
 mod robustness;
 mod stability;
 mod studies;
