@@ -14,11 +14,19 @@ const isExplicit = () => byId('target-kind').value === 'explicit';
 
 /** Every control that edits the configuration: element id, field path, kind and its parameters (built once the module's schema is there: a σ per state). */
 export function fields() {
-  fieldList ??= Object.freeze(buildFields());
+  fieldList ??= Object.freeze([...buildFields(), ...extraFields]);
   return fieldList;
 }
 
 let fieldList = null;
+/** Controls built at start from the module (the robot's parameters: robotparams.js). */
+const extraFields = [];
+
+/** Adds controls built from the module at start ({id, path, kind}); a path already there is skipped. */
+export function addFields(list) {
+  for (const f of list) if (!extraFields.some((x) => x.path === f.path)) extraFields.push(Object.freeze({ ...f }));
+  fieldList = null;
+}
 
 function buildFields() {
   return [

@@ -4,12 +4,11 @@
 // open-loop poles and input matrix beside the nominal model's, from the result on screen.
 // Built with DOM calls only: no markup from strings.
 
-import { FIELDS } from './form.js';
-import { STATES } from './figures.js';
+import { addFields } from './form.js';
+import { schema } from './schema.js';
 import { fmt, fmtComplex, vectorText } from './format.js';
 
-const byId = (id) => document.getElementById(id);
-const SUBSYSTEM_STATES = [[0, 1, 2, 3], [4, 5]];
+import { byId } from './ui.js';
 
 /** What the module said about the robot: {parameters: [{key, symbol, name, unit}], presets: [...]}. */
 let info = { parameters: [], presets: [] };
@@ -24,7 +23,7 @@ function el(tag, className, text) {
 
 /**
  * Builds one input per robot parameter and the presets select, and adds the parameters to the
- * form's FIELDS (so they are filled, read, linked and shown with their errors like every other
+ * form's fields (form.js addFields: so they are filled, read, linked and shown with their errors like every other
  * control). `config` gives the sampling period, divisor and gain the presets are worked out for.
  */
 export function buildRobotParams(api, config) {
@@ -45,9 +44,7 @@ export function buildRobotParams(api, config) {
     wrap.append(label, input, error);
     return wrap;
   }));
-  for (const p of info.parameters) {
-    if (!FIELDS.some((f) => f.path === `robot.${p.key}`)) FIELDS.push({ id: `robot-${p.key}`, path: `robot.${p.key}`, kind: 'number' });
-  }
+  addFields(info.parameters.map((p) => ({ id: `robot-${p.key}`, path: `robot.${p.key}`, kind: 'number' })));
   const select = byId('robot-preset');
   const custom = el('option', '', 'custom (edited)');
   custom.value = '';
@@ -130,9 +127,10 @@ export function renderRobotModels(result, config) {
       fmtComplex(z), fmtComplex(continuousPole(z, h)),
       nominal[i] ? fmtComplex(nominal[i]) : '–', nominal[i] ? fmtComplex(continuousPole(nominal[i], h)) : '–',
     ]);
-    SUBSYSTEM_STATES[s].forEach((k, i) => {
-      const unit = `${STATES[k].unit}/V`;
-      rows.push([`B: ${STATES[k].name} (${unit})`, fmt(sub.trueModel.b[i][0]), '', fmt(sub.nominalModel.b[i][0]), '']);
+    const { states, subsystems } = schema();
+    subsystems[s].forEach((k, i) => {
+      const unit = `${states[k].unit}/V`;
+      rows.push([`B: ${states[k].name} (${unit})`, fmt(sub.trueModel.b[i][0]), '', fmt(sub.nominalModel.b[i][0]), '']);
     });
     const t = table(`Subsystem ${s + 1}: open-loop poles and input matrix B`, ['', 'true z', 'true s (1/s)', 'nominal z', 'nominal s (1/s)'], rows);
     t.id = `robot-models-sub${s + 1}`;

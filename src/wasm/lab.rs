@@ -577,13 +577,16 @@ impl Default for PageLab {
 // The own-data module (in the page's own-data worker) computes its charts as specifications
 // (`crate::figures::spec`); the page draws them here, with the same chart code as every figure.
 
-/// A chart specification from JavaScript: an object, or its JSON text (read by serde_json in one
-/// pass: a chart of 40 000 numbers crosses ~10× faster as text than element by element).
+/// A chart specification from JavaScript: an object, or its JSON text (a large chart crosses
+/// faster as text than element by element). Text is read into a `serde_json::Value` first, so
+/// that the chart types are deserialised by one deserialiser (the value's) in this
+/// size-budgeted module, not also by serde_json's text deserialiser.
 fn chart_from_js(spec: JsValue) -> Result<crate::figures::spec::Chart, JsValue> {
-    let read = match spec.as_string() {
-        Some(text) => serde_json::from_str(&text),
-        None => serde_json::from_value(value_from_js(spec, "chart")?),
+    let value = match spec.as_string() {
+        Some(text) => serde_json::from_str::<serde_json::Value>(&text).map_err(|e| refuse("chart", format!("is not valid: {e}")))?,
+        None => value_from_js(spec, "chart")?,
     };
+    let read = serde_json::from_value(value);
     let chart: crate::figures::spec::Chart = read.map_err(|e| refuse("chart", format!("is not valid: {e}")))?;
     chart.check().map_err(|e: String| refuse("chart", e.strip_prefix("chart ").unwrap_or(&e).to_string()))?;
     Ok(chart)
