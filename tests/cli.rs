@@ -571,7 +571,8 @@ fn help_and_version_go_to_standard_output_with_status_0() {
     // The help lists every command with its one-line summary, and wraps its text at 100 columns
     // whatever the terminal (clap does not wrap the usage line).
     let (_, out, _) = ddpp(&["--help"], None);
-    assert!(out.contains("  identify     F, T, A, B of a recorded experiment") && out.contains("  completions  Print a shell completion script"), "{out}");
+    let summary = |command: &str, text: &str| out.lines().any(|l| l.trim_start().strip_prefix(command).is_some_and(|rest| rest.starts_with(' ') && rest.trim_start().starts_with(text)));
+    assert!(summary("identify", "F, T, A, B of a recorded experiment") && summary("completions", "Print a shell completion script"), "{out}");
     for command in ["", "identify", "sweep", "lqr"] {
         let args: Vec<&str> = [command, "--help"].into_iter().filter(|a| !a.is_empty()).collect();
         let (_, out, _) = ddpp(&args, None);
