@@ -254,14 +254,27 @@ impl RowData {
         self.order
     }
 
+    /// Rows `start..end` (`start < end ≤ L`) as a matrix of their own, copied a column slice at
+    /// a time (all of them: the matrix itself).
+    fn copy_rows(&self, start: usize, end: usize) -> DMatrix<f64> {
+        let l = self.d.nrows();
+        if start == 0 && end == l {
+            return self.d.clone();
+        }
+        let mut out = Vec::with_capacity((end - start) * self.d.ncols());
+        for column in self.d.as_slice().chunks_exact(l.max(1)) {
+            out.extend_from_slice(&column[start..end]);
+        }
+        DMatrix::from_vec(end - start, self.d.ncols(), out)
+    }
+
     /// The factor of rows `range` (clamped to the data); `iv_floor`: the first row an
     /// instrument may come from (`None`: no instrumental sums).
     pub fn chunk(&self, range: std::ops::Range<usize>, iv_floor: Option<usize>) -> Chunk {
         let end = range.end.min(self.rows());
         let start = range.start.min(end);
         let p = self.d.ncols();
-        let block = self.d.rows(start, end - start);
-        let r = if end > start { block.into_owned().qr().r() } else { DMatrix::zeros(0, p) };
+        let r = if end > start { self.copy_rows(start, end).qr().r() } else { DMatrix::zeros(0, p) };
         let (iv, iv_rows) = match iv_floor {
             None => (None, 0),
             Some(floor) => {
@@ -432,6 +445,22 @@ mod tests {
         let gram = whole.transpose() * whole;
         let err = (r.transpose() * &r - &gram).norm() / gram.norm();
         assert!(err < 1e-13, "{err}");
+    }
+
+    #[test]
+    fn a_chunk_factors_exactly_the_rows_of_its_range() {
+        let seg = data(3, 2, 60, 5);
+        let rows = RowData::new(&seg, 3, 1).unwrap();
+        let whole = rows.matrix();
+        let l = rows.rows();
+        for (start, end) in [(0, l), (0, 20), (17, 18), (20, l), (5, 41)] {
+            // The factor of the rows copied out of the matrix, bit for bit.
+            let expected = whole.rows(start, end - start).into_owned().qr().r();
+            assert_eq!(rows.chunk(start..end, None).r, expected, "rows {start}..{end}");
+        }
+        // A range past the end is clamped; an empty one has no rows.
+        assert_eq!(rows.chunk(30..l + 9, None).r, whole.rows(30, l - 30).into_owned().qr().r());
+        assert_eq!(rows.chunk(l..l + 3, None).r.nrows(), 0);
     }
 
     #[test]
