@@ -17,7 +17,21 @@ pub fn moving_mean_into(x: &[f64], order: usize, out: &mut Vec<f64>) {
     }
     let scale = 1.0 / order as f64;
     if order <= 32 {
-        out.extend(x.windows(order).map(|w| w.iter().sum::<f64>() * scale));
+        // Output j is `(((0 + x_j) + x_{j+1}) + …) · scale`, the additions in the order of
+        // `x[j..j + order].iter().sum()` from the same zero, done one shifted slice at a time.
+        let len = x.len() - order + 1;
+        let base = out.len();
+        let zero: f64 = std::iter::empty::<f64>().sum();
+        out.resize(base + len, zero);
+        let sums = &mut out[base..];
+        for i in 0..order {
+            for (o, v) in sums.iter_mut().zip(&x[i..i + len]) {
+                *o += v;
+            }
+        }
+        for o in sums.iter_mut() {
+            *o *= scale;
+        }
         return;
     }
     let mut sum = 0.0;
@@ -105,6 +119,34 @@ mod tests {
         for j in 0..phi.ncols() {
             assert!((phi.column(j).sum() - 1.0).abs() < 1e-15);
         }
+    }
+
+    #[test]
+    fn short_moving_means_equal_the_window_sums_bit_for_bit() {
+        // Each window summed by `iter().sum()` and scaled, as the definition reads, on random
+        // data of mixed magnitudes (seed 16): the values must agree to 0 ulp.
+        let mut rng = crate::rng::Rng::new(16);
+        for len in [1, 2, 7, 33, 250] {
+            let x: Vec<f64> = (0..len).map(|i| rng.normal() * 10f64.powi((i % 7) as i32 - 3)).collect();
+            for order in 1..=32.min(len) {
+                let scale = 1.0 / order as f64;
+                let expected: Vec<f64> = x.windows(order).map(|w| w.iter().sum::<f64>() * scale).collect();
+                // The means are appended after what `out` already holds.
+                let mut out = vec![5.0];
+                moving_mean_into(&x, order, &mut out);
+                assert_eq!(out[0], 5.0);
+                assert_eq!(out.len(), 1 + len - order + 1);
+                for (j, (a, b)) in out[1..].iter().zip(&expected).enumerate() {
+                    assert_eq!(a.to_bits(), b.to_bits(), "N = {len}, M = {order}, j = {j}: {a} vs {b}");
+                }
+            }
+        }
+        // Signed zeros as `sum` gives them (its starting zero decides the sign).
+        let zeros = [-0.0, -0.0, -0.0];
+        let mut out = Vec::new();
+        moving_mean_into(&zeros, 2, &mut out);
+        let expected = zeros.iter().take(2).sum::<f64>() * 0.5;
+        assert!(out.iter().all(|v| v.to_bits() == expected.to_bits()));
     }
 
     #[test]
