@@ -119,7 +119,7 @@ pub fn check_prefilter_order(field: &str, order: usize, transitions: usize) -> R
 /// # Errors
 /// [`Error::Invalid`] on `field`.
 pub fn check_finite(a: &DMatrix<f64>, field: &str) -> Result<()> {
-    if let Some(pos) = a.iter().position(|x| !x.is_finite()) {
+    if let Some(pos) = a.as_slice().iter().position(|x| !x.is_finite()) {
         let (r, c) = (pos % a.nrows(), pos / a.nrows());
         return Err(Error::invalid(field, format!("has a non-finite value ({}) at row {r}, column {c}", Num(a[(r, c)]))));
     }

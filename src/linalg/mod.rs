@@ -48,7 +48,7 @@ pub fn vec(a: &DMatrix<f64>) -> DVector<f64> {
 
 /// True when every entry is finite.
 pub fn all_finite(a: &DMatrix<f64>) -> bool {
-    a.iter().all(|x| x.is_finite())
+    a.as_slice().iter().all(|x| x.is_finite())
 }
 
 /// Coefficients `[1, a_1, …, a_n]` of the monic polynomial `Π (z − p_j)`.
