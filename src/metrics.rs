@@ -83,6 +83,16 @@ pub struct Poles {
 /// # Errors
 /// As [`metrics`].
 pub fn metrics_and_poles(a: &DMatrix<f64>, b: &DMatrix<f64>, f: &DMatrix<f64>, a_hat: &DMatrix<f64>, b_hat: &DMatrix<f64>, poles: &[C64], h: f64) -> Result<(Metrics, Poles)> {
+    metrics_given_true_poles(a, &eigenvalues(a)?, b, f, a_hat, b_hat, poles, h)
+}
+
+/// As [`metrics_and_poles`], with `true_poles = eig(A)` given (the caller computes them once for
+/// every solve on the same plant).
+///
+/// # Errors
+/// As [`metrics`].
+#[allow(clippy::too_many_arguments)]
+pub fn metrics_given_true_poles(a: &DMatrix<f64>, true_poles: &[C64], b: &DMatrix<f64>, f: &DMatrix<f64>, a_hat: &DMatrix<f64>, b_hat: &DMatrix<f64>, poles: &[C64], h: f64) -> Result<(Metrics, Poles)> {
     let closed = eigenvalues(&(a + b * f))?;
     let model_poles = eigenvalues(a_hat)?;
     let sum = impulse_sum_of_squares(a, b, a_hat, b_hat);
@@ -90,7 +100,7 @@ pub fn metrics_and_poles(a: &DMatrix<f64>, b: &DMatrix<f64>, f: &DMatrix<f64>, a
         pole_error: max_sorted_distance(&closed, poles), // eq. (65)
         a_error: (a - a_hat).norm(),                     // eq. (66)
         b_error: (b - b_hat).norm(),
-        model_pole_error: max_sorted_distance(&eigenvalues(a)?, &model_poles), // eq. (67)
+        model_pole_error: max_sorted_distance(true_poles, &model_poles), // eq. (67)
         impulse_error: sum.sqrt() / h,
         impulse_error_eq68: sum, // eq. (68) literally
     };

@@ -12,7 +12,7 @@ use crate::config::{rows_of, Config, ExcitationConfig, Feedback, MeasurementConf
 use crate::design::place_multi;
 use crate::error::{Error, Result, Sig};
 use crate::linalg::eigenvalues;
-use crate::metrics::{metrics, metrics_and_poles, Metrics};
+use crate::metrics::{metrics_given_true_poles, Metrics};
 use crate::robot::{discrete_models, LinearModel, SUBSYSTEM_STATES};
 use crate::estimators::{label, OrderData, Suite};
 use crate::informativity::assess_window;
@@ -93,6 +93,7 @@ fn analyse(
         let (x0, u0) = window_data(measured, &traj.inputs, s, w.start, w.length);
         let (ad, bd) = &models.target[s];
         let truth = &models.truth[s];
+        let true_poles = eigenvalues(&truth.a)?;
         let nominal = &models.nominal[s];
         let poles = pairs(&v.poles[s]);
         let key = |id: SolveId| ReportKey { sub: s, method: id.method, order: id.prefilter_order, start: w.start, length: w.length, ad: ad.clone(), bd: bd.clone(), poles: poles.clone() };
@@ -100,7 +101,7 @@ fn analyse(
         // (changing M reruns TLS+PF and 2-step+PF only).
         let missing: Vec<SolveId> = ids.iter().copied().filter(|&id| !reports.iter().any(|r| r.key == key(id))).collect();
         if !missing.is_empty() {
-            let judge = Judge { truth, h, rig: rig.map(|p| p[s]) };
+            let judge = Judge { truth, true_poles: &true_poles, h, rig: rig.map(|p| p[s]) };
             let fresh = solve_fresh(v, s, &missing, (&x0, &u0), (ad, bd), &judge, !lean.metrics_only);
             reports.extend(missing.iter().zip(fresh).map(|(&id, report)| CachedReport { key: key(id), report, used: false }));
         }
@@ -135,7 +136,7 @@ fn analyse(
                 Sig(r, 3)
             ));
         }
-        let initial = metrics(&truth.a, &truth.b, &v.initial_gain[s], &nominal.a, &nominal.b, &v.poles[s], h).map_err(|e| match e {
+        let (initial, initial_poles) = metrics_given_true_poles(&truth.a, &true_poles, &truth.b, &v.initial_gain[s], &nominal.a, &nominal.b, &v.poles[s], h).map_err(|e| match e {
             Error::Numerical(_) => Error::invalid(
                 "robot",
                 "parameters give a model so unstable that the Table 2 metrics of the nominal model overflow; check the masses, lengths and samplingPeriod",
@@ -146,9 +147,9 @@ fn analyse(
             name: format!("sub{}", s + 1),
             states: SUBSYSTEM_STATES[s].to_vec(),
             desired_poles: pairs(&v.poles[s]),
-            initial_poles: pairs(&eigenvalues(&(&truth.a + &truth.b * &v.initial_gain[s]))?),
+            initial_poles: pairs(&initial_poles.closed_loop),
             initial_rig_spectral_radius,
-            true_poles: pairs(&eigenvalues(&truth.a)?),
+            true_poles: pairs(&true_poles),
             true_model: MatrixPair { a: rows_of(&truth.a), b: rows_of(&truth.b) },
             nominal_model: MatrixPair { a: rows_of(&nominal.a), b: rows_of(&nominal.b) },
             target: MatrixPair { a: rows_of(ad), b: rows_of(bd) },
@@ -311,7 +312,7 @@ fn solve_fresh(
         .into_iter()
         .map(|solved| {
             let result = solved.result.and_then(|sol| {
-                let met = metrics_and_poles(&truth.a, &truth.b, &sol.f, &sol.a, &sol.b, &v.poles[s], judge.h)?;
+                let met = metrics_given_true_poles(&truth.a, judge.true_poles, &truth.b, &sol.f, &sol.a, &sol.b, &v.poles[s], judge.h)?;
                 Ok((sol, met))
             });
             solve_report(solved.method, solved.order, result, judge)
@@ -323,6 +324,8 @@ fn solve_fresh(
 /// velocity) pairs the rig differences.
 struct Judge<'a> {
     truth: &'a LinearModel,
+    /// `eig(A)` of the true model.
+    true_poles: &'a [crate::linalg::C64],
     h: f64,
     rig: Option<&'a [(usize, usize)]>,
 }
