@@ -1,7 +1,7 @@
 //! The checked singular value decomposition: nalgebra's Golub–Kahan result verified for
 //! orthogonality and residual, with a one-sided Jacobi fallback \[DV92\].
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 
 use super::{all_finite, descending_order};
 use crate::error::{Error, Result};
@@ -114,17 +114,41 @@ pub fn svd_is_valid(a: &DMatrix<f64>, d: &Svd) -> bool {
     }
     let tol = 1e-11;
     let scale = a.norm().max(f64::MIN_POSITIVE);
-    let sig = DMatrix::from_diagonal(&DVector::from_vec(d.s.clone()));
-    if (&d.u * &sig * d.v.transpose() - a).norm() > tol * scale {
+    // The residual ‖UΣVᵀ − A‖_F: UΣ by scaling the columns of U, then A − (UΣ)Vᵀ in one product.
+    let mut us = d.u.clone();
+    for (j, s) in d.s.iter().enumerate() {
+        us.column_mut(j).scale_mut(*s);
+    }
+    let vt = d.v.transpose();
+    let mut residual = a.clone();
+    residual.gemm(-1.0, &us, &vt, 1.0);
+    if residual.norm() > tol * scale {
         return false;
     }
-    if (d.v.transpose() * &d.v - DMatrix::<f64>::identity(k, k)).norm() > tol * k as f64 {
+    if off_identity(&(&vt * &d.v)) > tol * k as f64 {
         return false;
     }
     let smax = d.s.first().copied().unwrap_or(0.0);
     let live: Vec<usize> = (0..k).filter(|&i| d.s[i] > 1e-13 * smax).collect();
-    let ul = DMatrix::from_fn(a.nrows(), live.len(), |r, c| d.u[(r, live[c])]);
-    (ul.transpose() * &ul - DMatrix::<f64>::identity(live.len(), live.len())).norm() <= tol * k as f64
+    let gram = if live.len() == k {
+        d.u.transpose() * &d.u
+    } else {
+        let ul = DMatrix::from_fn(a.nrows(), live.len(), |r, c| d.u[(r, live[c])]);
+        ul.transpose() * &ul
+    };
+    off_identity(&gram) <= tol * k as f64
+}
+
+/// `‖G − I‖_F` of a square `g`, without forming `I`.
+fn off_identity(g: &DMatrix<f64>) -> f64 {
+    let mut sum = 0.0;
+    for j in 0..g.ncols() {
+        for (i, x) in g.column(j).iter().enumerate() {
+            let e = x - if i == j { 1.0 } else { 0.0 };
+            sum += e * e;
+        }
+    }
+    sum.sqrt()
 }
 
 /// Singular value decomposition by one-sided Jacobi rotations (the verified fallback of
@@ -221,6 +245,7 @@ pub fn svd_jacobi(a: &DMatrix<f64>) -> Result<Svd> {
 mod tests {
     use super::*;
     use super::super::pseudo_random_matrix;
+    use nalgebra::DVector;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
@@ -258,6 +283,37 @@ mod tests {
         for (got, want) in d.s.iter().zip(want) {
             assert!((got - want).abs() < 1e-12 * 1e3, "{got} vs {want}");
         }
+    }
+
+    #[test]
+    fn the_check_refuses_factors_off_orthonormal_but_ignores_u_of_zero_values() {
+        // Rank 2, 5 × 4: two singular values are zero.
+        let want = [3.0, 0.5, 0.0, 0.0];
+        let q1 = pseudo_random_matrix(5, 4, 61).qr().q();
+        let q2 = pseudo_random_matrix(4, 4, 62).qr().q();
+        let a = &q1 * DMatrix::from_diagonal(&DVector::from_row_slice(&want)) * q2.transpose();
+        let good = Svd { u: q1.clone(), s: want.to_vec(), v: q2.clone() };
+        assert!(svd_is_valid(&a, &good));
+        // Columns of U belonging to zero values are free.
+        let mut free = good.clone();
+        free.u.column_mut(3).fill(0.0);
+        assert!(svd_is_valid(&a, &free));
+        // A live column of U (or of V) stretched by 1 + 1e-9, its value shrunk to keep UΣVᵀ:
+        // the residual stays ~1e-16, the Gram matrix is 2e-9 off the identity.
+        let stretch = 1.0 + 1e-9;
+        let mut u_off = good.clone();
+        u_off.u.column_mut(1).scale_mut(stretch);
+        u_off.s[1] /= stretch;
+        assert!((&u_off.u * DMatrix::from_diagonal(&DVector::from_row_slice(&u_off.s)) * u_off.v.transpose() - &a).norm() < 1e-14);
+        assert!(!svd_is_valid(&a, &u_off));
+        let mut v_off = good.clone();
+        v_off.v.column_mut(0).scale_mut(stretch);
+        v_off.s[0] /= stretch;
+        assert!(!svd_is_valid(&a, &v_off));
+        // Orthonormal factors with a wrong value: the residual refuses it.
+        let mut s_off = good.clone();
+        s_off.s[1] = 0.5 + 1e-9;
+        assert!(!svd_is_valid(&a, &s_off));
     }
 
     #[test]
