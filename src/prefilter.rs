@@ -134,7 +134,7 @@ mod tests {
                 // The means are appended after what `out` already holds.
                 let mut out = vec![5.0];
                 moving_mean_into(&x, order, &mut out);
-                assert_eq!(out[0], 5.0);
+                assert_eq!(out[0].to_bits(), 5.0f64.to_bits());
                 assert_eq!(out.len(), 1 + len - order + 1);
                 for (j, (a, b)) in out[1..].iter().zip(&expected).enumerate() {
                     assert_eq!(a.to_bits(), b.to_bits(), "N = {len}, M = {order}, j = {j}: {a} vs {b}");
