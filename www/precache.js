@@ -1,7 +1,7 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "3e8a2325069275f8",
+  version: "61af60c4ef318ecb",
   stamp: "95a028435d865a84",
   files: [
     ["www/app.js", "f643b8e492c0ecd799b539bd288f2df059fda3d697d8fe10cabe8e78175c103f"],
@@ -51,7 +51,7 @@ self.DDPP_PRECACHE = {
     ["www/scrollregions.js", "1012da17498918d5421828488268b1d19a44f22053faf9d9bc1809eed71a9e9f"],
     ["www/studies.js", "024cc192810fb7057e4a3ca6e528ad5c78e3ec329237cdadbce86a6a23cce5b9"],
     ["www/studyui.js", "8f3faf6844598e7248416a03ef3cb0add5bf1f647e4f1519cee315af7e5d26c9"],
-    ["www/style.css", "9ee5a8ef346f6ed77348d627d100b984a7db36057a34d207963016ced1a2be77"],
+    ["www/style.css", "7eb1208b0e85cd2c33b2812a84a0a8df48776c38a89e45727962268866a82647"],
     ["www/tables.js", "b47c7c2893589d42abc0efc63a1f77ed7d6856244d826128470f04a9e19a76c6"],
     ["www/tabs.js", "95d6d27589523baa1c2e06bb14be79dd7e10b0925aff188fbd39b410e3d3785f"],
     ["www/testhooks.js", "d743cae958e4c02c1cc29bd8e16c7c01ff53b3a87bf0472e70c8b5ee0d6d3ca6"],

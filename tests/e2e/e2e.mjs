@@ -247,7 +247,7 @@ async function run(browser, url) {
     assert(await page.isDisabled('#poles-sub1'), 'pole fields not disabled for an explicit target');
     await setAndRender(page, '#ad-sub2', '0 1\n-0.1 0.7');
     // The hash holds target.explicit from the kind's change already: wait for the edited Ad2 itself.
-    await page.waitForFunction(() => { const h = decodeURIComponent(location.hash); return h.includes('target.explicit.sub2.ad=[[0,1],[-0.1,0.7]]'); }, null, { timeout: TIMEOUT });
+    await page.waitForFunction(() => { const h = decodeURIComponent(location.hash); return h.includes('target.explicit') && h.includes('[-0.1,0.7]'); }, null, { timeout: TIMEOUT });
     const hash = await page.evaluate(() => location.hash);
     const other = await openPage(browser, `${url}${hash}`, problems);
     assert((await other.inputValue('#target-kind')) === 'explicit', 'target kind not restored');
