@@ -1,5 +1,5 @@
 //! Lessons: an ordered list of steps through the page, for a lecture (`docs/lessons.md` has the
-//! format and `www/lessons/` the built-in lesson and an example).
+//! format; the page serves the built-in lesson and an example as JSON files beside it).
 //!
 //! Each step has a setting in the URL-state form ([`crate::urlstate`]), the results tab and
 //! panels to show, a caption, an optional highlight (a Table 2 cell, a desired pole, a curve),

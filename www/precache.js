@@ -1,8 +1,8 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "61af60c4ef318ecb",
-  stamp: "95a028435d865a84",
+  version: "71709bf0e84b66b5",
+  stamp: "fbfcc4120f41f365",
   files: [
     ["www/app.js", "f643b8e492c0ecd799b539bd288f2df059fda3d697d8fe10cabe8e78175c103f"],
     ["www/embed.js", "3944d5f202be163bee70e069d13c582e295dd2c30ea0696453b0e9cbfe16456a"],
@@ -51,7 +51,7 @@ self.DDPP_PRECACHE = {
     ["www/scrollregions.js", "1012da17498918d5421828488268b1d19a44f22053faf9d9bc1809eed71a9e9f"],
     ["www/studies.js", "024cc192810fb7057e4a3ca6e528ad5c78e3ec329237cdadbce86a6a23cce5b9"],
     ["www/studyui.js", "8f3faf6844598e7248416a03ef3cb0add5bf1f647e4f1519cee315af7e5d26c9"],
-    ["www/style.css", "7eb1208b0e85cd2c33b2812a84a0a8df48776c38a89e45727962268866a82647"],
+    ["www/style.css", "202a6b70d8be93b475bfa41e306c706971b0e1642b0c9018fa4c13011a72da93"],
     ["www/tables.js", "b47c7c2893589d42abc0efc63a1f77ed7d6856244d826128470f04a9e19a76c6"],
     ["www/tabs.js", "95d6d27589523baa1c2e06bb14be79dd7e10b0925aff188fbd39b410e3d3785f"],
     ["www/testhooks.js", "d743cae958e4c02c1cc29bd8e16c7c01ff53b3a87bf0472e70c8b5ee0d6d3ca6"],
@@ -60,10 +60,10 @@ self.DDPP_PRECACHE = {
     ["www/wire.js", "1f5a9e2b7d5a1f565aa783d0c320f9e4b03674bc8a12a0a5a9f83715556ea9ab"],
     ["www/worker.js", "dd3a6775dd29838682b701dd91bb7e3c82b253accf25e4bdaf044e1b020405ee"],
     ["pkg/ddpp.js", "99d9f29f449c37611bb438971ef46bb614953c020ba02dae77b8e0448eaa80ae"],
-    ["pkg/ddpp_bg.wasm", "258ab93e21333f7c4504f35c5779688bba1bc7cef7455b36fa6b502561d5ef1f"],
+    ["pkg/ddpp_bg.wasm", "eb7d9b814a870b0a7d503a36e5a7ab25640501e4bf8ac94c368a01c8850f483c"],
   ],
   lazy: [
     ["pkg/ddpp_own.js", "023ff59d7f5b00c6760f184d8e4bc6a94f084415a75befc4a4427888eee108c2"],
-    ["pkg/ddpp_own_bg.wasm", "6719bc694f4003e0a8c7dd56cab84a73da3e3c6eb9d591a299996bf412e4bfe1"],
+    ["pkg/ddpp_own_bg.wasm", "a4d5b7f93112a2da7e81559f4b3de6335a6502055807878bae8231de89d13ae7"],
   ],
 };
