@@ -2,7 +2,7 @@
 // animation frame), keeps the last good result on screen when an input is wrong, and keeps the
 // configuration in the URL hash.
 
-import { drawPoleMap, drawPanel, drawMessage, drawn } from './figures.js';
+import { drawPoleMap, drawPanel, drawMessage, drawn, shownText } from './figures.js';
 import { attachPoleInteraction, attachCrosshair, polesText } from './interact.js';
 import { exportPng, exportSvg, exportCsv, exportJson } from './exports.js';
 import { exportReport } from './report.js';
@@ -638,7 +638,9 @@ function exposeHooks() {
     /** Where the figure on canvas `id` put its data ({layout, dpr, kind, index}), for tests. */
     figure: (id) => {
       const d = drawn.get(byId(id));
-      return d ? JSON.parse(JSON.stringify(d)) : null;
+      if (d) return JSON.parse(JSON.stringify(d));
+      const text = shownText.get(byId(id));
+      return text === undefined ? null : { kind: 'message', text };
     },
     /** Selects a results tab by its panel id ('panel-signals', …). */
     showTab: (id) => state.tabs.select(id),

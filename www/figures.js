@@ -47,8 +47,12 @@ export function drawPanel(lab, canvas, kind, index) {
   return layout;
 }
 
+/** The text a canvas shows in place of a figure (drawMessage), for the test hooks' figure(). */
+export const shownText = new WeakMap();
+
 /** Writes a centred message on a canvas (before the first result). */
 export function drawMessage(canvas, text) {
+  shownText.set(canvas, text);
   sizeCanvas(canvas);
   const ctx = canvas.getContext('2d');
   const dpr = window.devicePixelRatio || 1;

@@ -357,7 +357,7 @@ function drawRobot(force) {
   if (!host.result() || (state.source !== 'experiment' && !state.fresh)) return;
   const [source, run] = sourceParts();
   const at = state.playing ? state.clock / period() : state.row;
-  drawCanvas(canvas, `${state.version}|${host.result().selected}|${JSON.stringify(host.config())}|${state.source}|${at}`, force, (dpr) => ({ layout: host.lab().drawRobot(canvas, source, run, at, dpr), kind: 'robot', index: '' }));
+  drawCanvas(canvas, `${state.version}|${host.result().selected}|${JSON.stringify(host.config())}|${state.source}|${at}`, force, (dpr) => ({ layout: host.lab().drawRobot(canvas, source, run, at, dpr), kind: 'robot', index: '', frame: `${state.source}@${at}` }));
 }
 
 // ---- animation ----

@@ -1,15 +1,15 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "71709bf0e84b66b5",
+  version: "6150b82a52108e31",
   stamp: "fbfcc4120f41f365",
   files: [
-    ["www/app.js", "f643b8e492c0ecd799b539bd288f2df059fda3d697d8fe10cabe8e78175c103f"],
+    ["www/app.js", "0000ba760d38c2a2aeb29b6b556c4789cd91b917b81e9a0fee9e9ff8f873cbe9"],
     ["www/embed.js", "3944d5f202be163bee70e069d13c582e295dd2c30ea0696453b0e9cbfe16456a"],
     ["www/embedsize.js", "95d208f6a2c8660455f04c496f613c2376753cbdd8bb8d8b530ba2bd045ffbc2"],
     ["www/engine.js", "70f10ba90f158a9231cc23011fac32899d980644f96d805f0f3cb6b3ee3f5291"],
     ["www/exports.js", "e581b0b6b913859903c576c9e66e5843aa7e9be46dfc471fd3361e85b42d4cfc"],
-    ["www/figures.js", "fc717fcfac1c18d4225a6b7d962eb0bbd8216babedb4a398f20d2b32872f08a1"],
+    ["www/figures.js", "60325b94a53568197f420cbc425b982e7f6519e8f01d86121fb3db8cac454e7e"],
     ["www/form.js", "542c9d6c9d6e0d320648519ce44e34a345b058a71e7cb6f391b85c6fd80a0c82"],
     ["www/format.js", "554b999aa672a248ca14ef156a5ee55c2ba93b5326e4f0e7a55d2bccc0b0ceea"],
     ["www/glossary.js", "cddb021b360b21896eeb34070f3b9d64b18f8429c434ac08e7e12615a00bd0a4"],
@@ -31,7 +31,7 @@ self.DDPP_PRECACHE = {
     ["www/ownrunner.js", "7f6471750e5108c44efd382581128fbb4fa2a5a284638a48c8ec696db3af8337"],
     ["www/ownworker.js", "4ca34ccbdc57b8232f5d65eca1a645d604cec42bc6d33dd678d004717bae1974"],
     ["www/paths.js", "479727947eda43fbffea2d438187fd9197b3f35185da6a8243217d7c1d254145"],
-    ["www/plant.js", "87aecacc785ed9a587009b75be4b94c1be59632eb6993d7e2f7ab72343aa4a63"],
+    ["www/plant.js", "b86ac10a7275dbc7cddf94bb5fbf77bfe4e56c2f60d05a6f9b3cc07cbd0d2c60"],
     ["www/plantprotocol.js", "cf9671e5dec1a08337f5fa38acb3447991f1db44a13d6b085de88b8853ee8bb1"],
     ["www/plantrunner.js", "179e3a8be26e83e63c10850f2561d75e56364c2fcb3b8cedbafbd96c1884de7f"],
     ["www/plantworker.js", "354a755431997c45987546883b8b5f97a1fc3bb1b07534971f2cbc2d5a650754"],

@@ -27,6 +27,11 @@ function painted(page, id) {
   }, id);
 }
 
+/** What the canvas `id` shows, as the page recorded it: {kind, layout, index} of a figure, {kind: 'message', text}, or null. */
+function shows(page, id) {
+  return page.evaluate((cid) => window.ddpp.figure(cid), id);
+}
+
 /** The box of an element in the viewport. */
 function box(page, id) {
   return page.evaluate((eid) => {
@@ -59,7 +64,13 @@ export async function runWhatIf(browser, url) {
     page = await openPage(browser, url, problems, { width: 1400, height: 1000 });
     await page.click('#tab-studies');
     await settle(page);
-    for (const id of [...MC_CANVASES, 'fig-sweep-0-sub1']) assert(await painted(page, id), `${id} is blank`);
+    for (const [ids, press] of [[MC_CANVASES, 'Run Monte Carlo'], [['fig-sweep-0-sub1'], 'Run sweep']]) {
+      for (const id of ids) {
+        assert(await painted(page, id), `${id} is blank`);
+        const f = await shows(page, id);
+        assert(f?.kind === 'message' && f.text.includes(`press “${press}”`), `${id} shows ${JSON.stringify(f)}, not the placeholder saying to press ${press}`);
+      }
+    }
     assert(await page.isEnabled('#mc-run') && !(await page.isEnabled('#mc-cancel')), 'Run enabled, Cancel disabled before a study');
   });
   if (!page) return;
@@ -118,7 +129,10 @@ export async function runWhatIf(browser, url) {
     const worst = compareMedians(summary, cliMonteCarlo, NATIVE_TOLERANCE);
     assert(summary.seeds === 60 && summary.vary === 'both', 'seeds or vary differ');
     assert(/Monte Carlo done: 60 seeds in/.test(await page.textContent('#mc-status')), 'no done message');
-    for (const id of MC_CANVASES) assert(await painted(page, id), `${id} blank after the study`);
+    for (const id of MC_CANVASES) {
+      const f = await shows(page, id);
+      assert(f?.kind?.startsWith('montecarlo') && f.index === (id.endsWith('sub1') ? 1 : 2) && f.layout?.x.max > f.layout?.x.min, `${id} shows ${JSON.stringify(f)?.slice(0, 120)}, not the study's subsystem`);
+    }
     // the paper's × and this seed's dot are in the figure the page exports as SVG
     const svg = await page.evaluate(() => window.ddpp.studies.studies.montecarlo.acc.svg('montecarlo.svg', window.ddpp.lab));
     assert(svg.includes('paper (Table 2)') && svg.includes('this seed'), 'the Monte Carlo SVG lacks the paper and this-seed marks');
@@ -152,7 +166,8 @@ export async function runWhatIf(browser, url) {
     assert(summary.best === cliSweep.best, `best M ${summary.best} in the page, ${cliSweep.best} from the CLI`);
     const best = await page.textContent('#sweep-best');
     assert(best.includes(`M = ${cliSweep.best}`), `"${best}"`);
-    assert(await painted(page, 'fig-sweep-0-sub1'), 'the sweep figure is blank');
+    const sweepFigure = await shows(page, 'fig-sweep-0-sub1');
+    assert(sweepFigure?.kind?.startsWith('sweep-') && sweepFigure.layout.x.min <= 1 && sweepFigure.layout.x.max >= 8, `the sweep figure shows ${JSON.stringify(sweepFigure)?.slice(0, 160)}, not M = 1…8`);
     // The text alternative: one row per M, the CLI's TLS+PF median of δλ(Ad1), the best M marked.
     const rows = await page.$$eval('#sweep-table tbody tr', (trs) => trs.map((tr) => [...tr.children].map((c) => c.textContent)));
     const heads = await page.$$eval('#sweep-table thead th', (ths) => ths.map((t) => t.textContent));
@@ -206,7 +221,8 @@ export async function runWhatIf(browser, url) {
       assert(rows[i][2] === words, `${r.label}: "${rows[i][2]}", the CLI says ${words}`);
       assert(rows[i][5] === `${r.verdict.peakDeg.toPrecision(3)}°`, `${r.label}: peak ${rows[i][5]}`);
     });
-    assert(await painted(page, 'fig-plant-responses'), 'no responses drawn');
+    const responses = await shows(page, 'fig-plant-responses');
+    assert(responses?.layout.x.min <= 0 && responses.layout.x.max >= cliValidate.time[cliValidate.time.length - 1] * 0.99, `the responses' time axis ${JSON.stringify(responses?.layout.x)} does not span the CLI's horizon`);
     assert((await page.evaluate(() => window.ddpp.figure('fig-plant-responses')?.kind)) === 'validation', 'the responses canvas has no layout');
   });
 
@@ -302,7 +318,7 @@ export async function runWhatIf(browser, url) {
   });
 
   await check('what-if: the animation plays, pauses and scrubs, from the experiment and from a run on the plant', async () => {
-    assert(await painted(page, 'fig-robot'), 'no robot drawn');
+    assert((await shows(page, 'fig-robot'))?.frame?.startsWith('experiment@'), `the robot canvas shows ${JSON.stringify(await shows(page, 'fig-robot'))?.slice(0, 120)}, not the experiment`);
     await page.click('#anim-play');
     assert((await page.textContent('#anim-play')) === 'Pause', 'Play did not turn into Pause');
     await until(page, () => window.ddpp.plant.state.row >= 3).catch(async () => {
@@ -324,7 +340,7 @@ export async function runWhatIf(browser, url) {
     await page.selectOption('#anim-source', 'validation:1');
     const max = await page.$eval('#anim-scrub', (s) => Number(s.max));
     assert(max === cliValidate.time.length - 1, `the scrubber runs to ${max}, the validation has ${cliValidate.time.length} samples`);
-    assert(await painted(page, 'fig-robot'), 'no frame of the run on the plant');
+    await until(page, () => window.ddpp.figure('fig-robot')?.frame?.startsWith('validation:1@'));
   });
 
   await check('what-if: no console errors or page errors on the what-if tabs', async () => {
@@ -343,7 +359,7 @@ export async function runWhatIf(browser, url) {
     await until(p, () => document.querySelectorAll('#plant-table tbody tr').length > 0);
     assert(!(await p.isEnabled('#anim-play')), 'Play is enabled under reduced motion');
     assert(/Motion is reduced/.test(await p.textContent('#anim-hint')), 'the hint does not say motion is reduced');
-    assert(await painted(p, 'fig-robot'), 'no still frame');
+    assert((await p.evaluate(() => window.ddpp.figure('fig-robot')))?.frame === 'experiment@0', 'no still frame of the experiment at sample 0');
     await p.focus('#anim-scrub');
     await p.keyboard.press('ArrowRight');
     assert(await p.evaluate(() => window.ddpp.plant.state.row) === 1, 'the arrow key did not step the slider');
