@@ -705,6 +705,9 @@ export function start(api, reload) {
         loadConfig(link.config, link.presetId ?? defaultPreset(link.config));
       },
       leave: () => writeHash(),
+      nothingShown: () => {
+        if (!state.config) loadConfig(clone(state.defaults), defaultPreset(state.defaults));
+      },
     });
     exposeHooks();
     drawPlaceholders();

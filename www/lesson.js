@@ -261,7 +261,10 @@ export function attachLesson(host) {
 
   function fail(e) {
     setError(`Lesson not opened: ${e?.message ?? e}`);
-    if (!state.lesson) close(false);
+    if (!state.lesson) {
+      close(false);
+      host.nothingShown(); // a bad lesson link on a fresh page: the defaults, not an endless "Loading"
+    }
   }
 
   /** Moves by `delta` steps, as a new history entry. */

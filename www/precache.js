@@ -1,10 +1,10 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "6150b82a52108e31",
+  version: "de994df0cf27814a",
   stamp: "fbfcc4120f41f365",
   files: [
-    ["www/app.js", "0000ba760d38c2a2aeb29b6b556c4789cd91b917b81e9a0fee9e9ff8f873cbe9"],
+    ["www/app.js", "9b7bf576363a05b7e3fcbd879669346a65365de9a1607b6494b3d72021e0d425"],
     ["www/embed.js", "3944d5f202be163bee70e069d13c582e295dd2c30ea0696453b0e9cbfe16456a"],
     ["www/embedsize.js", "95d208f6a2c8660455f04c496f613c2376753cbdd8bb8d8b530ba2bd045ffbc2"],
     ["www/engine.js", "70f10ba90f158a9231cc23011fac32899d980644f96d805f0f3cb6b3ee3f5291"],
@@ -19,7 +19,7 @@ self.DDPP_PRECACHE = {
     ["www/index.html", "54866b40a3285e59ce8094d28c000bcc942734f75e41517f440eae327c92adcb"],
     ["www/interact.js", "5a902cc00a6be3f1bd074f4c973e2ff086a241785bbfe018150a773e59543cb6"],
     ["www/lesson.css", "fb3a1d8eade02a92b8a30725c3db774871887c84ee88c8a1f049d900ce2eea6e"],
-    ["www/lesson.js", "28f487ec061a8795d3d6cc0789873941f433c92338d5f048dae44e2e16d4f717"],
+    ["www/lesson.js", "777e3dad648b123d235463b0f99c1955f3902921bc051e43c5295b6c06afe1d1"],
     ["www/lessons/example.json", "8cc91b13107ae861ca15a6695d61748faf0cb5b5c7ddc7f1dde2fbbe688617d7"],
     ["www/lessons/paper.json", "410983b73cf3ea279c5570b76bcea8be74d54bc0b737a12a398de65a0032a13c"],
     ["www/main.js", "bae1d30789778b74aa78560bf51c45f1fd12a35b313ea321339d612b567f4381"],

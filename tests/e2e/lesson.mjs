@@ -109,6 +109,15 @@ export async function runLesson(browser, base) {
     }
   });
 
+  await check('lesson: a page opened at a bad lesson link says why and shows the default results', async () => {
+    const fresh = await openPage(browser, `${base}#lesson=..%2F..%2Fetc%2Fpasswd`, problems, { width: 1280, height: 720 });
+    await until(fresh, () => document.getElementById('lesson-error')?.textContent.startsWith('Lesson not opened'));
+    await until(fresh, () => /up to date/.test(document.getElementById('status').textContent));
+    const cells = await fresh.$$eval('#metrics td.num', (tds) => tds.length);
+    assert(cells > 0, 'no Table 2 cells after a refused lesson link');
+    await fresh.close();
+  });
+
   await check('lesson: Leave the lesson brings the controls back and writes the setting', async () => {
     await page.goto(`${base}#lesson=paper&step=3`);
     await untilStep(page, 3);
