@@ -227,7 +227,15 @@ export async function runOffline(browser) {
       await untilState(page, 'update-waiting', v2);
       assert((await cacheNames(page)).length === 2, 'the old cache was deleted while a tab uses it');
       await other.close();
-      await page.reload();
+      // Chromium lets go of the closed tab's client on its own time: the update may still wait at
+      // the first reload after the close. Reload until the page's state is no longer "waiting".
+      for (let tries = 1; ; tries += 1) {
+        assert(tries <= 20, 'the update still waits after 20 reloads with the other tab closed');
+        await page.reload();
+        await waitForRender(page, 0);
+        await until(page, () => ['ready', 'update-waiting', 'update-ready', 'failed'].includes(document.getElementById('offline-status')?.dataset.state));
+        if ((await page.evaluate(() => document.getElementById('offline-status').dataset.state)) !== 'update-waiting') break;
+      }
       await untilState(page, 'ready', v3);
       const names = await cacheNames(page);
       assert(names.length === 1 && names[0].endsWith(` ${v3}`), `caches ${JSON.stringify(names)}, expected only version ${v3}`);
