@@ -138,6 +138,25 @@ async function windowsInScope() {
   return all.filter((c) => c.url.startsWith(SCOPE)).length;
 }
 
+/** How long a window that is going away may still be listed (a reload's outgoing document, a tab just closed). */
+const SETTLE_MS = 2000;
+
+/**
+ * The number of windows of this scope once the ones going away are gone: counted again every
+ * 100 ms while more than one is listed, for at most SETTLE_MS. A reload lists the outgoing
+ * document beside the incoming one for a moment, and a closed tab's window is released on the
+ * browser's own time; a tab that stays open is still counted at the end.
+ */
+async function settledWindows() {
+  const end = Date.now() + SETTLE_MS;
+  let windows = await windowsInScope();
+  while (windows > 1 && Date.now() < end) {
+    await new Promise((resolve) => { setTimeout(resolve, 100); });
+    windows = await windowsInScope();
+  }
+  return windows;
+}
+
 // Messages from offline.js, each with a MessageChannel port for the answer:
 //   {type: 'ddpp-sw', request: 'version'}   → {version, stamp, state}
 //   {type: 'ddpp-sw', request: 'activate'}  → {activating: true} (this worker takes over) or
@@ -153,7 +172,7 @@ self.addEventListener('message', (event) => {
     return;
   }
   event.waitUntil((async () => {
-    const windows = await windowsInScope();
+    const windows = await settledWindows();
     if (windows <= 1) {
       await self.skipWaiting();
       port.postMessage({ activating: true, windows });

@@ -62,12 +62,20 @@ async function open(context, url, problems) {
   return page;
 }
 
-/** Waits until the offline status line is in `state` (and names `version`, when given). */
-function untilState(page, state, version) {
-  return until(page, ([s, v]) => {
-    const p = document.getElementById('offline-status');
-    return p && p.dataset.state === s && (!v || p.dataset.version === v);
-  }, [state, version ?? null]);
+/** Waits until the offline status line is in `state` (and names `version`, when given); a timeout says what it shows instead. */
+async function untilState(page, state, version) {
+  try {
+    await until(page, ([s, v]) => {
+      const p = document.getElementById('offline-status');
+      return p && p.dataset.state === s && (!v || p.dataset.version === v);
+    }, [state, version ?? null]);
+  } catch (e) {
+    const shown = await page.evaluate(() => {
+      const p = document.getElementById('offline-status');
+      return p ? `state ${p.dataset.state}, version ${p.dataset.version}: "${p.textContent}"` : 'no status line';
+    }).catch((err) => `unreadable (${err.message})`);
+    throw new Error(`the offline status is not ${state}${version ? ` of version ${version}` : ''}: it shows ${shown} (${e.message.split('\n')[0]})`);
+  }
 }
 
 /** The names of the page origin's caches. */
