@@ -3,14 +3,11 @@
 // is built by serde, so no path from a link is ever walked in JavaScript (a hash such as
 // `#target.explicit.__proto__.attrs=…` cannot reach Object.prototype).
 
-/** Longest hash (characters after '#') accepted; longer links are refused before the module sees them. */
-export const MAX_HASH_LENGTH = 8192;
-
-/** Decodes a hash (without '#') into {config, presetId}; throws an Error whose message says what is wrong. */
+/**
+ * Decodes a hash (without '#') into {config, presetId}; throws the module's error (field "link"
+ * for a link longer than urlstate::MAX_HASH_LENGTH) whose message says what is wrong.
+ */
 export function linkFromHash(api, hash) {
-  if (hash.length > MAX_HASH_LENGTH) {
-    throw new Error(`link is too long (${hash.length} characters; at most ${MAX_HASH_LENGTH})`);
-  }
   const { config, presetId, embed } = api.decodeHash(hash);
   return { config, presetId: presetId ?? null, embed: embed ?? null };
 }
