@@ -50,8 +50,6 @@ export const REASONS = Object.freeze(['malformed', 'failed', 'missing', 'trap', 
 export const TYPES = Object.freeze(['load', 'identify', 'export', 'drop', 'cancel']);
 /** Delimiter choices a load may name. */
 export const DELIMITERS = Object.freeze(['', 'auto', 'comma', 'semicolon', 'tab']);
-/** Longest file text a load may carry (characters): the module's 20 MiB byte limit. */
-export const MAX_TEXT = 20 * 1024 * 1024;
 /** Longest file name (characters). */
 export const MAX_NAME = 1000;
 /** The smallest step of the fraction between two progress messages of one stage. */
@@ -111,8 +109,7 @@ export function readRequest(message) {
     const name = own(message, 'name');
     const delimiter = own(message, 'delimiter') ?? '';
     const blob = typeof Blob === 'function' && text instanceof Blob;
-    const size = blob ? text.size : typeof text === 'string' ? text.length : -1;
-    if (size < 0 || size > MAX_TEXT) return { error: refusal('text', `text must be a string or a file of at most ${MAX_TEXT} characters (got ${size >= 0 ? `${size}` : describe(text)})`, size >= 0 ? `${size}` : describe(text)), job };
+    if (!blob && typeof text !== 'string') return bad('text', `text must be a string or a file (got ${describe(text)})`, text, job);
     if (typeof name !== 'string' || name.length > MAX_NAME) return bad('name', `name must be a string of at most ${MAX_NAME} characters (got ${describe(name)})`, name, job);
     if (!DELIMITERS.includes(delimiter)) return bad('delimiter', `delimiter must be one of ${DELIMITERS.filter(Boolean).join(', ')} (got ${describe(delimiter)})`, delimiter, job);
     return { request: { type, job, key, text, name, delimiter } };
@@ -237,6 +234,16 @@ export function createOwnHandler({ ready, post, pause = () => Promise.resolve(),
   async function runJob({ api, trap = noTrap }, r) {
     const { job } = r;
     if (r.type === 'load') {
+      // The module's limit, before the text is copied into its memory: a string's length in
+      // UTF-16 units is at most its length in UTF-8 bytes, so a longer one is surely too large
+      // (a shorter one that is too large in bytes is refused by the module, naming the file).
+      const size = typeof r.text === 'string' ? r.text.length : r.text.size;
+      const maxBytes = api.datasetMaxBytes();
+      if (size > maxBytes) {
+        const unit = typeof r.text === 'string' ? 'characters' : 'bytes';
+        const name = r.name || 'data';
+        return send(post, errorReply(job, 'failed', refusal(name, `${name} is too large: ${size} ${unit}, more than the limit of ${maxBytes / (1024 * 1024)} MiB; use a shorter record`, `${size}`)));
+      }
       // A file is read here, not on the page: decoding 15 MB of text takes a hundred milliseconds.
       let text = r.text;
       if (typeof text !== 'string') {

@@ -20,7 +20,7 @@ function post(message) {
 let failure = '';
 const ready = loadOwnModule().then(({ mod, raw }) => {
   post({ type: 'ready' });
-  return { api: { parseDataset: mod.parseDataset, ownSettings: mod.ownSettings }, trap: () => trapInstance(raw) };
+  return { api: { parseDataset: mod.parseDataset, ownSettings: mod.ownSettings, datasetMaxBytes: mod.datasetMaxBytes }, trap: () => trapInstance(raw) };
 }).catch((e) => {
   failure = e?.message ?? String(e);
   post({ type: 'unavailable', message: failure });

@@ -5,7 +5,7 @@
 //! are returned as chart specifications ([`crate::figures::spec`]) for the lab module to draw on
 //! the main thread: this module knows no canvas. It also writes the page's report
 //! ([`report_html`], for `www/reportworker.js`), whose figures are SVG text. The page's lesson
-//! player (`www/lesson.js`) loads it on the main thread to check a lesson file ([`check_lesson`]).
+//! player (`www/lessonplayer.js`) loads it on the main thread to check a lesson file ([`check_lesson`]).
 
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -38,6 +38,14 @@ pub fn report_html(request: JsValue) -> Result<String, JsValue> {
 #[wasm_bindgen(js_name = checkLesson)]
 pub fn check_lesson(text: &str) -> Result<JsValue, JsValue> {
     to_js(&crate::lesson::check_lesson(text).map_err(js_err)?)
+}
+
+/// The longest file text [`parse_dataset`] accepts, in bytes ([`crate::dataset::MAX_BYTES`]): the
+/// worker refuses a longer text before copying it into the module's memory.
+#[wasm_bindgen(js_name = datasetMaxBytes)]
+#[must_use]
+pub fn dataset_max_bytes() -> f64 {
+    crate::dataset::MAX_BYTES as f64
 }
 
 /// Parses a CSV text (or the CLI's JSON) named `name` into a [`Dataset`]; `delimiter` is

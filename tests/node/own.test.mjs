@@ -161,6 +161,25 @@ test('malformed requests are answered with an error reply, never an exception; a
   assert.match(posted.at(-1).message, /bad\.csv line 3, column 2 \(x\): "abc" is not a number/);
 });
 
+test("a text longer than the module's byte limit is refused before it is copied in, naming the file; one at the limit reaches the module", async () => {
+  const { handler, posted } = handlerOn();
+  const limit = api.datasetMaxBytes();
+  assert.equal(limit, 20 * 1024 * 1024, 'the limit of src/dataset.rs (MAX_BYTES)');
+  handler.onMessage(loadMessage(1, 3, 'x'.repeat(limit + 1), 'huge.csv'));
+  await handler.idle();
+  const reply = posted.at(-1);
+  assert.deepEqual([reply.type, reply.reason, reply.field, reply.value], ['error', 'failed', 'huge.csv', `${limit + 1}`]);
+  assert.match(reply.message, /^huge\.csv is too large: 20971521 characters, more than the limit of 20 MiB/);
+  // At the limit in characters but over it in UTF-8 bytes: the module itself refuses (bytes).
+  handler.onMessage(loadMessage(2, 3, 'é'.repeat(limit / 2 + 1), 'wide.csv'));
+  await handler.idle();
+  assert.match(posted.at(-1).message, /wide\.csv is too large: 20971522 bytes/);
+  // The handler still works.
+  handler.onMessage(loadMessage(3, 4, RIG, 'rig.csv'));
+  await handler.idle();
+  assert.equal(posted.at(-1).type, 'loaded');
+});
+
 test('a newer job drops the older one before its validation; a trap is a reply and kills the instance', async () => {
   const mod = await instance();
   const { handler, posted } = handlerOn(mod);
