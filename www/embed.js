@@ -2,30 +2,27 @@
 // layout for an iframe in a course page, and the snippet tool writes that iframe for the current
 // setting. The list is checked in Rust (src/urlstate.rs) before it reaches this file.
 
-/** The card each embeddable panel is. */
-export const PANELS = {
-  polemap: { card: 'card-poles', label: 'pole map' },
-  metrics: { card: 'card-metrics', label: 'Table 2 metrics' },
-  diagnostics: { card: 'card-diagnostics', label: 'diagnostics' },
-  model: { card: 'card-model', label: 'identified F, T, Â, B̂' },
-  poles: { card: 'card-pole-table', label: 'poles in numbers' },
-  noise: { card: 'card-noise', label: 'noise (Fig. 2)' },
-  excitation: { card: 'card-excitation', label: 'exciting signal (Fig. 3)' },
-  response: { card: 'card-response', label: 'response (Fig. 4)' },
-  montecarlo: { card: 'card-montecarlo', label: 'Monte Carlo' },
-  sweep: { card: 'card-sweep', label: 'sweeps' },
-  plant: { card: 'card-plant', label: 'controllers on the robot' },
-  animation: { card: 'card-animation', label: 'animation' },
-};
+import { schema } from './schema.js';
+
+/**
+ * The embeddable panels, in the module's order (schema().panels, the list src/urlstate.rs checks
+ * a link against), each with its card: the element of index.html whose `data-panel` is the name,
+ * and its `data-panel-label`. `controls` is the form, not a card, and is left out.
+ */
+export function panelCards() {
+  return schema().panels.filter((name) => name !== 'controls').map((name) => {
+    const card = document.querySelector(`[data-panel="${name}"]`);
+    if (!card) throw new Error(`internal error (please report): the page has no card for the panel ${name}`);
+    return { name, card, label: card.dataset.panelLabel ?? name };
+  });
+}
 
 /** Shows only `panels` (an array of names; null leaves embed mode). */
 export function applyEmbed(panels) {
   const on = Array.isArray(panels) && panels.length > 0;
   document.body.classList.toggle('embed', on);
   document.body.classList.toggle('embed-controls', on && panels.includes('controls'));
-  for (const [name, p] of Object.entries(PANELS)) {
-    const card = document.getElementById(p.card);
-    if (!card) continue;
+  for (const { name, card } of panelCards()) {
     if (on && !panels.includes(name)) card.setAttribute('data-embed-hidden', '');
     else card.removeAttribute('data-embed-hidden');
   }
@@ -52,7 +49,8 @@ export function buildSnippetTool(box, currentHash) {
   const list = document.createElement('div');
   list.className = 'embed-list';
   const defaults = new Set(['polemap', 'metrics']);
-  for (const name of ['controls', ...Object.keys(PANELS)]) {
+  const labels = new Map(panelCards().map((p) => [p.name, p.label]));
+  for (const name of schema().panels) {
     const id = `embed-${name}`;
     const wrap = document.createElement('div');
     wrap.className = 'field check';
@@ -60,7 +58,7 @@ export function buildSnippetTool(box, currentHash) {
     Object.assign(input, { type: 'checkbox', id, value: name, checked: defaults.has(name) });
     const label = document.createElement('label');
     label.htmlFor = id;
-    label.textContent = name === 'controls' ? 'the controls' : PANELS[name].label;
+    label.textContent = name === 'controls' ? 'the controls' : labels.get(name);
     wrap.append(input, label);
     list.append(wrap);
   }

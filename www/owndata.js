@@ -69,6 +69,17 @@ function setProgress(fraction, text) {
   byId('own-progress-text').textContent = text;
 }
 
+/** Sets the whole-number settings' min and max (the spinners' bounds) from the module's ranges (ownSettings().ranges: [field, [lo, hi]]). */
+function applyRanges(ranges) {
+  for (const [key, [lo, hi]] of ranges) {
+    const id = FIELD_CONTROLS.find(([field]) => field === key)?.[1];
+    const input = id ? byId(id) : null;
+    if (!input) continue;
+    input.min = String(lo);
+    input.max = String(hi);
+  }
+}
+
 /** Loads the lab module's exports (the page's instance first; a fresh one after a trap). */
 async function loadModule(fresh) {
   own.instances += 1;
@@ -76,6 +87,7 @@ async function loadModule(fresh) {
   own.mod = mod;
   own.limits = schema().dataset;
   own.settings = mod.ownSettings();
+  applyRanges(own.settings.ranges);
 }
 
 /** Size in words ("21.0 MB"). */

@@ -165,6 +165,10 @@ export async function runOwnData(browser, url) {
     assertSame(before, await screenState(page), 'bad start');
     // The start back and a fold count the page refuses itself (the module's range): the control
     // its error's field names is marked, the others not.
+    // The spinners' bounds are the module's ranges (src/identify/validation.rs: folds 2 … 20,
+    // lags 2 … 200; bootstrap resamples 0 … 5000), not copies in the page.
+    const bounds = await page.evaluate(() => ['own-folds', 'own-lags', 'own-resamples'].map((id) => [document.getElementById(id).min, document.getElementById(id).max]));
+    assert(JSON.stringify(bounds) === JSON.stringify([['2', '20'], ['2', '200'], ['0', '5000']]), `spinner bounds ${JSON.stringify(bounds)}`);
     await page.evaluate(() => {
       document.getElementById('own-start').value = '0';
       const folds = document.getElementById('own-folds');
