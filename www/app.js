@@ -18,7 +18,7 @@ import { isTrap, rawExportsOf } from './engine.js';
 import { testHooksWanted, trapInstance } from './testhooks.js';
 import { attachStudies } from './studyui.js';
 import { attachPlant } from './plant.js';
-import { attachLesson, isLessonHash } from './lesson.js';
+import { attachLesson, isLessonHash } from './lessonplayer.js';
 import { byId, drawIfChanged } from './ui.js';
 import { buildRobotParams, syncRobotPreset, renderRobotModels } from './robotparams.js';
 

@@ -9,7 +9,7 @@
 // and panels, and points at one element; → ← PageDown PageUp (a presentation clicker's keys)
 // move between steps, each a history entry, so the back button goes to the previous step.
 
-import { PANELS } from './embed.js';
+import { panelCards } from './embed.js';
 
 /** Largest lesson file fetched or opened, in bytes (the module refuses larger ones too). */
 export const MAX_LESSON_BYTES = 262144;
@@ -175,9 +175,7 @@ export function attachLesson(host) {
     ui.prev.disabled = n <= 1;
     ui.next.disabled = n >= lesson.steps.length;
     const only = step.panels.filter((p) => p !== 'controls');
-    for (const [name, p] of Object.entries(PANELS)) {
-      const card = document.getElementById(p.card);
-      if (!card) continue;
+    for (const { name, card } of panelCards()) {
       if (only.length && !only.includes(name)) card.setAttribute('data-lesson-hidden', '');
       else card.removeAttribute('data-lesson-hidden');
     }

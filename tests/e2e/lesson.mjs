@@ -1,4 +1,4 @@
-// Browser checks of the lesson player (www/lesson.js): a link opens a step, the keys a clicker
+// Browser checks of the lesson player (www/lessonplayer.js): a link opens a step, the keys a clicker
 // sends move between steps and the URL follows, the back button goes back a step, a teacher's
 // invalid lesson is refused naming the step and the field, and the example lesson opens.
 // Run by e2e.mjs; alone: `node run-lesson.mjs` in tests/e2e.

@@ -1,10 +1,10 @@
-// The lesson link (www/lesson.js, parseLessonHash): a name is a file of www/lessons/, a relative
+// The lesson link (www/lessonplayer.js, parseLessonHash): a name is a file of www/lessons/, a relative
 // path stays on the page's site and below the page, and anything else is refused with the reason.
 //   node --test tests/node/
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { parseLessonHash, isLessonHash } from '../../www/lesson.js';
+import { parseLessonHash, isLessonHash } from '../../www/lessonplayer.js';
 
 const PAGE = 'https://course.example/lab/www/index.html';
 
