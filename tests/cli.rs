@@ -717,6 +717,19 @@ fn report_writes_the_handout_of_the_setting_from_a_preset_stdin_or_a_link() {
     assert!(html.contains("TLS+PF (M = 7)"), "the prefilter order of the file");
     let href = html.split("id=\"setting-link\" href=\"").nth(1).map(|h| &h[..h.find('"').unwrap()]).unwrap();
     assert!(href.starts_with("https://example.org/ddpp/#") && href.contains("order=7") && !href.contains("preset"), "{href}");
+    // A robot preset: the report's numbers are `ddpp run --robot heavier`'s (another robot than
+    // the paper's), and its link carries the body's parameters.
+    let file = dir.join("heavier.html");
+    let (code, _, err) = ddpp(&["report", "--preset", "b", "--robot", "heavier", "--out", file.to_str().unwrap()], None);
+    assert_eq!(code, 0, "{err}");
+    let html = std::fs::read_to_string(&file).unwrap();
+    let (_, json, _) = ddpp(&["run", "--preset", "b", "--robot", "heavier"], None);
+    let run: Value = serde_json::from_str(&json).unwrap();
+    let heavier = run["subsystems"][0]["solves"][0]["outcome"]["metrics"]["aError"].as_f64().unwrap();
+    assert!((heavier - want).abs() > 1e-6 * want, "the heavier robot gives other data ({heavier} vs {want})");
+    assert!((report_cell(&html, "table2-run", "LS", "dA1") - heavier).abs() <= 1e-12 * heavier);
+    let link = html.split("id=\"setting-link\">").nth(1).map(|h| &h[..h.find('<').unwrap()]).unwrap();
+    assert!(link.contains("robot.bodyMass=1"), "{link}");
     // Refusals name the flag.
     let (code, _, err) = ddpp(&["report", "--link", "javascript:alert(1)#preset=d", "--out", path], None);
     assert_eq!(code, 2);
