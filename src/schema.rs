@@ -34,6 +34,7 @@ pub fn table2_label(symbol: &str, sub: usize) -> String {
 ///                                                     paper: of paperTable())
 ///   estimators: [{name, label}]                       every method
 ///   panels:     [name]                                what an embedded page may show
+///   lesson:     {maxBytes}                            the largest lesson file
 ///   studies:    {maxSeeds, maxValues, maxNoiseSteps, maxSeedIndex, vary: [..], axes: [..],
 ///                sweepMetrics: [k]}
 ///   validation: [{key, lo, hi, unit}]                 the settings of the validation on the plant
@@ -94,6 +95,10 @@ pub fn schema_json() -> String {
     }
     w.close(']');
     w.texts("panels", &crate::urlstate::EMBED_PANELS);
+    w.key("lesson");
+    w.open('{');
+    w.number("maxBytes", crate::lesson::MAX_BYTES as f64);
+    w.close('}');
     w.key("studies");
     w.open('{');
     w.number("maxSeeds", crate::studies::MAX_SEEDS as f64);
@@ -260,6 +265,16 @@ mod tests {
         }
         assert!(crate::studies::Vary::parse("neither", "vary").is_err());
         assert_eq!(s["studies"]["maxSeeds"], crate::studies::MAX_SEEDS);
+    }
+
+    #[test]
+    fn the_lesson_limit_is_the_one_check_lesson_refuses_above() {
+        let max = usize::try_from(schema()["lesson"]["maxBytes"].as_u64().unwrap_or(0)).unwrap_or(0);
+        let err = crate::lesson::check_lesson(&" ".repeat(max + 1)).expect_err("one byte too long");
+        assert!(err.to_string().contains(&format!("at most {max}")), "{err}");
+        // At the limit the size is not what is refused (the text is not a lesson).
+        let at = crate::lesson::check_lesson(&" ".repeat(max)).expect_err("blank text");
+        assert!(!at.to_string().contains("at most"), "{at}");
     }
 
     #[test]

@@ -10,13 +10,14 @@
 // move between steps, each a history entry, so the back button goes to the previous step.
 
 import { panelCards } from './embed.js';
+import { loadOwnModule } from './engine.js';
+import { schema } from './schema.js';
 
-/** Largest lesson file fetched or opened, in bytes (the module refuses larger ones too). */
-export const MAX_LESSON_BYTES = 262144;
+/** Largest lesson file fetched or opened, in bytes: the module's (schema().lesson, lesson::MAX_BYTES), checked before the text is copied in. */
+const maxLessonBytes = () => schema().lesson.maxBytes;
 /** The name of the lesson opened from disk in this page. */
 export const LOCAL = 'local';
 const LARGE_KEY = 'ddpp.lessonLarge';
-const CHECKER = '../pkg/ddpp_own.js';
 const NAME = /^[a-z0-9][a-z0-9-]{0,63}$/;
 const PATH = /^(?:[A-Za-z0-9_-][A-Za-z0-9_.-]*\/){0,8}[A-Za-z0-9_-][A-Za-z0-9_.-]*\.json$/;
 // The canvases of a curve highlight, by panel and index (noise: θw, θb, φ).
@@ -149,11 +150,8 @@ export function attachLesson(host) {
   }
 
   async function check(text) {
-    if (text.length > MAX_LESSON_BYTES) throw new Error(`lesson is ${text.length} characters long; at most ${MAX_LESSON_BYTES}`);
-    checker ??= import(CHECKER).then(async (mod) => {
-      await mod.default();
-      return mod.checkLesson;
-    }).catch((e) => {
+    if (text.length > maxLessonBytes()) throw new Error(`lesson is ${text.length} characters long; at most ${maxLessonBytes()}`);
+    checker ??= loadOwnModule().then(({ mod }) => mod.checkLesson).catch((e) => {
       checker = null;
       throw new Error(`the lesson checker could not be loaded (${e?.message ?? e})`);
     });
@@ -313,7 +311,7 @@ export function attachLesson(host) {
     file.value = '';
     if (!f) return;
     try {
-      if (f.size > MAX_LESSON_BYTES) throw new Error(`lesson is ${f.size} bytes long; at most ${MAX_LESSON_BYTES}`);
+      if (f.size > maxLessonBytes()) throw new Error(`lesson is ${f.size} bytes long; at most ${maxLessonBytes()}`);
       const lesson = await check(await f.text());
       cache.set(LOCAL, lesson);
       setError('');
