@@ -74,6 +74,36 @@ async function checkEveryTab(browser, url, problems, width, height, projector) {
   }
 }
 
+/** The steps of the built-in lesson: one on each tab it uses, with a cell and a curve highlighted. */
+const LESSON_STEPS = [1, 2, 7, 9];
+
+/**
+ * Opens the built-in lesson at each of LESSON_STEPS (at `width`, with the larger type when
+ * `large`) and checks the lesson view with axe-core: the lesson bar, its caption and buttons,
+ * and the panels and highlight the step shows.
+ */
+async function checkLessonSteps(browser, url, problems, width, height, large) {
+  const page = await openPage(browser, `${url}#lesson=paper&step=${LESSON_STEPS[0]}`, problems, { width, height });
+  try {
+    await injectAxe(page);
+    const found = [];
+    for (const n of LESSON_STEPS) {
+      if (n !== LESSON_STEPS[0]) await page.evaluate((k) => { location.hash = `lesson=paper&step=${k}`; }, n);
+      await until(page, (k) => window.ddpp?.lesson?.current?.step === k && document.getElementById('lesson-count')?.textContent.startsWith(`${k} /`) && window.ddpp.renderCount > 0, n);
+      if (large && n === LESSON_STEPS[0]) {
+        await page.click('#lesson-large');
+        await until(page, () => document.getElementById('lesson-large').getAttribute('aria-pressed') === 'true');
+      }
+      await settle(page);
+      const v = await axeViolations(page);
+      if (v.length) found.push(`step ${n}: ${describe(v)}`);
+    }
+    assert(found.length === 0, found.join(' | '));
+  } finally {
+    await page.close();
+  }
+}
+
 /** The accessibility checks. */
 export async function runA11y(browser, url) {
   const problems = [];
@@ -100,6 +130,8 @@ export async function runA11y(browser, url) {
     await check(`axe-core WCAG 2.1 AA: no violation on any tab at ${width} px`, () => checkEveryTab(browser, url, problems, width, height, false));
   }
   await check('axe-core WCAG 2.1 AA: no violation on any tab at 1280 px in projector mode', () => checkEveryTab(browser, url, problems, 1280, 720, true));
+  await check(`axe-core WCAG 2.1 AA: no violation in the lesson view (steps ${LESSON_STEPS.join(', ')}) at 1280 × 720 with the larger type`, () => checkLessonSteps(browser, url, problems, 1280, 720, true));
+  await check(`axe-core WCAG 2.1 AA: no violation in the lesson view (steps ${LESSON_STEPS.join(', ')}) at 390 px`, () => checkLessonSteps(browser, url, problems, 390, 844, false));
   await check('no console errors or page errors during the accessibility checks', async () => {
     assert(problems.length === 0, problems.join('; '));
   });

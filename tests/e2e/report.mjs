@@ -11,6 +11,7 @@ import path from 'node:path';
 import { execFile } from 'node:child_process';
 import { promisify } from 'node:util';
 import { ROOT, check, assert, openPage, until } from './lib.mjs';
+import { injectAxe, axeViolations, describe } from './a11y.mjs';
 
 const OUT = path.join(ROOT, 'tests', 'e2e', 'out');
 /** Native and wasm32 builds may round a few operations differently (libm); the report's numbers agree to this relative difference. */
@@ -156,7 +157,7 @@ export async function runReport(browser, url) {
     await assertPrintable(browser, plain, 4);
   });
 
-  await check('report: after a Monte Carlo and the robot tab\'s validation, the page\'s report has their sections and equals ddpp report --montecarlo 12 --validate, number for number', async () => {
+  await check('report: after a Monte Carlo and the robot tab\'s validation, the page\'s report has their sections, equals ddpp report --montecarlo 12 --validate number for number, and passes axe-core\'s WCAG 2.1 AA rules', async () => {
     const want = numbersOf(browser, await cliReport(['--montecarlo', '12', '--validate'], path.join(OUT, 'report-cli.html')));
     await page.click('#tab-studies');
     await page.fill('#mc-seeds', '12');
@@ -170,6 +171,10 @@ export async function runReport(browser, url) {
     const n = assertSameNumbers(got, await want);
     assert(n > 200, `only ${n} numbers compared`);
     assert(await r.evaluate(() => document.querySelectorAll('#montecarlo svg, #validation svg').length) === 2, 'no Monte Carlo or validation figure');
+    // The handout is held to the page's standard: axe-core's WCAG 2.1 AA rules find nothing.
+    await injectAxe(r);
+    const violations = await axeViolations(r);
+    assert(violations.length === 0, `axe-core on the report: ${describe(violations)}`);
     await context.close();
     await assertPrintable(browser, file, 6);
   });
