@@ -55,6 +55,12 @@ export class Dataset {
 export function checkLesson(text: string): any;
 
 /**
+ * The longest file text [`parse_dataset`] accepts, in bytes ([`crate::dataset::MAX_BYTES`]): the
+ * worker refuses a longer text before copying it into the module's memory.
+ */
+export function datasetMaxBytes(): number;
+
+/**
  * `n` default desired poles as `[[re, im], …]` (distinct, real, inside the unit circle).
  */
 export function defaultPoles(n: number): any;
@@ -103,6 +109,7 @@ export interface InitOutput {
     readonly memory: WebAssembly.Memory;
     readonly __wbg_dataset_free: (a: number, b: number) => void;
     readonly checkLesson: (a: number, b: number) => [number, number, number];
+    readonly datasetMaxBytes: () => number;
     readonly dataset_charts: (a: number) => [number, number, number];
     readonly dataset_hasResult: (a: number) => number;
     readonly dataset_identify: (a: number, b: any, c: number) => [number, number, number];

@@ -134,6 +134,16 @@ export function checkLesson(text) {
 }
 
 /**
+ * The longest file text [`parse_dataset`] accepts, in bytes ([`crate::dataset::MAX_BYTES`]): the
+ * worker refuses a longer text before copying it into the module's memory.
+ * @returns {number}
+ */
+export function datasetMaxBytes() {
+    const ret = wasm.datasetMaxBytes();
+    return ret;
+}
+
+/**
  * `n` default desired poles as `[[re, im], …]` (distinct, real, inside the unit circle).
  * @param {number} n
  * @returns {any}

@@ -3,6 +3,7 @@
 export const memory: WebAssembly.Memory;
 export const __wbg_dataset_free: (a: number, b: number) => void;
 export const checkLesson: (a: number, b: number) => [number, number, number];
+export const datasetMaxBytes: () => number;
 export const dataset_charts: (a: number) => [number, number, number];
 export const dataset_hasResult: (a: number) => number;
 export const dataset_identify: (a: number, b: any, c: number) => [number, number, number];
