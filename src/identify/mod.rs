@@ -116,43 +116,13 @@ pub fn identify_dataset(data: &Dataset, request: &DatasetRequest) -> Result<Iden
 /// As [`identify_dataset`]; `validation.kind` is `"file"` without a record, or the record lacks
 /// a column.
 pub fn identify_with(data: &Dataset, request: &DatasetRequest, validation_data: Option<&Dataset>, progress: &mut dyn FnMut(&str, f64)) -> Result<IdentifyOutput> {
-    let time_index = match &request.time {
-        Some(name) => Some(data.column_index(name).ok_or_else(|| {
-            Error::invalid("time", format!("names \"{}\", which is not a column (the columns are: {})", shorten(name), column_list(&data.columns)))
-        })?),
-        None => None,
-    };
-    let (x0, u0, start, length) = window_of(data, request, time_index)?;
-    let n = x0.nrows();
+    let Prepared { start, length, order, lag, h, h_source, times, plan, vreq, mut warnings } = prepare(data, request, validation_data)?;
+    let n = plan.training.x0.nrows();
     let rows = data.rows();
-    let order = request.prefilter_order;
-    check_prefilter_order("prefilterOrder", order, length)?;
-    let lag = request.instrument_lag.unwrap_or(crate::records::DEFAULT_INSTRUMENT_LAG);
-    if lag > MAX_INSTRUMENT_LAG {
-        return Err(Error::invalid("instrumentLag", format!("must be between 0 and {MAX_INSTRUMENT_LAG} samples (got {lag})")));
-    }
-    // Settings that do not depend on the data are refused before any work is done.
-    if let Some(v) = &request.validation {
-        validation::check_request(v)?;
-    }
-    if let Some(b) = &request.bootstrap {
-        validation::check_bootstrap(b)?;
-    }
-    let mut warnings = data.warnings.clone();
-    let (h, h_source, times) = sampling_period(data, request, time_index, start, length, &mut warnings)?;
     let time_of = |k: usize| match &times {
         Some(t) => t.get(k).copied().unwrap_or(f64::NAN),
         None => (start + k) as f64 * h,
     };
-
-    // What is fitted and what validates it.
-    let vreq = request.validation.clone().unwrap_or_default();
-    let file = match (vreq.kind, validation_data) {
-        (ValidationKind::File, Some(other)) => Some(validation_record(other, request)?),
-        _ => None,
-    };
-    let window = Segment::new(x0, u0, 0);
-    let plan = validation::plan(&vreq, request.validation.is_some(), &window, file, order, &|k| start + k)?;
     let training = &plan.training;
     let (tx0, tu0) = (&training.x0, &training.u0);
 
@@ -211,29 +181,11 @@ pub fn identify_with(data: &Dataset, request: &DatasetRequest, validation_data: 
 
     // Validation on data the fits did not see.
     let fold_solutions = if plan.kind == ValidationKind::Folds { validation::fold_solutions(&row_data, &suite, &plan, true) } else { Vec::new() };
-    let evaluations: Vec<validation::Evaluation> = match plan.kind {
-        ValidationKind::Folds => fold_solutions
-            .iter()
-            .zip(&plan.validation)
-            .enumerate()
-            .map(|(f, (sols, data))| validation::Evaluation { fold: Some(f), solutions: std::borrow::Cow::Borrowed(sols.as_slice()), data })
-            .collect(),
-        ValidationKind::Holdout | ValidationKind::File => {
-            plan.validation.iter().map(|data| validation::Evaluation { fold: None, solutions: std::borrow::Cow::Borrowed(solutions.as_slice()), data }).collect()
-        }
-        ValidationKind::None => Vec::new(),
-    };
+    let evaluations = evaluations_of(&plan, &solutions, &fold_solutions);
     let vmodels = validation::validation_models(&evaluations, &suite, vreq.all_models, &orders, lag);
     let checks = validation::evaluate(&labels, &evaluations, &vmodels, &target_poles, vreq.horizon, vreq.lags);
     // The fits that decide credibility: on the validation data, or in-sample without any.
-    let fit_means: Vec<Option<f64>> = if evaluations.is_empty() {
-        solutions
-            .iter()
-            .map(|s| s.result.as_ref().ok().and_then(|sol| crate::crossval::fits(&sol.a, &sol.b, std::slice::from_ref(training), vreq.horizon).ok()).map(|f| f.mean_one_step()))
-            .collect()
-    } else {
-        checks.iter().map(|c| c.fits.as_ref().map(|f| f.mean_one_step())).collect()
-    };
+    let fit_means = fit_means_of(&evaluations, &solutions, &checks, training, vreq.horizon);
     let credible = validation::credible(&labels, &fit_means, &solutions);
     progress("validate", 0.4);
 
@@ -252,10 +204,7 @@ pub fn identify_with(data: &Dataset, request: &DatasetRequest, validation_data: 
     let advice = advice::advise(&evidence_list, &context, &recommendation);
 
     // The bootstrap: each gain's spread on the validation model (or the LS model of the data).
-    let reference = match vmodels.iter().find(|v| v.fold.is_none() && v.label == "the validation model") {
-        Some(v) => Some((v.label.clone(), v.a.clone(), v.b.clone())),
-        None => least_squares_model(tx0, tu0, 1).ok().map(|l| ("the least-squares model of the fitted data".to_string(), l.a, l.b)),
-    };
+    let reference = bootstrap_reference(&vmodels, tx0, tu0);
     let breq = request.bootstrap.clone().unwrap_or_default();
     let fixed_scaling = solutions.iter().find_map(|s| s.result.as_ref().ok().and_then(|sol| sol.diagnostics.scaling.clone()));
     let resample_suite = Suite { scaling: equilibrate.then_some(fixed_scaling.as_ref()), ..suite.clone() };
@@ -267,28 +216,10 @@ pub fn identify_with(data: &Dataset, request: &DatasetRequest, validation_data: 
     };
 
     let validation_report = (plan.kind != ValidationKind::None).then(|| {
-        let mut predictions = Vec::new();
+        // The main solve's predictions, and the recommended one's when it is another.
+        let recommended = recommendation.label.as_ref().and_then(|l| labels.iter().position(|x| x == l)).filter(|&r| r != main_index);
         let valid_time = |k: usize| if plan.kind == ValidationKind::File { k as f64 * h } else { time_of(k) };
-        let mut shown = vec![main_index];
-        if let Some(r) = recommendation.label.as_ref().and_then(|l| labels.iter().position(|x| x == l)) {
-            if r != main_index {
-                shown.push(r);
-            }
-        }
-        for i in shown {
-            predictions.extend(validation::prediction(i, &labels[i], &evaluations, vreq.horizon, &valid_time));
-        }
-        ValidationReport {
-            kind: plan.kind,
-            description: plan.description.clone(),
-            folds: evaluations.len(),
-            horizon: vreq.horizon,
-            transitions: plan.validation.iter().map(Segment::transitions).sum(),
-            models: vmodels.iter().map(|v| v.label.clone()).collect(),
-            estimators: checks.clone(),
-            credible: credible.iter().map(|c| c.label.clone()).collect(),
-            predictions,
-        }
+        validation_report_of(&plan, &vreq, &evaluations, &vmodels, &checks, &credible, &labels, std::iter::once(main_index).chain(recommended), &valid_time)
     });
 
     let filtered: Vec<(usize, Filtered)> = orders.iter().map(|&o| (o, Filtered::new(tx0, tu0, o))).collect();
@@ -302,11 +233,9 @@ pub fn identify_with(data: &Dataset, request: &DatasetRequest, validation_data: 
         rms: rms_rows(&e),
         prefilter_order: order,
     };
-    if let Some(info) = &informativity {
-        warnings.extend(info.warnings.iter().cloned());
-    }
-    if let Some(info) = &informativity_prefiltered {
-        warnings.extend(info.warnings.iter().filter(|w| !warnings.contains(w)).cloned().collect::<Vec<_>>());
+    for info in [&informativity, &informativity_prefiltered].into_iter().flatten() {
+        let new: Vec<String> = info.warnings.iter().filter(|w| !warnings.contains(w)).cloned().collect();
+        warnings.extend(new);
     }
     progress("done", 1.0);
     Ok(IdentifyOutput {
@@ -348,6 +277,130 @@ pub fn identify_with(data: &Dataset, request: &DatasetRequest, validation_data: 
         advice,
         instrument_lag: lag,
     })
+}
+
+/// What each validation segment is checked with: every fold with the solves fitted without it,
+/// a holdout or a second file with the solves of the whole training part.
+fn evaluations_of<'a>(plan: &'a validation::Plan, solutions: &'a [Solved], fold_solutions: &'a [Vec<Solved>]) -> Vec<validation::Evaluation<'a>> {
+    match plan.kind {
+        ValidationKind::Folds => fold_solutions
+            .iter()
+            .zip(&plan.validation)
+            .enumerate()
+            .map(|(f, (sols, data))| validation::Evaluation { fold: Some(f), solutions: std::borrow::Cow::Borrowed(sols.as_slice()), data })
+            .collect(),
+        ValidationKind::Holdout | ValidationKind::File => {
+            plan.validation.iter().map(|data| validation::Evaluation { fold: None, solutions: std::borrow::Cow::Borrowed(solutions), data }).collect()
+        }
+        ValidationKind::None => Vec::new(),
+    }
+}
+
+/// Each solve's mean one-step fit (%) that decides its credibility: on the validation data, or
+/// in-sample on the training part when nothing validates.
+fn fit_means_of(evaluations: &[validation::Evaluation<'_>], solutions: &[Solved], checks: &[EstimatorValidation], training: &Segment, horizon: usize) -> Vec<Option<f64>> {
+    if evaluations.is_empty() {
+        solutions
+            .iter()
+            .map(|s| s.result.as_ref().ok().and_then(|sol| crate::crossval::fits(&sol.a, &sol.b, std::slice::from_ref(training), horizon).ok()).map(|f| f.mean_one_step()))
+            .collect()
+    } else {
+        checks.iter().map(|c| c.fits.as_ref().map(|f| f.mean_one_step())).collect()
+    }
+}
+
+/// The model the bootstrap's gains are judged on: the validation model, or the least-squares
+/// model of the fitted data; with its description.
+fn bootstrap_reference(vmodels: &[validation::NamedModel], tx0: &DMatrix<f64>, tu0: &DMatrix<f64>) -> Option<(String, DMatrix<f64>, DMatrix<f64>)> {
+    match vmodels.iter().find(|v| v.fold.is_none() && v.label == "the validation model") {
+        Some(v) => Some((v.label.clone(), v.a.clone(), v.b.clone())),
+        None => least_squares_model(tx0, tu0, 1).ok().map(|l| ("the least-squares model of the fitted data".to_string(), l.a, l.b)),
+    }
+}
+
+/// The checked request on its record: the window, the sampling period and what the fit and its
+/// validation take (the first stage of [`identify_with`]).
+struct Prepared {
+    /// First row of the window and its length in transitions.
+    start: usize,
+    length: usize,
+    /// The prefilter order M and the instruments' lag.
+    order: usize,
+    lag: usize,
+    /// The sampling period, where it came from, and the time column's values when there is one.
+    h: f64,
+    h_source: String,
+    times: Option<Vec<f64>>,
+    /// What is fitted and what validates it, and the request's validation settings.
+    plan: validation::Plan,
+    vreq: ValidationRequest,
+    /// The data's warnings so far.
+    warnings: Vec<String>,
+}
+
+/// Resolves the request's columns and window on `data` and checks every setting that does not
+/// need a solve, before any work is done.
+fn prepare(data: &Dataset, request: &DatasetRequest, validation_data: Option<&Dataset>) -> Result<Prepared> {
+    let time_index = match &request.time {
+        Some(name) => Some(data.column_index(name).ok_or_else(|| {
+            Error::invalid("time", format!("names \"{}\", which is not a column (the columns are: {})", shorten(name), column_list(&data.columns)))
+        })?),
+        None => None,
+    };
+    let (x0, u0, start, length) = window_of(data, request, time_index)?;
+    let order = request.prefilter_order;
+    check_prefilter_order("prefilterOrder", order, length)?;
+    let lag = request.instrument_lag.unwrap_or(crate::records::DEFAULT_INSTRUMENT_LAG);
+    if lag > MAX_INSTRUMENT_LAG {
+        return Err(Error::invalid("instrumentLag", format!("must be between 0 and {MAX_INSTRUMENT_LAG} samples (got {lag})")));
+    }
+    if let Some(v) = &request.validation {
+        validation::check_request(v)?;
+    }
+    if let Some(b) = &request.bootstrap {
+        validation::check_bootstrap(b)?;
+    }
+    let mut warnings = data.warnings.clone();
+    let (h, h_source, times) = sampling_period(data, request, time_index, start, length, &mut warnings)?;
+    let vreq = request.validation.clone().unwrap_or_default();
+    let file = match (vreq.kind, validation_data) {
+        (ValidationKind::File, Some(other)) => Some(validation_record(other, request)?),
+        _ => None,
+    };
+    let window = Segment::new(x0, u0, 0);
+    let plan = validation::plan(&vreq, request.validation.is_some(), &window, file, order, &|k| start + k)?;
+    Ok(Prepared { start, length, order, lag, h, h_source, times, plan, vreq, warnings })
+}
+
+/// The validation's report: the plan's description and sizes, every estimator's checks, and the
+/// predictions of the solves `shown` (indices into `labels`) over time `valid_time(k)`.
+#[allow(clippy::too_many_arguments)]
+fn validation_report_of(
+    plan: &validation::Plan,
+    vreq: &ValidationRequest,
+    evaluations: &[validation::Evaluation<'_>],
+    vmodels: &[validation::NamedModel],
+    checks: &[EstimatorValidation],
+    credible: &[validation::NamedModel],
+    labels: &[String],
+    shown: impl Iterator<Item = usize>,
+    valid_time: &dyn Fn(usize) -> f64,
+) -> ValidationReport {
+    let mut predictions = Vec::new();
+    for (i, label) in shown.filter_map(|i| labels.get(i).map(|l| (i, l))) {
+        predictions.extend(validation::prediction(i, label, evaluations, vreq.horizon, valid_time));
+    }
+    ValidationReport {
+        kind: plan.kind,
+        description: plan.description.clone(),
+        folds: evaluations.len(),
+        horizon: vreq.horizon,
+        transitions: plan.validation.iter().map(Segment::transitions).sum(),
+        models: vmodels.iter().map(|v| v.label.clone()).collect(),
+        estimators: checks.to_vec(),
+        credible: credible.iter().map(|c| c.label.clone()).collect(),
+        predictions,
+    }
 }
 
 /// Each solved gain on every credible model, beside its own checks on the validation data: the
