@@ -12,6 +12,8 @@
 // "failed", and
 // data-version the version the page runs under (from precache.js, through the worker).
 
+import { firstResults } from './ui.js';
+
 const STATUS_ID = 'offline-status';
 
 /** The status line in the footer (created here, so the page's HTML needs no slot for it). */
@@ -104,21 +106,6 @@ function follow(reg, worker) {
     } else if (worker.state === 'installed' || worker.state === 'activated') {
       describe(reg);
     }
-  });
-}
-
-/** Resolves once the page has shown its first results (the mark app.js sets). */
-function firstResults() {
-  return new Promise((resolve) => {
-    const seen = (list) => list.getEntriesByName('ddpp:first-results').length > 0;
-    if (seen(performance)) return resolve();
-    const observer = new PerformanceObserver((list) => {
-      if (seen(list)) {
-        observer.disconnect();
-        resolve();
-      }
-    });
-    observer.observe({ type: 'mark', buffered: true });
   });
 }
 

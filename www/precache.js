@@ -1,7 +1,7 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "e1114996c1057778",
+  version: "75ac043a84af0a24",
   stamp: "0a33810f12abda6d",
   files: [
     ["www/app.js", "43e14ea148f3da39e50aa7b181f4b04af05709bb6d3d25771d0a3de28cffed15"],
@@ -22,9 +22,9 @@ self.DDPP_PRECACHE = {
     ["www/lessonplayer.js", "dad2fa76afcefe11f1cd070cda7d3a38e7f1ae64d4aa6bcc1e7ac0dca06f6a59"],
     ["www/lessons/example.json", "8cc91b13107ae861ca15a6695d61748faf0cb5b5c7ddc7f1dde2fbbe688617d7"],
     ["www/lessons/paper.json", "410983b73cf3ea279c5570b76bcea8be74d54bc0b737a12a398de65a0032a13c"],
-    ["www/main.js", "bae1d30789778b74aa78560bf51c45f1fd12a35b313ea321339d612b567f4381"],
+    ["www/main.js", "9acdbac8e86b0f9736036b83409fc7cec177d16479b157377e5d02053c9b2790"],
     ["www/manifest.webmanifest", "598206bd50d82e293c38fd154eee1b7488085bf6072bcf95e34fb68eb7741a32"],
-    ["www/offline.js", "14f7add9242b0b9434cf060af95d20e3e7c71018190a24ed99e179a33c363698"],
+    ["www/offline.js", "d645ece8c17f4e27312836ef78bf902d4d1c118b283661b95426a2f9596826f6"],
     ["www/owndata.css", "a1f4d3d9b9f29fdb719e13cb381d8436bbe57192c7433710ceba0eac549fc1be"],
     ["www/owndata.js", "90d7dc2ebb82ad94ccc8542290d57c48565ae6babefb5c59b04a58ca43939eaf"],
     ["www/ownprotocol.js", "99f76164c3912a0e5fe53f6edbd73f672a0c3a294b04122bbe9f21afa8243953"],
@@ -55,7 +55,7 @@ self.DDPP_PRECACHE = {
     ["www/tables.js", "b47c7c2893589d42abc0efc63a1f77ed7d6856244d826128470f04a9e19a76c6"],
     ["www/tabs.js", "95d6d27589523baa1c2e06bb14be79dd7e10b0925aff188fbd39b410e3d3785f"],
     ["www/testhooks.js", "d743cae958e4c02c1cc29bd8e16c7c01ff53b3a87bf0472e70c8b5ee0d6d3ca6"],
-    ["www/ui.js", "9747037a292536430dbcae88a7fd124f5353916fb44bd9e9afb4be75d4869d22"],
+    ["www/ui.js", "80f7019e2d5c86c0bd3851163990eefa460972100641161040722b3ccfd28d9f"],
     ["www/urlstate.js", "3e745827a5fe7beb2efa28969e7eb5f2e399b4c82c1e01fc6b273ecdc8deb0d8"],
     ["www/wire.js", "1f5a9e2b7d5a1f565aa783d0c320f9e4b03674bc8a12a0a5a9f83715556ea9ab"],
     ["www/worker.js", "dd3a6775dd29838682b701dd91bb7e3c82b253accf25e4bdaf044e1b020405ee"],

@@ -38,3 +38,32 @@ export function drawIfChanged(canvas, key, force, draw) {
   draw();
   drawnKeys.set(canvas, full);
 }
+
+/** Resolves once the page has shown its first results (the `ddpp:first-results` mark app.js sets). */
+export function firstResults() {
+  return new Promise((resolve) => {
+    const seen = (list) => list.getEntriesByName('ddpp:first-results').length > 0;
+    if (seen(performance)) return resolve();
+    const observer = new PerformanceObserver((list) => {
+      if (seen(list)) {
+        observer.disconnect();
+        resolve();
+      }
+    });
+    observer.observe({ type: 'mark', buffered: true });
+  });
+}
+
+/** Resolves once element `node` is shown (its `hidden` attribute removed), at once if it is. */
+export function whenShown(node) {
+  return new Promise((resolve) => {
+    if (!node || !node.hidden) return resolve();
+    const observer = new MutationObserver(() => {
+      if (!node.hidden) {
+        observer.disconnect();
+        resolve();
+      }
+    });
+    observer.observe(node, { attributes: true, attributeFilter: ['hidden'] });
+  });
+}

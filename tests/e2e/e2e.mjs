@@ -6,7 +6,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { spawn } from 'node:child_process';
-import { startServer, launchBrowser, waitForRender, renderCount, ROOT, TIMEOUT, results, check, assert, openPage, columnTexts, setValue, setAndRender, canvasPixels, settle } from './lib.mjs';
+import { startServer, launchBrowser, waitForRender, renderCount, ROOT, TIMEOUT, results, check, assert, openPage, columnTexts, setValue, setAndRender, canvasPixels, settle, until } from './lib.mjs';
 import { runHostile } from './hostile.mjs';
 import { runFigures } from './figures.mjs';
 import { runStudies } from './studies.mjs';
@@ -103,6 +103,16 @@ async function run(browser, url) {
     assert(/^v\d+\.\d+\.\d+/.test(version), `footer version is "${version}"`);
   });
   if (!page) return;
+  await check('the Own data tab\'s modules are fetched only after the first results (they do not share a slow network with them), and the tab starts', async () => {
+    await until(page, () => window.ddppOwnData !== undefined);
+    const order = await page.evaluate(() => {
+      const mark = performance.getEntriesByName('ddpp:first-results')[0].startTime;
+      const own = performance.getEntriesByType('resource').filter((r) => /\/www\/own(data|runner|protocol)\.js$/.test(new URL(r.name).pathname));
+      return { mark, own: own.map((r) => [new URL(r.name).pathname, r.startTime]) };
+    });
+    assert(order.own.length === 3, `own-data modules fetched: ${JSON.stringify(order.own)}`);
+    for (const [name, t] of order.own) assert(t >= order.mark, `${name} was fetched at ${t.toFixed(0)} ms, before the first results at ${order.mark.toFixed(0)} ms`);
+  });
   await check('no console errors or page errors on load', async () => {
     assert(problems.length === 0, problems.join('; '));
   });
