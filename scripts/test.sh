@@ -8,8 +8,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
-step() { printf '\n\033[1m== %s\033[0m\n' "$*"; }
 start=$(date +%s)
+# Each step's heading says when it began (seconds since the start), so a run shows where its time goes.
+step() { printf '\n\033[1m== %s\033[0m  (at %d s)\n' "$*" "$(( $(date +%s) - start ))"; }
 
 step "setup"
 bash scripts/setup.sh --browser
