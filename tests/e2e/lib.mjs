@@ -98,13 +98,16 @@ export const results = { passed: 0, failed: 0 };
 
 /** Runs one named check and prints its outcome. */
 export async function check(name, fn) {
+  // Each line ends with the check's wall time, so a slow suite shows which checks to look at.
+  const began = performance.now();
+  const took = () => `  [${((performance.now() - began) / 1000).toFixed(1)} s]`;
   try {
     await fn();
     results.passed += 1;
-    console.log(`ok     ${name}`);
+    console.log(`ok     ${name}${took()}`);
   } catch (e) {
     results.failed += 1;
-    console.log(`FAILED ${name}: ${e?.message ?? e}`);
+    console.log(`FAILED ${name}: ${e?.message ?? e}${took()}`);
   }
 }
 
