@@ -35,9 +35,12 @@ export class Lab {
      * backing store sized by the page for `dpr`); `zoom` to the poles' extent; `highlight` the
      * index of a desired pole to ring (negative: none). Returns the layout `{plot, x, y,
      * legend}` in device pixels, for dragging poles, with `unstable`: the achieved poles it
-     * marked as on or outside the unit circle (`[{label, re, im, modulus}]`).
+     * marked as on or outside the unit circle (`[{label, re, im, modulus}]`). `previous` holds
+     * the poles before the last edit as `re, im` pairs, drawn as ghosts (empty: none);
+     * `markerScale` enlarges the markers (1: plain). The layout also carries `markerPx`, the
+     * selected solve's dot size in device pixels, and `ghosts`, how many ghosts were drawn.
      */
-    drawPoleMap(canvas: HTMLCanvasElement, sub: number, zoom: boolean, highlight: number, dpr: number): any;
+    drawPoleMap(canvas: HTMLCanvasElement, sub: number, zoom: boolean, highlight: number, dpr: number, previous: Float64Array | number[], marker_scale: number): any;
     /**
      * Draws θb(t) of every gain of the last validation on the nonlinear robot; the linear
      * model's response dashed for the labels in `dashed` (comma-separated). Returns the layout.
@@ -318,7 +321,7 @@ export interface InitOutput {
     readonly lab_adoptValidation: (a: number, b: any, c: number, d: number, e: any) => [number, number, number];
     readonly lab_csv: (a: number) => [number, number, number, number];
     readonly lab_drawPanel: (a: number, b: any, c: number, d: number, e: number, f: number) => [number, number, number];
-    readonly lab_drawPoleMap: (a: number, b: any, c: number, d: number, e: number, f: number) => [number, number, number];
+    readonly lab_drawPoleMap: (a: number, b: any, c: number, d: number, e: number, f: number, g: number, h: number, i: number) => [number, number, number];
     readonly lab_drawResponses: (a: number, b: any, c: number, d: number, e: number) => [number, number, number];
     readonly lab_drawRobot: (a: number, b: any, c: number, d: number, e: number, f: number, g: number) => [number, number, number];
     readonly lab_figureSvg: (a: number, b: number, c: number) => [number, number, number, number];

@@ -87,16 +87,28 @@ export class Lab {
      * backing store sized by the page for `dpr`); `zoom` to the poles' extent; `highlight` the
      * index of a desired pole to ring (negative: none). Returns the layout `{plot, x, y,
      * legend}` in device pixels, for dragging poles, with `unstable`: the achieved poles it
-     * marked as on or outside the unit circle (`[{label, re, im, modulus}]`).
+     * marked as on or outside the unit circle (`[{label, re, im, modulus}]`). `previous` holds
+     * the poles before the last edit as `re, im` pairs, drawn as ghosts (empty: none);
+     * `markerScale` enlarges the markers (1: plain). The layout also carries `markerPx`, the
+     * selected solve's dot size in device pixels, and `ghosts`, how many ghosts were drawn.
      * @param {HTMLCanvasElement} canvas
      * @param {number} sub
      * @param {boolean} zoom
      * @param {number} highlight
      * @param {number} dpr
+     * @param {Float64Array | number[]} previous
+     * @param {number} marker_scale
      * @returns {any}
      */
-    drawPoleMap(canvas, sub, zoom, highlight, dpr) {
-        const ret = wasm.lab_drawPoleMap(this.__wbg_ptr, canvas, sub, zoom, highlight, dpr);
+    drawPoleMap(canvas, sub, zoom, highlight, dpr, previous, marker_scale) {
+        const val2 = +sub;
+        const val3 = +zoom;
+        const val4 = +highlight;
+        const val5 = +dpr;
+        const val6 = +marker_scale;
+        const ptr0 = passArrayF64ToWasm0(previous, wasm.__wbindgen_malloc);
+        const len0 = WASM_VECTOR_LEN;
+        const ret = wasm.lab_drawPoleMap(this.__wbg_ptr, canvas, val2, val3, val4, val5, ptr0, len0, val6);
         if (ret[2]) {
             throw takeFromExternrefTable0(ret[1]);
         }

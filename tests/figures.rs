@@ -377,7 +377,7 @@ fn to_data_inverts_to_pixel() {
     let layouts = [
         render_series(&series(vec![Line::new("v", &t, &v, palette::ORANGE)], Some([1.0, 2.0]), false), (500, 300), &Style::svg()).1,
         render_series(&series(vec![Line::new("v", &t, &tiny, palette::ORANGE)], None, true), (500, 300), &Style::canvas(2.0)).1,
-        render_poles(&PoleMap { title: "z".into(), desired: &[[0.3, 0.4], [0.3, -0.4]], initial: &[], solves: vec![], clouds: vec![], zoom: true, highlight: None }, (400, 500), &Style::svg()).1,
+        render_poles(&PoleMap { title: "z".into(), desired: &[[0.3, 0.4], [0.3, -0.4]], initial: &[], solves: vec![], clouds: vec![], zoom: true, highlight: None, previous: &[], marker_scale: 1.0 }, (400, 500), &Style::svg()).1,
     ];
     for layout in layouts {
         for i in 0..=10 {
@@ -495,7 +495,7 @@ fn plus_centres(svg: &str, color: &str) -> Vec<(f64, f64)> {
 fn a_desired_pole_is_drawn_where_the_layout_says() {
     for zoom in [false, true] {
         let desired = [[0.3, 0.4], [-0.55, -0.2]];
-        let map = PoleMap { title: "test".into(), desired: &desired, initial: &[], solves: vec![], clouds: vec![], zoom, highlight: None };
+        let map = PoleMap { title: "test".into(), desired: &desired, initial: &[], solves: vec![], clouds: vec![], zoom, highlight: None, previous: &[], marker_scale: 1.0 };
         // in a sub-area of a larger backend, so that the layout must be in backend pixels
         let (svg, layout) = render_with((700, 600), |root| {
             let area = root.margin(40, 10, 250, 20);
@@ -515,7 +515,7 @@ fn the_pole_map_is_square_with_equal_scales() {
     let poles = [[0.1, 0.0], [0.9, 0.05]];
     for zoom in [false, true] {
         for size in [(400u32, 560u32), (700, 360)] {
-            let map = PoleMap { title: String::new(), desired: &poles, initial: &[], solves: vec![], clouds: vec![], zoom, highlight: None };
+            let map = PoleMap { title: String::new(), desired: &poles, initial: &[], solves: vec![], clouds: vec![], zoom, highlight: None, previous: &[], marker_scale: 1.0 };
             let (_, l) = render_poles(&map, size, &Style::svg());
             assert!((l.plot.width() - l.plot.height()).abs() < 1e-9, "{:?}", l.plot);
             let sx = l.plot.width() / (l.x.max - l.x.min);
@@ -546,6 +546,8 @@ fn the_pole_legend_is_below_the_plot_and_lists_every_set() {
             clouds: vec![],
             zoom: false,
             highlight: None,
+            previous: &[],
+            marker_scale: 1.0,
         };
         let (svg, layout) = render_poles(&map, (width, 520), &Style::svg());
         assert!(!layout.legend.overlaps(&layout.plot) && layout.legend.top >= layout.plot.bottom, "width {width}: legend {:?}, plot {:?}", layout.legend, layout.plot);
@@ -572,6 +574,8 @@ fn other_solves_differ_in_shape_and_the_highlight_rings_one_pole() {
         clouds: vec![],
         zoom: false,
         highlight: Some(1),
+        previous: &[],
+        marker_scale: 1.0,
     };
     let (svg, layout) = render_poles(&map, (420, 520), &Style::svg());
     let (sx, sy) = layout.to_pixel(0.1, 0.1);
@@ -594,13 +598,13 @@ fn degenerate_pole_maps_render_without_panicking() {
     let one = [[0.5, 0.0]];
     let same = [[0.5, 0.5]; 4];
     let cases = [
-        PoleMap { title: String::new(), desired: &[], initial: &[], solves: vec![], clouds: vec![], zoom: false, highlight: None },
-        PoleMap { title: String::new(), desired: &[], initial: &[], solves: vec![], clouds: vec![], zoom: true, highlight: Some(3) },
-        PoleMap { title: "nan".into(), desired: &nan, initial: &nan, solves: vec![PoleSet::new("LS", &nan, true)], clouds: vec![], zoom: true, highlight: Some(0) },
-        PoleMap { title: "far".into(), desired: &far, initial: &one, solves: vec![PoleSet::new("?", &far, false)], clouds: vec![], zoom: true, highlight: Some(0) },
-        PoleMap { title: "far".into(), desired: &far, initial: &one, solves: vec![], clouds: vec![], zoom: false, highlight: Some(usize::MAX) },
-        PoleMap { title: "one".into(), desired: &one, initial: &[], solves: vec![], clouds: vec![], zoom: true, highlight: None },
-        PoleMap { title: "same".into(), desired: &same, initial: &same, solves: vec![PoleSet::new("TLS", &same, true)], clouds: vec![], zoom: true, highlight: None },
+        PoleMap { title: String::new(), desired: &[], initial: &[], solves: vec![], clouds: vec![], zoom: false, highlight: None, previous: &[], marker_scale: 1.0 },
+        PoleMap { title: String::new(), desired: &[], initial: &[], solves: vec![], clouds: vec![], zoom: true, highlight: Some(3), previous: &[], marker_scale: 1.0 },
+        PoleMap { title: "nan".into(), desired: &nan, initial: &nan, solves: vec![PoleSet::new("LS", &nan, true)], clouds: vec![], zoom: true, highlight: Some(0), previous: &[], marker_scale: 1.0 },
+        PoleMap { title: "far".into(), desired: &far, initial: &one, solves: vec![PoleSet::new("?", &far, false)], clouds: vec![], zoom: true, highlight: Some(0), previous: &[], marker_scale: 1.0 },
+        PoleMap { title: "far".into(), desired: &far, initial: &one, solves: vec![], clouds: vec![], zoom: false, highlight: Some(usize::MAX), previous: &[], marker_scale: 1.0 },
+        PoleMap { title: "one".into(), desired: &one, initial: &[], solves: vec![], clouds: vec![], zoom: true, highlight: None, previous: &[], marker_scale: 1.0 },
+        PoleMap { title: "same".into(), desired: &same, initial: &same, solves: vec![PoleSet::new("TLS", &same, true)], clouds: vec![], zoom: true, highlight: None, previous: &[], marker_scale: 1.0 },
     ];
     for map in &cases {
         for size in [(0u32, 0u32), (15, 40), (400, 500)] {
@@ -639,7 +643,7 @@ fn a_panel_in_a_sub_area_keeps_all_its_drawing_inside_that_area() {
     let (t, v) = sine(60);
     let fig = TimeSeries { title: "Noise on θb (body pitch)".into(), ..series(vec![Line::new("raw", &t, &v, palette::LIGHT_GREY), Line::new("prefiltered, M = 6", &t, &v, palette::BLUE)], Some([1.0, 3.0]), false) };
     let d = [[0.5, 0.2], [0.5, -0.2]];
-    let map = PoleMap { title: "Subsystem 2 (φ, φ̇)".into(), desired: &d, initial: &d, solves: vec![PoleSet::new("TLS+PF", &d, true)], clouds: vec![], zoom: false, highlight: Some(0) };
+    let map = PoleMap { title: "Subsystem 2 (φ, φ̇)".into(), desired: &d, initial: &d, solves: vec![PoleSet::new("TLS+PF", &d, true)], clouds: vec![], zoom: false, highlight: Some(0), previous: &[], marker_scale: 1.0 };
     let area = PixelRect { left: 300.0, top: 200.0, right: 760.0, bottom: 700.0 };
     for which in ["time series", "pole map"] {
         let (svg, layout) = render_with((900, 800), |root| {
@@ -667,7 +671,7 @@ fn tick_labels_and_the_frame_sit_where_to_pixel_puts_their_values() {
     // Ties the layout's transform to what a reader sees: the frame is the plot area, the axis
     // ends are its edges, and each tick label is written at its value's pixel.
     let d = [[0.3, 0.4]];
-    let map = PoleMap { title: String::new(), desired: &d, initial: &[], solves: vec![], clouds: vec![], zoom: false, highlight: None };
+    let map = PoleMap { title: String::new(), desired: &d, initial: &[], solves: vec![], clouds: vec![], zoom: false, highlight: None, previous: &[], marker_scale: 1.0 };
     let (svg, layout) = render_poles(&map, (400, 500), &Style::svg());
     let frame = polylines(&svg).into_iter().find(|p| p.stroke == hex(palette::FRAME) && p.points.len() == 5).expect("the frame");
     let p = layout.plot;

@@ -3,7 +3,7 @@
 // layout and the record of where each figure put its data (the layouts the interaction uses).
 
 import { schema } from './schema.js';
-import { figureScale } from './projector.js';
+import { figureScale, markerScale } from './projector.js';
 
 /** The robot's states {name, unit, what}, in the order of x = [θw, θb, θ̇w, θ̇b, φ, φ̇] (the module's schema). */
 export function states() {
@@ -28,13 +28,15 @@ export function sizeCanvas(canvas) {
 }
 
 /**
- * Draws the pole map of subsystem `sub` (0, 1) from the lab's last result; `highlight` is a desired pole's index or -1.
- * The module scales text, lines and markers by the ratio it is given: dpr × figureScale() (larger in projector mode);
+ * Draws the pole map of subsystem `sub` (0, 1) from the lab's last result; `highlight` is a desired pole's index or -1;
+ * `previous` the poles before the last edit (flat re, im pairs), drawn as ghosts.
+ * The module scales text, lines and markers by the ratio it is given: dpr × figureScale() (larger in projector mode),
+ * and the markers once more by markerScale() (so that in projector mode they grow even where the text cannot);
  * the layout it returns is in the canvas's device pixels either way.
  */
-export function drawPoleMap(lab, canvas, sub, zoom, highlight) {
+export function drawPoleMap(lab, canvas, sub, zoom, highlight, previous = new Float64Array(0)) {
   const dpr = sizeCanvas(canvas);
-  const layout = lab.drawPoleMap(canvas, sub, zoom, highlight, dpr * figureScale(canvas));
+  const layout = lab.drawPoleMap(canvas, sub, zoom, highlight, dpr * figureScale(canvas), previous, markerScale(canvas));
   drawn.set(canvas, { layout, dpr, kind: 'poles', index: sub, zoom });
   return layout;
 }

@@ -30,6 +30,14 @@ export function figureScale(canvas = null) {
   return Math.min(PROJECTOR_FIGURE_SCALE, Math.max(1, canvas.clientWidth / POLE_MAP_BASE_WIDTH));
 }
 
+/**
+ * The pole maps' extra factor on their marker sizes: in projector mode their markers are
+ * PROJECTOR_FIGURE_SCALE times the plain size, whatever part of it figureScale(canvas) gives.
+ */
+export function markerScale(canvas) {
+  return projectorOn() ? PROJECTOR_FIGURE_SCALE / figureScale(canvas) : 1;
+}
+
 /** The stored choice (false when storage is unavailable or holds anything but "on"). */
 function stored() {
   try {

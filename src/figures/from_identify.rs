@@ -46,7 +46,7 @@ pub fn pole_map(out: &IdentifyOutput) -> PoleMap<'_> {
             solves.push(PoleSet { label: format!("eig(Â), {}", e.label), poles: &o.model_poles, selected: false, marker, color, closed_loop: false });
         }
     }
-    PoleMap { title: format!("Poles: desired, placed on the model, and each model's own ({})", out.data.name), desired: &out.target_poles, initial: &[], solves, clouds: Vec::new(), zoom: false, highlight: None }
+    PoleMap { title: format!("Poles: desired, placed on the model, and each model's own ({})", out.data.name), desired: &out.target_poles, initial: &[], solves, clouds: Vec::new(), zoom: false, highlight: None, previous: &[], marker_scale: 1.0 }
 }
 
 /// The residual panel of state `state` (an index into the chosen states; out of range: no data).

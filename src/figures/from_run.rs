@@ -105,9 +105,9 @@ pub fn response<'a>(run: &'a RunResult, config: &Config, state_index: usize) -> 
 /// nothing highlighted; set [`PoleMap::zoom`] and [`PoleMap::highlight`] as the page needs.
 pub fn pole_map(run: &RunResult, subsystem: usize) -> PoleMap<'_> {
     let Some(sub) = run.subsystems.get(subsystem) else {
-        return PoleMap { title: format!("Subsystem {} (no result)", subsystem + 1), desired: &[], initial: &[], solves: Vec::new(), clouds: Vec::new(), zoom: false, highlight: None };
+        return PoleMap { title: format!("Subsystem {} (no result)", subsystem + 1), desired: &[], initial: &[], solves: Vec::new(), clouds: Vec::new(), zoom: false, highlight: None, previous: &[], marker_scale: 1.0 };
     };
-    PoleMap { title: subsystem_title(subsystem, sub), desired: &sub.desired_poles, initial: &sub.initial_poles, solves: solve_sets(run, sub), clouds: Vec::new(), zoom: false, highlight: None }
+    PoleMap { title: subsystem_title(subsystem, sub), desired: &sub.desired_poles, initial: &sub.initial_poles, solves: solve_sets(run, sub), clouds: Vec::new(), zoom: false, highlight: None, previous: &[], marker_scale: 1.0 }
 }
 
 /// "Subsystem 1 (θw, θb, θ̇w, θ̇b)".

@@ -14,6 +14,8 @@
 //!   ring and a word, not colour alone; a legend entry explains the ring); [`unstable_poles`]
 //!   lists them for the page and its tests;
 //! - optionally a ring around one desired pole (keyboard selection, dragging);
+//! - optionally, behind everything else, the selected solve's poles before the last edit
+//!   ([`PoleMap::previous`]) as faint open circles, with the legend entry "before the edit";
 //! - behind all the poles, optional clouds ([`PoleMap::clouds`]: e.g. a bootstrap's closed loops),
 //!   drawn as the Monte Carlo cloud is ([`super::cloud`]: small marks binned per cell); the view
 //!   takes in their robust extent, and the legend says how many of their points lie outside it.
@@ -82,6 +84,23 @@ pub struct PoleMap<'a> {
     pub zoom: bool,
     /// Index into `desired` of a pole to ring (an index out of range rings nothing).
     pub highlight: Option<usize>,
+    /// The selected solve's poles `[re, im]` before the last edit, drawn as ghosts (empty: none).
+    pub previous: &'a [[f64; 2]],
+    /// Factor on the poles' marker sizes (and their rings), beyond the style's scale: 1 plain,
+    /// larger in the page's projector mode. Values outside 0.5 … 4 draw at 1.
+    pub marker_scale: f64,
+}
+
+impl PoleMap<'_> {
+    /// Size (device px of `style`) of the selected solve's dots as drawn: the marker scale applied.
+    pub fn selected_marker_px(&self, style: &Style) -> f64 {
+        style.px(SELECTED_SIZE * self.markers())
+    }
+
+    /// [`PoleMap::marker_scale`], or 1 when it is out of range.
+    fn markers(&self) -> f64 {
+        if (0.5..=4.0).contains(&self.marker_scale) { self.marker_scale } else { 1.0 }
+    }
 }
 
 /// An achieved closed-loop pole on or outside the unit circle (see the module doc).
@@ -183,11 +202,18 @@ fn entries(map: &PoleMap<'_>) -> Vec<Entry> {
     for c in map.clouds.iter().filter(|c| !c.points.is_empty()) {
         out.push((c.marker, c.color, CLOUD_SIZE, c.label.clone()));
     }
+    if map.previous.iter().any(finite) {
+        out.push((Marker::Circle, GHOST, SELECTED_SIZE, "before the edit".to_string()));
+    }
     if !unstable_poles(map).is_empty() {
         out.push((Marker::Circle, palette::UNSTABLE, UNSTABLE_RING * 2.0, "ringed: unstable, |z| ≥ 1".to_string()));
     }
     out
 }
+
+/// Colour of the poles before the last edit (drawn translucent, at [`GHOST_OPACITY`]).
+const GHOST: Color = palette::GREY;
+const GHOST_OPACITY: f64 = 0.55;
 
 /// Radius (CSS px) of the ring around an unstable pole.
 const UNSTABLE_RING: f64 = 8.0;
@@ -273,7 +299,7 @@ fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, map: &PoleMap<'_>,
         let (outside, total) = draw_clouds(&screen, style, &layout, &map.clouds)?;
         // The clouds' entry says what the view leaves out (the legend's rows are already placed).
         if outside > 0 {
-            let first = items.len() - map.clouds.iter().filter(|c| !c.points.is_empty()).count() - usize::from(!unstable_poles(map).is_empty());
+            let first = items.len() - map.clouds.iter().filter(|c| !c.points.is_empty()).count() - usize::from(!unstable_poles(map).is_empty()) - usize::from(map.previous.iter().any(finite));
             if let Some(e) = items.get_mut(first) {
                 e.3 = text::fit(&format!("{} ({outside} of {total} points outside the view)", e.3), small, false, avail - style.px(LEGEND_SWATCH + LEGEND_GAP)).into_owned();
             }
@@ -312,19 +338,24 @@ fn draw_set<DB: DrawingBackend>(screen: &DrawingArea<DB, Shift>, style: &Style, 
     Ok(())
 }
 
-/// Other solves, the initial gain, the desired poles, the selected solve, the highlight ring.
+/// The ghosts of the last edit, other solves, the initial gain, the desired poles, the selected
+/// solve, the highlight ring.
 fn draw_poles<DB: DrawingBackend>(screen: &DrawingArea<DB, Shift>, style: &Style, layout: &Layout, map: &PoleMap<'_>) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    for s in map.solves.iter().filter(|s| !s.selected) {
-        draw_set(screen, style, layout, s.poles, s.marker, OTHER_SIZE, s.color)?;
+    let k = map.markers();
+    for c in map.previous.iter().filter_map(|z| pole_pixel(layout, z)) {
+        marks::marker_stroked(screen, style, Marker::Circle, c, SELECTED_SIZE * k, GHOST, 1.4, GHOST_OPACITY)?;
     }
-    draw_set(screen, style, layout, map.initial, palette::INITIAL.0, OTHER_SIZE, palette::INITIAL.1)?;
-    draw_set(screen, style, layout, map.desired, palette::DESIRED.0, DESIRED_SIZE, palette::DESIRED.1)?;
+    for s in map.solves.iter().filter(|s| !s.selected) {
+        draw_set(screen, style, layout, s.poles, s.marker, OTHER_SIZE * k, s.color)?;
+    }
+    draw_set(screen, style, layout, map.initial, palette::INITIAL.0, OTHER_SIZE * k, palette::INITIAL.1)?;
+    draw_set(screen, style, layout, map.desired, palette::DESIRED.0, DESIRED_SIZE * k, palette::DESIRED.1)?;
     for s in map.solves.iter().filter(|s| s.selected) {
-        draw_set(screen, style, layout, s.poles, palette::SELECTED.0, SELECTED_SIZE, palette::SELECTED.1)?;
+        draw_set(screen, style, layout, s.poles, palette::SELECTED.0, SELECTED_SIZE * k, palette::SELECTED.1)?;
     }
     draw_unstable(screen, style, layout, map)?;
     if let Some(c) = map.highlight.and_then(|i| map.desired.get(i)).and_then(|z| pole_pixel(layout, z)) {
-        marks::ring(screen, style, c, DESIRED_SIZE * 0.85, palette::BLACK)?;
+        marks::ring(screen, style, c, DESIRED_SIZE * 0.85 * k, palette::BLACK)?;
     }
     Ok(())
 }
@@ -336,7 +367,7 @@ fn draw_unstable<DB: DrawingBackend>(screen: &DrawingArea<DB, Shift>, style: &St
     let marked = unstable_poles(map);
     for z in &marked {
         if let Some(c) = pole_pixel(layout, &[z.re, z.im]) {
-            marks::ring(screen, style, c, UNSTABLE_RING, palette::UNSTABLE)?;
+            marks::ring(screen, style, c, UNSTABLE_RING * map.markers(), palette::UNSTABLE)?;
         }
     }
     let small = style.small_px();
@@ -367,7 +398,7 @@ fn draw_unstable<DB: DrawingBackend>(screen: &DrawingArea<DB, Shift>, style: &St
         let text = format!("{} unstable, |z| = {}", z.label, crate::error::Sig(z.modulus, 3));
         let label = Label::new(small, anchor, VPos::Center).colored(palette::UNSTABLE);
         let bounds = label.bounds(&text, x, y);
-        let ring = style.px(UNSTABLE_RING);
+        let ring = style.px(UNSTABLE_RING * map.markers());
         if py - ring > bounds.bottom + pad {
             let start = (px.max(bounds.left).min(bounds.right), bounds.bottom + style.px(1.0));
             pen.polyline(screen, style, &plot, &leader, [Some(start), Some((px, py - ring))])?;
@@ -384,7 +415,7 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     fn map<'a>(desired: &'a [[f64; 2]], zoom: bool) -> PoleMap<'a> {
-        PoleMap { title: String::new(), desired, initial: &[], solves: Vec::new(), clouds: Vec::new(), zoom, highlight: None }
+        PoleMap { title: String::new(), desired, initial: &[], solves: Vec::new(), clouds: Vec::new(), zoom, highlight: None, previous: &[], marker_scale: 1.0 }
     }
 
     #[test]
@@ -422,5 +453,27 @@ mod tests {
         // Without initial poles (own data) there is no entry for them.
         let names: Vec<String> = entries(&PoleMap { initial: &[], ..m }).into_iter().map(|e| e.3).collect();
         assert_eq!(names, vec!["desired Λ", "TLS+PF (selected)", "LS"]);
+    }
+
+    #[test]
+    fn poles_before_the_edit_get_a_legend_entry_only_when_there_are_some() {
+        let poles = [[0.5, 0.0]];
+        let plain = PoleMap { solves: vec![PoleSet::new("TLS", &poles, true)], ..map(&poles, false) };
+        assert!(!entries(&plain).iter().any(|e| e.3 == "before the edit"));
+        let nan = [[f64::NAN, 0.0]];
+        assert!(!entries(&PoleMap { previous: &nan, ..plain.clone() }).iter().any(|e| e.3 == "before the edit"), "no finite ghost, no entry");
+        let names: Vec<String> = entries(&PoleMap { previous: &poles, ..plain }).into_iter().map(|e| e.3).collect();
+        assert_eq!(names, vec!["desired Λ", "TLS (selected)", "before the edit"]);
+    }
+
+    #[test]
+    fn the_marker_scale_grows_the_selected_dots_and_falls_back_to_1_out_of_range() {
+        let style = Style::canvas(2.0);
+        let m = |k: f64| PoleMap { marker_scale: k, ..map(&[], false) }.selected_marker_px(&style);
+        assert!((m(1.0) - 2.0 * SELECTED_SIZE).abs() < 1e-12);
+        assert!((m(1.5) - 3.0 * SELECTED_SIZE).abs() < 1e-12);
+        for bad in [0.0, f64::NAN, f64::INFINITY, 9.0] {
+            assert!((m(bad) - m(1.0)).abs() < 1e-12, "scale {bad}");
+        }
     }
 }

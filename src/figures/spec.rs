@@ -204,6 +204,8 @@ fn pole_map(m: &PoleMapSpec) -> PoleMap<'_> {
         clouds: m.clouds.iter().map(|c| CloudSet { label: c.label.clone(), points: &c.points, marker: c.marker, color: color(c.color) }).collect(),
         zoom: m.zoom,
         highlight: None,
+        previous: &[],
+        marker_scale: 1.0,
     }
 }
 

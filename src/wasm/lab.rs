@@ -472,16 +472,26 @@ impl PageLab {
     /// backing store sized by the page for `dpr`); `zoom` to the poles' extent; `highlight` the
     /// index of a desired pole to ring (negative: none). Returns the layout `{plot, x, y,
     /// legend}` in device pixels, for dragging poles, with `unstable`: the achieved poles it
-    /// marked as on or outside the unit circle (`[{label, re, im, modulus}]`).
+    /// marked as on or outside the unit circle (`[{label, re, im, modulus}]`). `previous` holds
+    /// the poles before the last edit as `re, im` pairs, drawn as ghosts (empty: none);
+    /// `markerScale` enlarges the markers (1: plain). The layout also carries `markerPx`, the
+    /// selected solve's dot size in device pixels, and `ghosts`, how many ghosts were drawn.
     #[wasm_bindgen(js_name = drawPoleMap)]
-    pub fn draw_pole_map(&self, canvas: web_sys::HtmlCanvasElement, sub: u32, zoom: bool, highlight: i32, dpr: f64) -> Result<JsValue, JsValue> {
+    #[allow(clippy::too_many_arguments)]
+    pub fn draw_pole_map(&self, canvas: web_sys::HtmlCanvasElement, sub: u32, zoom: bool, highlight: i32, dpr: f64, previous: &[f64], marker_scale: f64) -> Result<JsValue, JsValue> {
         let (_, r) = self.last()?;
+        let ghosts: Vec<[f64; 2]> = previous.chunks_exact(2).map(|p| [p[0], p[1]]).filter(|p| p[0].is_finite() && p[1].is_finite()).collect();
         let mut map = crate::figures::from_run::pole_map(r, sub as usize);
         map.zoom = zoom;
         map.highlight = usize::try_from(highlight).ok();
-        let layout = on_canvas(canvas, |area| crate::figures::polemap::draw(area, &map, &crate::figures::Style::canvas(dpr)))?;
+        map.previous = &ghosts;
+        map.marker_scale = marker_scale;
+        let style = crate::figures::Style::canvas(dpr);
+        let layout = on_canvas(canvas, |area| crate::figures::polemap::draw(area, &map, &style))?;
         let obj = to_js(&layout)?;
         set(&obj, "unstable", &to_js(&crate::figures::polemap::unstable_poles(&map))?)?;
+        set(&obj, "markerPx", &JsValue::from_f64(map.selected_marker_px(&style)))?;
+        set(&obj, "ghosts", &JsValue::from_f64(ghosts.len() as f64))?;
         Ok(obj)
     }
 
