@@ -10,7 +10,7 @@ import { attachTabs } from './tabs.js';
 import { applyEmbed, buildSnippetTool } from './embed.js';
 import { renderMetrics, renderPoleTable, renderMatrices, renderDiagnostics, unstableSolves } from './tables.js';
 import { fmt } from './format.js';
-import { buildNoiseGrid, fillForm, readForm, syncFromSlider, syncSliders, syncDerived, fieldIdForPath, showErrors, clearErrors } from './form.js';
+import { buildNoiseGrid, fillForm, readForm, syncFromSlider, syncSliders, syncDerived, fieldIdForPath, showErrors, clearErrors, fields, controlOf } from './form.js';
 import { linkFromHash, hashForConfig } from './urlstate.js';
 import { clone, sameJson } from './paths.js';
 import { matrixText } from './format.js';
@@ -21,6 +21,10 @@ import { attachPlant } from './plant.js';
 import { attachLesson, isLessonHash } from './lesson.js';
 import { byId, drawIfChanged } from './ui.js';
 import { buildRobotParams, syncRobotPreset, renderRobotModels } from './robotparams.js';
+import { createChanges } from './changes.js';
+import { inWords, editCaused, atEdited } from './fieldwords.js';
+import { showStale } from './stale.js';
+import { renderReading } from './tablereading.js';
 
 const HASH_DELAY = 250;
 
@@ -57,6 +61,10 @@ const HASH_DELAY = 250;
  * @property {object|null} tabs the result tabs (tabs.js attachTabs)
  * @property {object|null} studies the studies tab (studyui.js attachStudies)
  * @property {object|null} plant the robot tab (plant.js attachPlant)
+ * @property {object|null} lesson the lesson player (lesson.js attachLesson)
+ * @property {number[]} lessonPole the pole a lesson step highlights: [subsystem, index], or [-1, -1]
+ * @property {ReturnType<typeof createChanges>} changes what the last edit changed: ghost poles, marked Table 2 cells (changes.js)
+ * @property {string|null} edited the control the user edited last (its error is shown there when the edit caused it)
  */
 
 /** @type {PageState} */
@@ -92,6 +100,8 @@ const state = Object.seal({
   plant: null,
   lesson: null,
   lessonPole: [-1, -1],
+  changes: createChanges(),
+  edited: null,
 });
 
 /**
@@ -184,18 +194,26 @@ function update() {
     result = runLab(config);
   } catch (e) {
     if (isTrap(e)) return void recoverFromTrap(e, 'computing this setting');
-    const message = e?.message ?? String(e);
-    // The module's errors carry the field they are about (errors as data: field, code, value).
-    const id = typeof e?.field === 'string' ? fieldIdForPath(e.field) : null;
+    // The module's errors carry the field they are about (errors as data: field, code, value);
+    // the page says it with the controls' labels, at the control just edited when that edit is the cause.
+    let message = inWords(e?.message ?? String(e), fields());
+    let id = typeof e?.field === 'string' ? fieldIdForPath(e.field) : null;
+    const edited = state.edited;
+    if (edited && edited !== id && editCaused(edited, fields(), config, state.lastGood?.config, state.api.validateConfig)) {
+      message = atEdited(edited, message);
+      id = edited;
+    }
     rejectInput(id ? [{ id, message }] : [], message);
     return;
   }
   state.lastRunMs = performance.now() - t0;
+  state.changes.adopt(state.result);
   state.result = result;
   state.config = config;
   state.plant?.invalidate();
   state.lastGood = { config: clone(config), presetId: state.activePreset };
   state.fromLink = false;
+  showStale(false);
   scheduleHash();
   renderAll();
   const sims = state.lab.simulations();
@@ -252,12 +270,17 @@ function runLab(config) {
 /** Shows input errors beside their controls and in the status line; falls back to the defaults for a bad link. */
 function rejectInput(errors, message) {
   showErrors(errors);
+  const words = inWords(message, fields());
   if (state.fromLink) {
-    fallBackToDefaults(`The link's settings are not valid (${message}); showing the defaults instead. `);
+    fallBackToDefaults(`The link's settings are not valid (${words}); showing the defaults instead. `);
     return;
   }
   const kept = state.result ? ' The results shown are from the last valid setting.' : '';
-  setStatus(`Not updated: ${message}.${kept}`, 'error');
+  setStatus(`Not updated: ${words}.${kept}`, 'error');
+  showStale(Boolean(state.result));
+  // The error of the control just edited is shown where the user is looking.
+  const at = errors.find((x) => x.id === state.edited);
+  if (at) byId(`${at.id}-error`)?.scrollIntoView({ block: 'nearest' });
 }
 
 /** Replaces the controls by the defaults after a bad link, keeping `notice` in the status line. */
@@ -274,6 +297,8 @@ function renderAll(force = false) {
   const c = state.config;
   drawFigures(r, c, force); // first: reading canvas sizes after the tables change would force a layout
   renderMetrics(byId('metrics'), r, paperColumn());
+  state.changes.markTable(byId('metrics'));
+  renderReading(byId('metrics-reading'), r, c);
   renderPoleTable(byId('pole-table'), r);
   renderMatrices(byId('matrices'), r);
   renderDiagnostics(byId('diagnostics'), byId('warnings'), r);
@@ -313,7 +338,7 @@ function drawFigures(r, c, force) {
   r.subsystems.forEach((_, s) => {
     const canvas = byId(`fig-pole-sub${s + 1}`);
     const pole = state.lessonPole[0] === s ? state.lessonPole[1] : -1; // a lesson step's highlighted pole
-    if (canvas.clientWidth > 0) drawPoleMap(state.lab, canvas, s, zoom, document.activeElement === canvas ? state.poleSelection[s] : pole);
+    if (canvas.clientWidth > 0) drawPoleMap(state.lab, canvas, s, zoom, document.activeElement === canvas ? state.poleSelection[s] : pole, state.changes.ghosts(s));
   });
   // The records depend on these settings only; solver, poles and target change the solves alone.
   const data = JSON.stringify([c.robot, c.samplingPeriod, c.initialGain, c.experiment]);
@@ -394,13 +419,16 @@ function reportHost() {
   };
 }
 
-/** The paper's Table 2 column for the active preset, as {label, values: {metricKey: value}}, or null. */
+/** The paper's Table 2 column for the preset of the result on screen, as {label, values: {metricKey: value}}, or null. */
 function paperColumn() {
-  if (!state.activePreset) return null;
-  const col = state.paper.columns.indexOf(state.activePreset);
+  // The preset of the result on screen: while an edit of it is refused, that result (and so its
+  // paper column) stays, dimmed.
+  const id = state.lastGood?.presetId ?? null;
+  if (!id) return null;
+  const col = state.paper.columns.indexOf(id);
   if (col < 0) return null;
   const values = Object.fromEntries(state.paper.metrics.map((m, k) => [m, state.paper.values[col][k]]));
-  return { label: state.activePreset === 'initial' ? '(initial)' : `(${state.activePreset})`, values };
+  return { label: id === 'initial' ? '(initial)' : `(${id})`, values };
 }
 
 /** The preset a configuration equals, preferring the last ((d) over (initial), which share one). */
@@ -412,6 +440,7 @@ function defaultPreset(config) {
 /** Fills the controls from a configuration and schedules a run. */
 function loadConfig(config, presetId) {
   state.base = config;
+  state.edited = null;
   state.activePreset = presetId;
   state.modifiedFrom = null;
   clearErrors();
@@ -513,12 +542,14 @@ function updatePresetUi() {
   else if (state.modifiedFrom) status.textContent = `modified from preset (${state.modifiedFrom})`;
   else status.textContent = 'custom setting';
   status.dataset.kind = active ? 'active' : 'modified';
+  status.title = status.textContent; // the line is cut to one line (style.css): its whole text on hover
 }
 
 /** Handles any edit of a control. */
 function onControlInput(e) {
   const el = e.target;
   if (!el || !el.id || el.closest('#controls') === null || el.closest('#embed-tool')) return;
+  state.edited = controlOf(el.id);
   syncFromSlider(el) || syncSliders();
   syncDerived();
   if (el.id === 'target-kind' && el.value === 'explicit') prefillExplicit();

@@ -6,6 +6,7 @@ import { states } from './figures.js';
 import { getPath, setPath, clone } from './paths.js';
 import { poleText, vectorText, matrixText, fmt } from './format.js';
 import { isTrap } from './engine.js';
+import { inWords } from './fieldwords.js';
 
 const U32_MAX = 4294967295;
 import { byId } from './ui.js';
@@ -130,6 +131,11 @@ export function syncSliders() {
   }
 }
 
+/** The control a slider mirrors (its number input), or `id` itself. */
+export function controlOf(id) {
+  return Object.hasOwn(SLIDERS, id) ? SLIDERS[id].target : id;
+}
+
 /** Copies a moved slider's value into its number input; returns true when `el` was a slider. */
 export function syncFromSlider(el) {
   const s = SLIDERS[el.id];
@@ -242,11 +248,11 @@ export function fieldIdForPath(path) {
   return parent ? parent.id : null;
 }
 
-/** Shows each error beside its control and marks the control invalid. */
+/** Shows each error beside its control, in the words of the page (labels, not paths), and marks the control invalid. */
 export function showErrors(errors) {
   for (const { id, message } of errors) {
     const out = byId(`${id}-error`);
-    if (out) out.textContent = message;
+    if (out) out.textContent = inWords(message, fields());
     byId(id)?.setAttribute('aria-invalid', 'true');
     byId(id)?.closest('details:not([open])')?.setAttribute('open', ''); // an error is shown where it can be seen
   }

@@ -447,8 +447,13 @@ function refresh() {
   const config = host.config();
   for (const [name, study] of Object.entries(studies)) {
     const status = byId(name === 'montecarlo' ? 'mc-status' : 'sweep-status');
+    // Figures and tables of an earlier setting are dimmed (the status line says why).
+    const earlier = Boolean(study.summary) && !sameConfig(study.config, config);
+    for (const e of byId(name === 'montecarlo' ? 'card-montecarlo' : 'card-sweep').querySelectorAll('.plots, .scroll')) {
+      if (e.classList.contains('stale') !== earlier) e.classList.toggle('stale', earlier);
+    }
     if (!study.summary || runner.busy) continue;
-    const stale = !sameConfig(study.config, config);
+    const stale = earlier;
     if (stale && status.dataset.kind !== 'error') say(status, `These results are for an earlier setting: run the ${name === 'montecarlo' ? 'Monte Carlo' : 'sweep'} again to update them.`, 'stale');
     else if (!stale && status.dataset.kind === 'stale') say(status, `These results are for the setting on screen.`, 'info');
   }

@@ -21,6 +21,7 @@ import { runReport } from './report.mjs';
 import { runLesson } from './lesson.mjs';
 import { runA11y } from './a11y.mjs';
 import { runReading } from './reading.mjs';
+import { runChanges } from './changes.mjs';
 import { runRobotParams } from './robotparams.mjs';
 
 const OUT = path.join(ROOT, 'tests', 'e2e', 'out');
@@ -341,6 +342,7 @@ try {
   await runReport(browser, server.url);
   await runLesson(browser, server.url);
   await runReading(browser, server.url);
+  await runChanges(browser, server.url);
   await runA11y(browser, server.url);
   await runRobotParams(browser, server.url);
 } catch (e) {

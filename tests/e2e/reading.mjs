@@ -157,7 +157,8 @@ export async function runReading(browser, url) {
       n = await renderCount(page);
       await page.fill('#quick-order', '0');
       await until(page, () => document.getElementById('quick-error').textContent.trim().length > 0);
-      assert((await page.textContent('#quick-error')).includes('prefilter'), `bar error is "${await page.textContent('#quick-error')}"`);
+      const barError = await page.textContent('#quick-error');
+      assert(/prefilter order/i.test(barError) && !/\bsolver\./.test(barError), `bar error is "${barError}" (the control's label, not its path, expected)`);
       assert((await page.getAttribute('#quick-order', 'aria-invalid')) === 'true', 'bar M not marked invalid');
       assert((await page.getAttribute('#pf-order', 'aria-invalid')) === 'true', 'control M not marked invalid');
       assert((await renderCount(page)) === n && (await page.$eval('#metrics', (t) => t.textContent)) === metrics, 'a bad M changed the results');
