@@ -41,16 +41,21 @@ function pathWords(path, fieldList) {
   return words(path.split('.').at(-1));
 }
 
+/** Words that can follow a field's name as the subject of a sentence ("Samples K is far too large"). */
+const VERB = /^ (?:is|are|must|has|have|cannot|can|needs|should|was|does)\b/;
+
 /**
  * `message` with every configuration path replaced by the on-screen label of its control; a
- * path that opens the message is followed by a colon ("Noise ×: must be between 0 and …").
+ * path that opens the message is followed by a colon unless a verb follows it ("Samples K must
+ * be between 10 and 100000", but "Λ₁ (subsystem 1, 4 poles): pole 1.5 is not …").
  */
 export function inWords(message, fieldList) {
   const text = String(message);
   return text.replace(PATH, (path, offset) => {
     const w = pathWords(path, fieldList);
     if (w === null) return path;
-    return offset === 0 && text[path.length] === ' ' ? `${w}:` : w;
+    const rest = text.slice(offset + path.length);
+    return offset === 0 && rest.startsWith(' ') && !VERB.test(rest) ? `${w}:` : w;
   });
 }
 

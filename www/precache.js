@@ -1,7 +1,7 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "b6b83d7349d792ed",
+  version: "64ac34c83e04876c",
   stamp: "9914003b3e57c810",
   files: [
     ["www/app.js", "430eb5b9557febb41dcaa7ad46d03d5444074e383dcd2c9670a6a0435644c40a"],
@@ -10,7 +10,7 @@ self.DDPP_PRECACHE = {
     ["www/embedsize.js", "95d208f6a2c8660455f04c496f613c2376753cbdd8bb8d8b530ba2bd045ffbc2"],
     ["www/engine.js", "70f10ba90f158a9231cc23011fac32899d980644f96d805f0f3cb6b3ee3f5291"],
     ["www/exports.js", "e581b0b6b913859903c576c9e66e5843aa7e9be46dfc471fd3361e85b42d4cfc"],
-    ["www/fieldwords.js", "24f537804d9c7f83c24cebdb45f69d55ba909cd6f0863b2a2dac0e1d59c88045"],
+    ["www/fieldwords.js", "e8055710bf42fba0e2da09f8b1937f0c9631cd869f2f9c54c108d5c42790b3fc"],
     ["www/figures.js", "864cb097d32cc009fab5b6c4dcd5beadc93907a272bc47718109e4b751f0dbf6"],
     ["www/form.js", "c4f567848a15593cd0f53bc6040ab5726e06e7194e38c2f1bbc452a5800ebec6"],
     ["www/format.js", "554b999aa672a248ca14ef156a5ee55c2ba93b5326e4f0e7a55d2bccc0b0ceea"],

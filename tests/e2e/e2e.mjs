@@ -6,7 +6,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { spawn } from 'node:child_process';
-import { startServer, launchBrowser, waitForRender, renderCount, ROOT, TIMEOUT, results, check, assert, openPage, columnTexts, setValue, setAndRender, canvasPixels, settle } from './lib.mjs';
+import { startServer, launchBrowser, waitForRender, renderCount, ROOT, TIMEOUT, results, check, assert, openPage, columnTexts, setValue, setAndRender, canvasPixels, settle, labelText } from './lib.mjs';
 import { runHostile } from './hostile.mjs';
 import { runFigures } from './figures.mjs';
 import { runStudies } from './studies.mjs';
@@ -26,7 +26,7 @@ import { runRobotParams } from './robotparams.mjs';
 
 const OUT = path.join(ROOT, 'tests', 'e2e', 'out');
 const METRIC_KEYS = ['dlAd1', 'dA1', 'dB1', 'dlA1', 'dG1', 'dlAd2', 'dA2', 'dB2', 'dlA2', 'dG2'];
-/** Checks that a bad value in `selector` shows an error naming `field` and keeps the previous result. */
+/** Checks that a bad value in `selector` shows an error naming the control by its label (not by its path `field`) and keeps the previous result. */
 async function expectRejected(page, selector, value, field, errorSelector, extra) {
   const metrics = await page.$eval('#metrics', (t) => t.textContent);
   const pixels = await canvasPixels(page);
@@ -35,10 +35,12 @@ async function expectRejected(page, selector, value, field, errorSelector, extra
   await page.waitForFunction((sel) => document.querySelector(sel)?.textContent.trim().length > 0, errorSelector, { timeout: TIMEOUT });
   await settle(page);
   const error = await page.textContent(errorSelector);
-  assert(error.includes(field), `error "${error}" does not name ${field}`);
+  // Named by the control's on-screen label, not by the configuration path `field` (issue 15 item 5).
+  const name = await labelText(page, selector.slice(1));
+  assert(error.includes(name) && !error.includes(field), `error "${error}" does not name "${name}" (or shows the path ${field})`);
   if (extra) assert(extra.test(error), `error "${error}" does not match ${extra}`);
   const status = await page.textContent('#status');
-  assert(status.includes(field), `status "${status}" does not name ${field}`);
+  assert(status.includes(name) && !status.includes(field), `status "${status}" does not name "${name}" (or shows the path ${field})`);
   assert((await page.getAttribute(selector, 'aria-invalid')) === 'true', 'control not marked aria-invalid');
   assert((await renderCount(page)) === n, 'the page re-rendered after a bad input');
   assert((await page.$eval('#metrics', (t) => t.textContent)) === metrics, 'metrics changed after a bad input');

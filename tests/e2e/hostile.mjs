@@ -126,8 +126,9 @@ export async function runHostile(browser, url) {
     await setValue(page, '#noise-scale', '1');
     await waitForRender(page, n0);
     // A count's message states no range it does not have: beyond what a number holds it is
-    // "far too large"; within it, the module gives the setting's own range.
-    for (const [value, want] of [['18446744073709551615', 'experiment.samples is far too large'], ['200000', 'experiment.samples must be between 10 and 100000']]) {
+    // "far too large"; within it, the module gives the setting's own range. The control is named
+    // by its label, not by its path (experiment.samples).
+    for (const [value, want] of [['18446744073709551615', 'Samples K is far too large'], ['200000', 'Samples K must be between 10 and 100000']]) {
       await setValue(page, '#samples', value);
       await settle(page);
       const text = `${await page.textContent('#samples-error')} ${await page.textContent('#status')}`;

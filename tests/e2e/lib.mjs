@@ -113,6 +113,11 @@ export function assert(cond, message) {
   if (!cond) throw new Error(message);
 }
 
+/** The on-screen label of control `id` (not a screen-reader-only one): the words the page's errors name it by. */
+export function labelText(page, id) {
+  return page.$eval(`label[for="${id}"]:not(.sr-only)`, (l) => l.textContent.trim());
+}
+
 /** Opens a page at `hash`, collecting console errors and page errors into `problems`. */
 export async function openPage(browser, url, problems, opts = {}) {
   const page = await browser.newPage({ viewport: { width: opts.width ?? 1400, height: opts.height ?? 900 }, deviceScaleFactor: opts.scale ?? 1 });

@@ -5,7 +5,7 @@
 // --robot heavier`) follow the body mass. e2e.mjs calls runRobotParams(browser, url);
 // `node run-robot.mjs` runs these checks alone.
 
-import { check, assert, openPage, setValue, settle, until, waitForRender, renderCount, columnTexts } from './lib.mjs';
+import { check, assert, openPage, setValue, settle, until, waitForRender, renderCount, columnTexts, labelText } from './lib.mjs';
 import { cli, compareMedians, NATIVE_TOLERANCE } from './studies.mjs';
 
 /** The rows (cell texts) of the nominal-vs-true table of subsystem `s`. */
@@ -140,8 +140,10 @@ export async function runRobotParams(browser, url) {
       await until(page, () => document.querySelector('#robot-bodyMass-error').textContent.trim().length > 0);
       await settle(page);
       const error = await page.textContent('#robot-bodyMass-error');
-      assert(error.includes('robot.bodyMass') && pattern.test(error), `error for ${value}: "${error}"`);
-      assert((await page.textContent('#status')).includes('robot.bodyMass'), 'the status does not name the field');
+      const name = await labelText(page, 'robot-bodyMass');
+      assert(error.includes(name) && !error.includes('robot.bodyMass') && pattern.test(error), `error for ${value}: "${error}" (its label "${name}", not its path, expected)`);
+      const status = await page.textContent('#status');
+      assert(status.includes(name) && !status.includes('robot.bodyMass'), `the status "${status}" does not name the field by its label`);
       assert((await page.getAttribute('#robot-bodyMass', 'aria-invalid')) === 'true', 'not marked aria-invalid');
       assert(await page.$eval('#robot-section', (d) => d.open), 'the error is hidden in a closed section');
       assert((await renderCount(page)) === n && (await page.$eval('#metrics', (t) => t.textContent)) === metrics, 'the result changed after a bad value');

@@ -7,7 +7,7 @@
 // results, and the rig sample in the Own data tab. Part of e2e.mjs (same server and count).
 
 import fs from 'node:fs';
-import { check, assert, openPage, setValue, setAndRender, settle, renderCount, waitForRender } from './lib.mjs';
+import { check, assert, openPage, setValue, setAndRender, settle, renderCount, waitForRender, labelText } from './lib.mjs';
 import { cli } from './studies.mjs';
 
 /** Waits until `fn` (evaluated in the page) is truthy. */
@@ -141,7 +141,8 @@ export async function runStability(browser, url) {
       await setValue(rig, `#${id}`, value);
       await until(rig, (sel) => document.querySelector(sel).textContent.length > 0, `#${id}-error`, 5000);
       const error = await rig.textContent(`#${id}-error`);
-      assert(error.includes(field) && error.includes(value), `#${id} = ${value}: "${error}"`);
+      const name = await labelText(rig, id);
+      assert(error.includes(name) && !error.includes(field) && error.includes(value), `#${id} = ${value}: "${error}" (its label "${name}", not its path ${field}, expected)`);
       assert(/Not updated/.test(await rig.textContent('#status')), 'the status does not say it was not updated');
       assert((await rig.$eval('#metrics', (t) => t.textContent)) === before, 'the last result was not kept');
       await setAndRender(rig, `#${id}`, good);
