@@ -17,6 +17,7 @@ import { invalid, controlOf } from './wire.js';
 import { testHooksWanted } from './testhooks.js';
 import { byId } from './ui.js';
 import { schema } from './schema.js';
+import { inWords, labelOf } from './fieldwords.js';
 
 /** What the tab keeps between events. */
 const own = {
@@ -453,10 +454,26 @@ function identifyNow(fromLoad) {
   identify(fromLoad).catch((e) => setError(`internal error (please report): ${e?.message ?? e}`));
 }
 
+/** The settings whose field, bare at the start of a message ("instrumentLag must …"), is named by its control's label. */
+const BARE_FIELDS = ['start', 'length', 'prefilterOrder', 'samplingPeriod', 'instrumentLag'];
+
+/**
+ * `message` in the tab's words: every settings path ("validation.folds") and a bare field
+ * opening it ("instrumentLag") replaced by the label of the control that edits it ("Folds K"),
+ * as the lab's errors are (fieldwords.js).
+ */
+function ownWords(message, field) {
+  const text = inWords(message, FIELD_CONTROLS.map(([path, id]) => ({ id, path })));
+  const bare = BARE_FIELDS.includes(field) && text.startsWith(`${field} `) ? FIELD_CONTROLS.find(([path]) => path === field) : null;
+  const label = bare ? labelOf(bare[1]) : '';
+  return label ? `${label}${text.slice(field.length)}` : text;
+}
+
 /** What a refused setting says (`error`: an Error or outcome error, or a message), and the control its `field` marks. */
 function refuse(error) {
-  const message = typeof error === 'string' ? error : error?.message ?? String(error);
-  markInvalid(typeof error === 'string' ? null : error?.field);
+  const field = typeof error === 'string' ? null : error?.field;
+  const message = ownWords(typeof error === 'string' ? error : error?.message ?? String(error), field);
+  markInvalid(field);
   setError(`Not updated: ${message}.${own.shown ? ' The result shown is from the last valid setting.' : ''}`);
 }
 

@@ -159,7 +159,7 @@ export async function runOwnData(browser, url) {
       start.value = '999';
       start.dispatchEvent(new Event('input', { bubbles: true }));
     }, poles);
-    await page.waitForFunction(() => document.getElementById('own-error').textContent.includes('start'), null, { timeout: TIMEOUT });
+    await page.waitForFunction(() => document.getElementById('own-error').textContent.includes('Start i (row)'), null, { timeout: TIMEOUT });
     assert((await page.getAttribute('#own-start', 'aria-invalid')) === 'true', 'start is not marked invalid');
     assert((await page.getAttribute('#own-poles', 'aria-invalid')) === null, 'the pole field is still marked invalid');
     assertSame(before, await screenState(page), 'bad start');
@@ -175,7 +175,7 @@ export async function runOwnData(browser, url) {
       folds.value = '1';
       folds.dispatchEvent(new Event('input', { bubbles: true }));
     });
-    await page.waitForFunction(() => document.getElementById('own-error').textContent.includes('validation.folds'), null, { timeout: TIMEOUT });
+    await page.waitForFunction(() => document.getElementById('own-error').textContent.includes('Folds K must'), null, { timeout: TIMEOUT });
     assert((await page.getAttribute('#own-folds', 'aria-invalid')) === 'true', 'the folds field is not marked invalid');
     assert((await page.getAttribute('#own-start', 'aria-invalid')) === null, 'start is still marked invalid');
     assertSame(before, await screenState(page), 'bad folds');

@@ -244,11 +244,12 @@ export async function runOwnWorker(browser, url) {
     await loadSample(page, 'two-mass.csv');
     const before = await screenState(page);
     const cases = [
-      ['#own-folds', '1', 'validation.folds must be a whole number between 2 and 20 (got "1")'],
-      ['#own-horizon', '2.5', 'validation.horizon must be a whole number'],
-      ['#own-resamples', '99999', 'bootstrap.resamples must be a whole number between 0 and 5000'],
-      ['#own-instrument-lag', '-1', 'instrumentLag must be a whole number between 0 and 50'],
-      ['#own-block', '0', 'bootstrap.blockLength must be'],
+      // Named by the controls' labels, not the request's paths.
+      ['#own-folds', '1', 'Folds K must be a whole number between 2 and 20 (got "1")'],
+      ['#own-horizon', '2.5', 'k-step horizon k (samples) must be a whole number'],
+      ['#own-resamples', '99999', 'Bootstrap resamples must be a whole number between 0 and 5000'],
+      ['#own-instrument-lag', '-1', 'IV instrument lag (samples) must be a whole number between 0 and 50'],
+      ['#own-block', '0', 'Block length (rows) must be'],
     ];
     for (const [selector, value, message] of cases) {
       const old = await page.inputValue(selector);
@@ -256,7 +257,7 @@ export async function runOwnWorker(browser, url) {
       await until(page, (m) => document.getElementById('own-error').textContent.includes(m), message);
       await settle(page);
       const error = await page.textContent('#own-error');
-      assert(error.includes('last valid setting'), error);
+      assert(error.includes('last valid setting') && !/validation\.|bootstrap\.|instrumentLag/.test(error), error);
       assert((await page.getAttribute(selector, 'aria-invalid')) === 'true', `${selector} is not marked invalid`);
       assertSame(before, await screenState(page), `${selector} = ${value}`);
       await page.evaluate(([s, v]) => { document.querySelector(s).value = v; }, [selector, old]);
@@ -264,7 +265,7 @@ export async function runOwnWorker(browser, url) {
     // A data-dependent refusal comes from the worker's second run: the previous result comes back.
     const n = await page.evaluate(() => window.ddppOwnData.renderCount);
     await page.fill('#own-block', '100000');
-    await until(page, () => document.getElementById('own-error').textContent.includes('bootstrap.blockLength'));
+    await until(page, () => document.getElementById('own-error').textContent.includes('Block length (rows)'));
     await until(page, () => !window.ddppOwnData.busy);
     await settle(page);
     const after = await screenState(page);
