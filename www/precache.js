@@ -1,8 +1,8 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "6fa447697bd0810b",
-  stamp: "9914003b3e57c810",
+  version: "86e54c66284172d3",
+  stamp: "bf2f5f39ce5d7e42",
   files: [
     ["www/app.js", "f72595b44599261cdfb941b4a75ff795aef8b2266de6cad363920aa8e96483bc"],
     ["www/changes.js", "4da0fe5d51355734cfa4c228c31fddf0db7309e83dc065f895cbbe528b01b544"],
@@ -28,7 +28,7 @@ self.DDPP_PRECACHE = {
     ["www/manifest.webmanifest", "598206bd50d82e293c38fd154eee1b7488085bf6072bcf95e34fb68eb7741a32"],
     ["www/offline.js", "d645ece8c17f4e27312836ef78bf902d4d1c118b283661b95426a2f9596826f6"],
     ["www/owndata.css", "a1f4d3d9b9f29fdb719e13cb381d8436bbe57192c7433710ceba0eac549fc1be"],
-    ["www/owndata.js", "90d7dc2ebb82ad94ccc8542290d57c48565ae6babefb5c59b04a58ca43939eaf"],
+    ["www/owndata.js", "acb41b99bbef0d0c36cbedb68e08aac09ee057f367199c3fbc9c470d3af4f7b3"],
     ["www/ownprotocol.js", "99f76164c3912a0e5fe53f6edbd73f672a0c3a294b04122bbe9f21afa8243953"],
     ["www/ownrunner.js", "7f6471750e5108c44efd382581128fbb4fa2a5a284638a48c8ec696db3af8337"],
     ["www/ownworker.js", "d872ecfc3e2c77eb0be50f0ca5b2f3b2ac41205f497b444e4e0e02b2a59b0054"],
@@ -64,10 +64,10 @@ self.DDPP_PRECACHE = {
     ["www/wire.js", "1f5a9e2b7d5a1f565aa783d0c320f9e4b03674bc8a12a0a5a9f83715556ea9ab"],
     ["www/worker.js", "dd3a6775dd29838682b701dd91bb7e3c82b253accf25e4bdaf044e1b020405ee"],
     ["pkg/ddpp.js", "cf6dc679738bcf9a541ad2818359ce9af66154051c8cb3e431b4a9a2521f9a51"],
-    ["pkg/ddpp_bg.wasm", "85b8d8f7fa477816718fad0107b489ba5c57b9f2b75d34429b1d33daddab5233"],
+    ["pkg/ddpp_bg.wasm", "5c580c5781123ce8fe06a2100dbd294d77513eecf8ed5c49a22f12cd315c572e"],
   ],
   lazy: [
     ["pkg/ddpp_own.js", "218695917ce27332e611067a2d53b04c6008b7ad227f5666b86849cd590e3334"],
-    ["pkg/ddpp_own_bg.wasm", "74c7b5a0738dc7a8d109c67b9c792272bffd8162bb79b3efc917d492ce577e41"],
+    ["pkg/ddpp_own_bg.wasm", "763ff82ef0866d4d1cf403071a7b894bd443be024b1ec17313923ba99c82a6ad"],
   ],
 };
