@@ -268,7 +268,7 @@ fn main() {
         let mut k = 0u32;
         bench("figure: one robot frame, 600×300 SVG", budget, || {
             k += 1;
-            let frame = RobotFrame { state: [3.0 + f64::from(k % 200) * 0.01, 0.2, 0.0, 0.0, 0.5, 0.0], time: 1.5, geometry: RobotGeometry::default(), x_range: [0.0, 0.1], note: String::new() };
+            let frame = RobotFrame { state: [3.0 + f64::from(k % 200) * 0.01, 0.2, 0.0, 0.0, 0.5, 0.0], time: 1.5, geometry: RobotGeometry::default(), x_range: [0.0, 0.1], note: String::new(), fallen: None };
             let mut svg = String::new();
             {
                 let area = SVGBackend::with_string(&mut svg, (600, 300)).into_drawing_area();

@@ -116,6 +116,71 @@ pub fn validate_poles(poles: &[C64], n: usize, field: &str) -> Result<()> {
     Ok(())
 }
 
+/// Largest damping ratio ζ that [`damped_pair`] takes.
+pub const MAX_DAMPING: f64 = 10.0;
+
+/// Settling time (2 %) of a second-order mode, in time constants 1/(ζωn): ts = 4/(ζωn).
+pub const SETTLING_TIME_CONSTANTS: f64 = 4.0;
+
+/// A pair of desired poles given as a continuous second-order mode, and where it lands in z.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DampedPair {
+    /// s = −ζωn ± jωn√(1−ζ²) (ζ < 1), or the two real roots −ζωn ± ωn√(ζ²−1) (ζ ≥ 1); upper first.
+    pub s: [C64; 2],
+    /// z = exp(sT), the same order.
+    pub z: [C64; 2],
+    /// ωn (rad/s), given or from the settling time ts as 4/(ζ ts).
+    pub wn: f64,
+}
+
+/// The desired discrete pole pair of the mode with damping ratio `zeta` and natural frequency
+/// `wn` (rad/s), or settling time `settling` (s, 2 %: ωn = 4/(ζ ts)) when `wn` is `None`, for the
+/// sampling period `period` (s): z = exp(sT). The damped frequency must stay below the Nyquist
+/// frequency π/T (else z aliases a slower mode).
+///
+/// # Errors
+/// [`Error::Invalid`] naming `damping.zeta`, `damping.wn`, `damping.settling` or
+/// `samplingPeriod` with the bad value.
+pub fn damped_pair(zeta: f64, wn: Option<f64>, settling: Option<f64>, period: f64) -> Result<DampedPair> {
+    if !(period.is_finite() && period > 0.0) {
+        return Err(Error::invalid("samplingPeriod", format!("must be a positive time in s (got {})", Num(period))));
+    }
+    if !(zeta.is_finite() && zeta > 0.0 && zeta <= MAX_DAMPING) {
+        return Err(Error::invalid("damping.zeta", format!("must be above 0 and at most {} (got {})", Num(MAX_DAMPING), Num(zeta))));
+    }
+    let (wn, field) = match (wn, settling) {
+        (Some(w), _) => (w, "damping.wn"),
+        (None, Some(ts)) => {
+            if !(ts.is_finite() && ts > 0.0) {
+                return Err(Error::invalid("damping.settling", format!("must be a positive time in s (got {})", Num(ts))));
+            }
+            (SETTLING_TIME_CONSTANTS / (zeta * ts), "damping.settling")
+        }
+        (None, None) => return Err(Error::invalid("damping.wn", "is missing: give ωn or the settling time")),
+    };
+    if !(wn.is_finite() && wn > 0.0) {
+        return Err(Error::invalid(field, format!("must give a positive finite ωn in rad/s (got ωn = {})", Num(wn))));
+    }
+    let nyquist = std::f64::consts::PI / period;
+    let s = if zeta < 1.0 {
+        let wd = wn * (1.0 - zeta * zeta).sqrt();
+        if wd >= nyquist {
+            return Err(Error::invalid(field, format!("gives a damped frequency ωn√(1−ζ²) = {} rad/s at or above the Nyquist frequency π/T = {} rad/s (got ωn = {})", Sig(wd, 4), Sig(nyquist, 4), Sig(wn, 4))));
+        }
+        [C64::new(-zeta * wn, wd), C64::new(-zeta * wn, -wd)]
+    } else {
+        let d = wn * (zeta * zeta - 1.0).sqrt();
+        [C64::new(-zeta * wn + d, 0.0), C64::new(-zeta * wn - d, 0.0)]
+    };
+    let upper = (s[0] * period).exp();
+    // the conjugate exactly, so that the pole list stays self-conjugate to the last bit
+    let z = if zeta < 1.0 { [upper, upper.conj()] } else { [upper, (s[1] * period).exp()] };
+    if !(upper.norm() < 1.0) {
+        return Err(Error::invalid(field, format!("is too slow for T = {} s: |z| rounds to 1 (got ωn = {})", Num(period), Sig(wn, 4))));
+    }
+    Ok(DampedPair { s, z, wn })
+}
+
 /// Formats a complex number as the page and CLI accept it back (`0.3+0.2i`, `0.5`).
 pub fn format_complex(z: C64) -> String {
     if z.im == 0.0 {

@@ -37,6 +37,8 @@ pub fn table2_label(symbol: &str, sub: usize) -> String {
 ///   studies:    {maxSeeds, maxValues, maxNoiseSteps, maxSeedIndex, vary: [..], axes: [..],
 ///                sweepMetrics: [k]}
 ///   validation: [{key, lo, hi, unit}]                 the settings of the validation on the plant
+///   plant:      {latePeakFrom}                        the time (s) from which a verdict's late peak reads
+///   damping:    {zetaMax, settlingConstants}          a pole pair typed as ζ, ωn: ζ's upper limit, ts = k/(ζωn)
 ///   dataset:    {maxBytes, maxRows, maxColumns, maxCells, maxStates} }
 /// ```
 pub fn schema_json() -> String {
@@ -116,6 +118,15 @@ pub fn schema_json() -> String {
         w.close('}');
     }
     w.close(']');
+    w.key("plant");
+    w.open('{');
+    w.number("latePeakFrom", crate::studies::LATE_PEAK_FROM);
+    w.close('}');
+    w.key("damping");
+    w.open('{');
+    w.number("zetaMax", crate::design::MAX_DAMPING);
+    w.number("settlingConstants", crate::design::SETTLING_TIME_CONSTANTS);
+    w.close('}');
     w.key("dataset");
     w.open('{');
     w.number("maxBytes", crate::dataset::MAX_BYTES as f64);

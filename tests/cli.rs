@@ -211,6 +211,11 @@ fn montecarlo_and_validate_print_tables_and_json() {
     let (code, out, err) = ddpp(&["validate", "--tilt", "8"], None);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("F0") && out.contains("stays up") && out.contains("8°"), "{out}");
+    // the peak from 1 s on (the overall peak is the tilt) and what each gain's model says
+    let head = out.lines().nth(1).unwrap_or_default();
+    assert!(head.contains("peak |θb| after 1 s") && head.contains("its model says"), "{out}");
+    let f0 = out.lines().find(|l| l.starts_with("F0")).unwrap_or_default();
+    assert!(f0.ends_with("the model says it is fine, and the robot stays up") && f0.contains('°'), "{f0}");
     let (code, _, err) = ddpp(&["validate", "--tilt", "0"], None);
     assert_eq!(code, 2);
     assert!(err.starts_with("error: --tilt"), "{err}");

@@ -600,8 +600,8 @@ fn the_line_of_a_gain_that_fell_ends_at_its_fall_time_with_a_marker() {
         quantity: "θb".into(),
         unit: "°".into(),
         lines: vec![
-            Response { label: "model".into(), time: &t, values: settles.clone(), linear: Some(settles.iter().map(|v| v * 1.1).collect()), fell_at: None, marker: palette::MODEL_GAIN.0, color: palette::MODEL_GAIN.1 },
-            Response { label: "LS".into(), time: &t, values: falls.clone(), linear: None, fell_at: Some(fall_time), marker: Marker::Square, color: palette::ORANGE },
+            Response { label: "model".into(), time: &t, values: settles.clone(), linear: Some(settles.iter().map(|v| v * 1.1).collect()), linear_label: "model, linear model".into(), fell_at: None, marker: palette::MODEL_GAIN.0, color: palette::MODEL_GAIN.1 },
+            Response { label: "LS".into(), time: &t, values: falls.clone(), linear: None, linear_label: String::new(), fell_at: Some(fall_time), marker: Marker::Square, color: palette::ORANGE },
         ],
         bound: Some(30.0),
         bound_label: "fall bound ±30°".into(),
@@ -624,9 +624,16 @@ fn the_line_of_a_gain_that_fell_ends_at_its_fall_time_with_a_marker() {
         let (_, by) = layout.to_pixel(0.0, b);
         assert!(polylines(&svg).iter().filter(|p| p.stroke == dark && p.points.iter().all(|q| close(q.1, by, 0.5))).count() > 10, "dashed bound at {b}°");
     }
-    // the linear model dashed in the model's colour
+    // the prediction dashed in the model's colour, wider than the solid lines and drawn over
+    // them (after every solid line in the SVG), on a pale underlay
     let model = hex(palette::MODEL_GAIN.1);
-    assert!(polylines(&svg).iter().filter(|p| p.stroke == model && close(p.width, 1.0, 1e-9) && p.points.len() <= 4 && inside(&layout.plot, p.points[0], 0.0)).count() > 20);
+    let all = polylines(&svg);
+    let dashes: Vec<usize> = all.iter().enumerate().filter(|(_, p)| p.stroke == model && p.width >= 3.0 && p.points.len() <= 4 && inside(&layout.plot, p.points[0], 0.0)).map(|(i, _)| i).collect();
+    assert!(dashes.len() > 20, "{} dashes", dashes.len());
+    let solid = |c: &str| all.iter().rposition(|p| p.stroke == c && p.points.len() > 5).unwrap_or(usize::MAX);
+    assert!(dashes[0] > solid(&model) && dashes[0] > solid(&orange), "the dashes come after the solid lines");
+    let underlay = all.iter().position(|p| p.stroke == hex(palette::BACKGROUND) && p.points.len() > 5 && p.width > all[dashes[0]].width);
+    assert!(underlay.is_some_and(|u| u < dashes[0] && u > solid(&orange)), "a wider pale underlay between the lines and the dashes");
     assert!(has_text(&svg, "θb (°)") && has_text(&svg, "time (s)") && has_text(&svg, "model, linear model") && has_text(&svg, "fall bound ±30°") && has_text(&svg, "fell (line ends)"));
     assert!(!layout.legend.overlaps(&layout.plot) && layout.legend.left >= layout.plot.right, "legend beside the plot");
     // narrow: the legend goes above
@@ -645,7 +652,7 @@ fn the_validation_of_the_default_run_draws_every_gain_in_degrees() {
     let (svg, layout) = render_responses(&r, (720, 380));
     keep("panel-validation.svg", &svg);
     assert!(!layout.legend.overlaps(&layout.plot));
-    assert!(has_text(&svg, "TLS+PF, linear model") && has_text(&svg, "fall bound ±30° (off scale)"));
+    assert!(has_text(&svg, "TLS+PF: its identified model predicts") && has_text(&svg, "fall bound ±30° (off scale)"));
     for l in &r.lines {
         assert!(has_text(&svg, &l.label));
     }
@@ -662,14 +669,14 @@ fn degenerate_responses_render_without_panicking() {
             quantity: "θb".into(),
             unit: "°".into(),
             lines: vec![
-                Response { label: "a".into(), time: &t, values: vec![f64::NAN, 1e308, -1e308], linear: Some(vec![f64::INFINITY]), fell_at: Some(0.0), marker: Marker::Dot, color: palette::BLUE },
-                Response { label: "b".into(), time: &empty, values: vec![1.0, 2.0], linear: None, fell_at: Some(f64::NAN), marker: Marker::Star, color: palette::BLACK },
-                Response { label: "c".into(), time: &t, values: vec![], linear: None, fell_at: Some(5.0), marker: Marker::Circle, color: palette::SKY },
+                Response { label: "a".into(), time: &t, values: vec![f64::NAN, 1e308, -1e308], linear: Some(vec![f64::INFINITY]), linear_label: "a predicts".into(), fell_at: Some(0.0), marker: Marker::Dot, color: palette::BLUE },
+                Response { label: "b".into(), time: &empty, values: vec![1.0, 2.0], linear: None, linear_label: String::new(), fell_at: Some(f64::NAN), marker: Marker::Star, color: palette::BLACK },
+                Response { label: "c".into(), time: &t, values: vec![], linear: None, linear_label: String::new(), fell_at: Some(5.0), marker: Marker::Circle, color: palette::SKY },
             ],
             bound: Some(f64::NAN),
             bound_label: "b".into(),
         },
-        Responses { title: "one".into(), quantity: "θb".into(), unit: "°".into(), lines: vec![Response { label: "a".into(), time: &t[..1], values: vec![3.0], linear: None, fell_at: None, marker: Marker::Dot, color: palette::BLUE }], bound: Some(30.0), bound_label: "b".into() },
+        Responses { title: "one".into(), quantity: "θb".into(), unit: "°".into(), lines: vec![Response { label: "a".into(), time: &t[..1], values: vec![3.0], linear: None, linear_label: String::new(), fell_at: None, marker: Marker::Dot, color: palette::BLUE }], bound: Some(30.0), bound_label: "b".into() },
     ];
     for (i, r) in cases.iter().enumerate() {
         for size in [(600, 300), (40, 30), (1, 1)] {
@@ -683,7 +690,7 @@ fn degenerate_responses_render_without_panicking() {
 // ---------------------------------------------------------------- the robot
 
 fn frame(state: [f64; 6], x_range: [f64; 2]) -> RobotFrame {
-    RobotFrame { state, time: 1.5, geometry: RobotGeometry::default(), x_range, note: String::new() }
+    RobotFrame { state, time: 1.5, geometry: RobotGeometry::default(), x_range, note: String::new(), fallen: None }
 }
 
 /// The wheel: the black-stroked circle with the largest radius, as (cx, cy, r).
@@ -785,10 +792,46 @@ fn degenerate_frames_render_without_panicking() {
     run.states.data.truncate(6 * 20);
     run.verdict.fall_time = Some(1.9);
     let f = from_studies::validation_frame(&v, 2, 500, &s.config.robot).expect("a frame");
-    assert!(f.note.contains("fell at 1.90 s") && f.note.contains("stopped at 1.90 s"), "{}", f.note);
+    assert!(f.note.contains("stopped at 1.90 s") && f.fallen == Some(1.9), "{} {:?}", f.note, f.fallen);
     let (svg, _) = render_frame(&f, (600, 300));
     keep("panel-robot-after-the-fall.svg", &svg);
-    assert!(texts(&svg).iter().any(|t| t.content.contains("fell at 1.90 s")));
+    assert!(texts(&svg).iter().any(|t| t.content == "fell at t = 1.90 s"));
+    // before the fall: no label
+    let early = from_studies::validation_frame(&v, 2, 5, &s.config.robot).expect("a frame");
+    assert_eq!(early.fallen, None);
+    let (svg, _) = render_frame(&early, (600, 300));
+    assert!(!texts(&svg).iter().any(|t| t.content.contains("fell at")));
+}
+
+#[test]
+fn a_fallen_body_lies_on_the_ground_and_not_through_it() {
+    let g = RobotGeometry::default();
+    // the ground angle from the drawing's own geometry: the far lower corner of the body, at
+    // height r + 2l cos θ − (d/2) sin θ, found by bisection on [π/2, π]
+    let d = (0.35 * g.body_length).clamp(0.6 * g.wheel_radius, 1.6 * g.wheel_radius);
+    let height = |t: f64| g.wheel_radius + 2.0 * g.body_length * t.cos() - d / 2.0 * t.sin();
+    let (mut lo, mut hi) = (std::f64::consts::FRAC_PI_2, std::f64::consts::PI);
+    for _ in 0..60 {
+        let mid = (lo + hi) / 2.0;
+        if height(mid) > 0.0 { lo = mid } else { hi = mid }
+    }
+    assert!(close(g.ground_angle(), lo, 1e-9), "{} vs {lo}", g.ground_angle());
+    for theta in [131f64.to_radians(), -131f64.to_radians(), 3.0] {
+        let fell = RobotFrame { fallen: Some(1.2), ..frame([4.0, theta, 0.0, 0.0, 0.0, 0.0], [0.0, 0.1]) };
+        let (svg, l) = render_frame(&fell, (600, 300));
+        let body = body_outline(&svg);
+        assert_eq!(body.len(), 5);
+        let (_, ground) = l.to_pixel(0.0, 0.0);
+        let lowest = body.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+        assert!(close(lowest, ground, 1.0), "θb = {theta}: the body's lowest corner at {lowest} px, the ground at {ground} px");
+        assert!(texts(&svg).iter().any(|t| t.content == "fell at t = 1.20 s"));
+        let caption = format!("θb = {}°", format!("{:.1}", (theta.signum() * lo).to_degrees()).replace('-', "−"));
+        assert!(text_containing(&texts(&svg), &caption).is_some(), "the caption gives the drawn tilt {caption}");
+        // the same state not yet fallen is drawn as the simulation has it: through the ground
+        let (svg, _) = render_frame(&frame([4.0, theta, 0.0, 0.0, 0.0, 0.0], [0.0, 0.1]), (600, 300));
+        let lowest = body_outline(&svg).iter().map(|p| p.1).fold(f64::MIN, f64::max);
+        assert!(lowest > ground + 5.0, "θb = {theta}: unclamped the body goes under the ground");
+    }
 }
 
 // ---------------------------------------------------------------- large inputs

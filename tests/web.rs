@@ -280,7 +280,7 @@ fn the_lab_keeps_its_last_result_for_validation_and_the_exports() {
     assert_eq!(lines.len(), 2 + 461);
     let json: serde_json::Value = serde_json::from_str(&lab.result_json().unwrap()).unwrap();
     assert_eq!(json["states"].as_array().unwrap().len(), 461);
-    assert!(lab.frame_count("validation").is_err(), "no validation yet");
+    assert!(lab.frame_count("validation", None).is_err(), "no validation yet");
     let v = from_js(lab.validate(to_js(&serde_json::json!({"tiltDeg": 5}))).unwrap());
     assert_eq!(v["runs"][1]["label"], "F0");
     assert_eq!(v["runs"][1]["verdict"]["staysUp"], true);
@@ -289,9 +289,12 @@ fn the_lab_keeps_its_last_result_for_validation_and_the_exports() {
     assert_eq!(v["samples"], native.time.len());
     assert!(v["runs"][1].get("states").is_none());
     assert_eq!(v["runs"].as_array().unwrap().len(), native.runs.len());
-    assert_eq!(lab.frame_count("validation").unwrap() as usize, native.time.len());
-    assert_eq!(lab.frame_count("experiment").unwrap(), 461);
-    assert!(lab.frame_count("elsewhere").is_err());
+    assert_eq!(lab.frame_count("validation", None).unwrap() as usize, native.time.len());
+    // per run: its own samples (all of the horizon for a gain that holds the robot)
+    assert_eq!(lab.frame_count("validation", Some(1)).unwrap() as usize, native.runs[1].states.len());
+    assert!(lab.frame_count("validation", Some(99)).is_err());
+    assert_eq!(lab.frame_count("experiment", None).unwrap(), 461);
+    assert!(lab.frame_count("elsewhere", None).is_err());
     let svg = lab.validation_svg("TLS+PF", "").unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("nonlinear robot"));
     let e = lab.validate(to_js(&serde_json::json!({"tilt": 5}))).map(|_| ()).unwrap_err();

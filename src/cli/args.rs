@@ -84,8 +84,9 @@ pub enum Command {
     Montecarlo(MonteCarloArgs),
     /// Each identified gain on the nonlinear robot from a tilt
     ///
-    /// No excitation and no noise: whether each gain keeps the robot up, its settling time and
-    /// its overshoot.
+    /// No excitation and no noise: whether each gain keeps the robot up, its settling time, its
+    /// overshoot, its peak |θb| after 1 s, and whether the model it was designed on predicts
+    /// what the robot does ("the model says it is fine, the robot falls").
     #[command(after_long_help = CONFIG_HELP)]
     Validate(ValidateArgs),
     /// Figs. 2–5 of the run as SVG: fig2-noise.svg … fig5-poles.svg

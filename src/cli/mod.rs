@@ -479,7 +479,7 @@ fn cmd_validate(a: &args::ValidateArgs, m: &ArgMatches, read: &dyn Fn(&str) -> s
         return to_json(&v);
     }
     let mut out = format!(
-        "Each gain on the nonlinear robot from a {}° tilt, {} s, no excitation (falls = |θb| > {}°)\n{:<12}{:<22}{:<16}{:<14}{}\n",
+        "Each gain on the nonlinear robot from a {}° tilt, {} s, no excitation (falls = |θb| > {}°)\n{:<12}{:<22}{:<16}{:<14}{:<22}{}\n",
         crate::error::Num(settings.tilt_deg),
         crate::error::Num(settings.horizon),
         crate::error::Num(settings.bound_deg),
@@ -487,7 +487,8 @@ fn cmd_validate(a: &args::ValidateArgs, m: &ArgMatches, read: &dyn Fn(&str) -> s
         "verdict",
         "settling (2 %)",
         "overshoot",
-        "peak |θb|"
+        format!("peak |θb| after {} s", crate::error::Num(crate::studies::LATE_PEAK_FROM)),
+        "its model says"
     );
     for r in &v.runs {
         let verdict = match (r.verdict.stays_up, r.verdict.fall_time) {
@@ -497,8 +498,9 @@ fn cmd_validate(a: &args::ValidateArgs, m: &ArgMatches, read: &dyn Fn(&str) -> s
         };
         let settle = r.verdict.settling_time.map(|t| format!("{} s", crate::error::Sig(t, 3))).unwrap_or_else(|| "–".into());
         // after a fall the swing and the peak say nothing about the controller
-        let (overshoot, peak) = if r.verdict.stays_up { (format!("{:.1} %", r.verdict.overshoot_percent), format!("{}°", crate::error::Sig(r.verdict.peak_deg, 3))) } else { ("–".into(), "–".into()) };
-        out.push_str(&format!("{:<12}{:<22}{:<16}{:<14}{peak}\n", r.label, verdict, settle, overshoot));
+        let overshoot = if r.verdict.stays_up { format!("{:.1} %", r.verdict.overshoot_percent) } else { "–".into() };
+        let peak = r.verdict.late_peak_deg.map_or_else(|| "–".to_string(), |p| format!("{}°", crate::error::Sig(p, 3)));
+        out.push_str(&format!("{:<12}{:<22}{:<16}{:<14}{peak:<22}{}\n", r.label, verdict, settle, overshoot, crate::studies::model_reading(&r.verdict)));
     }
     for (label, why) in &v.skipped {
         out.push_str(&format!("{label:<12}no gain: {why}\n"));

@@ -177,7 +177,8 @@ pub fn gain_style(label: &str, kind: GainKind) -> (Marker, Color) {
 }
 
 /// θb(t) in degrees of every gain of `v` on the nonlinear robot, each ending where its robot
-/// fell; the linear model's θb dashed for the runs whose label is in `dashed`; the fall bound.
+/// fell; dashed for the runs whose label is in `dashed`, the θb the model its gain was designed
+/// on predicts ([`crate::studies::ValidationRun::theta_b_predicted`]); the fall bound.
 pub fn responses<'a>(v: &'a ValidationResult, dashed: &[&str]) -> Responses<'a> {
     let lines = v
         .runs
@@ -186,8 +187,13 @@ pub fn responses<'a>(v: &'a ValidationResult, dashed: &[&str]) -> Responses<'a> 
             let (marker, color) = gain_style(&r.label, r.kind);
             let width = r.states.width;
             let values = if width > 1 { r.states.data.chunks_exact(width).map(|x| x[1].to_degrees()).collect() } else { Vec::new() };
-            let linear = dashed.contains(&r.label.as_str()).then(|| r.theta_b_linear.iter().map(|x| x.to_degrees()).collect());
-            Response { label: r.label.clone(), time: &v.time, values, linear, fell_at: r.verdict.fall_time, marker, color }
+            let linear = dashed.contains(&r.label.as_str()).then(|| r.theta_b_predicted.iter().map(|x| x.to_degrees()).collect());
+            let linear_label = match r.kind {
+                GainKind::Identified => format!("{}: its identified model predicts", r.label),
+                GainKind::Initial => "F0: the nominal model predicts".into(),
+                GainKind::Model => "model: the linear model predicts".into(),
+            };
+            Response { label: r.label.clone(), time: &v.time, values, linear, linear_label, fell_at: r.verdict.fall_time, marker, color }
         })
         .collect();
     let s = v.settings;
@@ -248,7 +254,7 @@ fn frame_at(states: &Series, time: &[f64], row: usize, geometry: RobotGeometry, 
         }
     }
     let t = time.get(row).or_else(|| shown.and_then(|k| time.get(k))).copied().unwrap_or(0.0);
-    RobotFrame { state, time: t, geometry, x_range, note }
+    RobotFrame { state, time: t, geometry, x_range, note, fallen: None }
 }
 
 /// The frame a fraction `f` (0 … 1) of the way from `a` to `b` (consecutive samples): states and
@@ -265,8 +271,9 @@ pub fn between(a: &RobotFrame, b: &RobotFrame, f: f64) -> RobotFrame {
     out
 }
 
-/// Frame `row` of run `run` of a validation (the robot under one gain), its caption noting a
-/// fall once it has happened; `None` when there is no such run.
+/// Frame `row` of run `run` of a validation (the robot under one gain), lying on the ground and
+/// labelled with its fall time once the fall (|θb| past the bound) has happened; `None` when
+/// there is no such run.
 pub fn validation_frame(v: &ValidationResult, run: usize, row: usize, params: &RobotParams) -> Option<RobotFrame> {
     let r = v.runs.get(run)?;
     let g = geometry(params);
@@ -276,10 +283,8 @@ pub fn validation_frame(v: &ValidationResult, run: usize, row: usize, params: &R
         GainKind::Initial => "F0".to_string(),
         GainKind::Identified => r.label.clone(),
     };
-    let under = match r.verdict.fall_time.filter(|tf| *tf <= frame.time + 1e-9) {
-        Some(tf) => format!("under {gain}: fell at {tf:.2} s"),
-        None => format!("under {gain}"),
-    };
+    frame.fallen = r.verdict.fall_time.filter(|tf| *tf <= frame.time + 1e-9);
+    let under = format!("under {gain}");
     frame.note = if frame.note.is_empty() { under } else { format!("{under} ({})", frame.note) };
     Some(frame)
 }

@@ -730,7 +730,7 @@ fn validation_section(out: &mut String, r: &Report<'_>, v: &ValidationResult) ->
         Num(s.horizon),
         Num(s.bound_deg)
     ));
-    out.push_str("<table id=\"validation-table\">\n<thead><tr><th scope=\"col\">gain</th><th scope=\"col\">kind</th><th scope=\"col\">verdict</th><th scope=\"col\">fall time (s)</th><th scope=\"col\">settling time (s)</th><th scope=\"col\">overshoot (%)</th><th scope=\"col\">peak |θb| (°)</th></tr></thead>\n<tbody>\n");
+    out.push_str(&format!("<table id=\"validation-table\">\n<thead><tr><th scope=\"col\">gain</th><th scope=\"col\">kind</th><th scope=\"col\">verdict</th><th scope=\"col\">fall time (s)</th><th scope=\"col\">settling time (s)</th><th scope=\"col\">overshoot (%)</th><th scope=\"col\">peak |θb| after {} s (°)</th><th scope=\"col\">its model says</th></tr></thead>\n<tbody>\n", crate::studies::LATE_PEAK_FROM));
     for run in &v.runs {
         let kind = match run.kind {
             crate::studies::GainKind::Identified => "identified",
@@ -744,13 +744,14 @@ fn validation_section(out: &mut String, r: &Report<'_>, v: &ValidationResult) ->
             None => format!("<td class=\"na\" data-col=\"{col}\" data-metric=\"{key}\">–</td>"),
         };
         out.push_str(&format!(
-            "<tr><th scope=\"row\">{col}</th><td>{kind}</td><td class=\"{}\" data-col=\"{col}\" data-metric=\"verdict\">{}</td>{}{}{}{}</tr>\n",
+            "<tr><th scope=\"row\">{col}</th><td>{kind}</td><td class=\"{}\" data-col=\"{col}\" data-metric=\"verdict\">{}</td>{}{}{}{}<td data-col=\"{col}\" data-metric=\"model\">{}</td></tr>\n",
             if vd.stays_up { "" } else { "unstable" },
             if vd.stays_up { "stays up" } else { "falls" },
             opt(vd.fall_time, "fallTime"),
             opt(vd.settling_time, "settlingTime"),
             num_cell(vd.overshoot_percent, &format!(" data-col=\"{col}\" data-metric=\"overshoot\"")),
-            num_cell(vd.peak_deg, &format!(" data-col=\"{col}\" data-metric=\"peak\""))
+            opt(vd.late_peak_deg, "latePeak"),
+            crate::studies::model_reading(vd)
         ));
     }
     out.push_str("</tbody>\n</table>\n");

@@ -5,7 +5,9 @@
 //! - per gain, the nonlinear robot's response as a solid line in its colour, with its marker
 //!   repeated along the line (staggered between gains) so that gains are told apart by shape as
 //!   well as colour; a gain whose robot fell stops at its fall time, with a "×" there;
-//! - for the gains asked for, the linear model's response in the same colour, dashed;
+//! - for the gains asked for, a model's prediction (the caller says which) in the same colour,
+//!   dashed, wider than the lines and over them on a pale underlay, so that it shows where it
+//!   runs along a solid line;
 //! - the fall bound ±bound as two dashed horizontal lines (when the data come within half of it
 //!   or a robot fell; otherwise the legend says it is off scale);
 //! - x "time (s)", y "θb (°)" (the caller converts to degrees), tightly fitted to the data and
@@ -32,8 +34,10 @@ pub struct Response<'a> {
     pub time: &'a [f64],
     /// The nonlinear robot's values (in the panel's unit).
     pub values: Vec<f64>,
-    /// The linear model's values, drawn dashed (`None`: not shown).
+    /// A linear model's values, drawn dashed (`None`: not shown).
     pub linear: Option<Vec<f64>>,
+    /// The legend text of the dashed line ("TLS+PF: its identified model predicts").
+    pub linear_label: String,
     /// When the robot fell (s): the line ends there, with a marker.
     pub fell_at: Option<f64>,
     /// Marker along the line.
@@ -68,6 +72,8 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, figure: &Response
 }
 
 const MARKER_SIZE: f64 = 8.0;
+/// Width of a dashed prediction (CSS px): wider than the solid lines (1.6).
+const PREDICTED_WIDTH: f64 = 2.6;
 const FELL: (Marker, f64) = (Marker::Cross, 13.0);
 /// Markers along a line: about this many over the time axis.
 const MARKS_PER_LINE: f64 = 8.0;
@@ -131,7 +137,7 @@ fn entries(figure: &Responses<'_>, show_bound: bool) -> Vec<Entry> {
     for l in &figure.lines {
         out.push(Entry::new(Swatch::Line(Stroke::solid(l.color, 1.6), Some((l.marker, MARKER_SIZE))), l.label.clone()));
         if l.linear.is_some() {
-            out.push(Entry::new(Swatch::Line(Stroke::solid(l.color, 1.3).dashed(Dash::REFERENCE), None), format!("{}, linear model", l.label)));
+            out.push(Entry::new(Swatch::Line(Stroke::solid(l.color, PREDICTED_WIDTH).dashed(Dash::REFERENCE), None), l.linear_label.clone()));
         }
     }
     if figure.lines.iter().any(|l| l.fell_at.is_some()) {
@@ -209,15 +215,18 @@ fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, figure: &Responses
     }
     let n_lines = figure.lines.len().max(1) as f64;
     for line in &figure.lines {
-        if let Some(lin) = &line.linear {
-            let stroke = Stroke::solid(line.color, 1.3).dashed(Dash::REFERENCE);
-            pen.polyline(&screen, style, &plot, &stroke, line.time.iter().zip(lin).map(|(t, v)| Some(layout.to_pixel(*t, *v))))?;
-        }
-    }
-    for line in &figure.lines {
         let n = drawn_len(line);
         let stroke = Stroke::solid(line.color, 1.6);
         pen.polyline(&screen, style, &plot, &stroke, line.time.iter().zip(&line.values).take(n).map(|(t, v)| Some(layout.to_pixel(*t, *v))))?;
+    }
+    // The predictions over the lines, each on a pale underlay: where one runs along a solid line
+    // (the model and the robot agree) its dashes still show.
+    for line in &figure.lines {
+        if let Some(lin) = &line.linear {
+            let points = || line.time.iter().zip(lin).map(|(t, v)| Some(layout.to_pixel(*t, *v)));
+            pen.polyline(&screen, style, &plot, &Stroke::solid(palette::BACKGROUND, PREDICTED_WIDTH + 2.0), points())?;
+            pen.polyline(&screen, style, &plot, &Stroke::solid(line.color, PREDICTED_WIDTH).dashed(Dash::REFERENCE), points())?;
+        }
     }
     for (i, line) in figure.lines.iter().enumerate() {
         let n = drawn_len(line);
@@ -272,7 +281,7 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     fn response(time: &[f64], values: Vec<f64>, fell_at: Option<f64>) -> Response<'_> {
-        Response { label: "LS".into(), time, values, linear: None, fell_at, marker: Marker::Square, color: palette::ORANGE }
+        Response { label: "LS".into(), time, values, linear: None, linear_label: String::new(), fell_at, marker: Marker::Square, color: palette::ORANGE }
     }
 
     #[test]

@@ -11,7 +11,11 @@
 //! - **top view** (right): the robot seen from above, turned by the heading φ (counter-clockwise
 //!   for positive φ; φ = 0 points to the right, as +x in the side view), its track w between
 //!   the wheels, with an arrow for the heading and a dashed ray for φ = 0;
-//! - a caption "t = 3.20 s · θb = 4.7° · x = 0.125 m · φ = 12.0°" and an optional note.
+//! - a caption "t = 3.20 s · θb = 4.7° · x = 0.125 m · φ = 12.0°" and an optional note;
+//! - once the robot has fallen ([`RobotFrame::fallen`]), the body lying on the ground: its tilt
+//!   drawn (and captioned) at most at the ground angle ([`RobotGeometry::ground_angle`], where
+//!   the body's edge touches the ground; the simulation has no ground and tilts on past it),
+//!   and a label "fell at t = 2.30 s" over the side view.
 //!
 //! Both views have equal x and y scales (no distortion). When the run's x-range spans at most
 //! three robot heights (r + 2l), the side view's window takes it in whole and its camera stays
@@ -68,6 +72,15 @@ impl RobotGeometry {
     fn body_thickness(&self) -> f64 {
         (0.35 * self.body_length).clamp(0.6 * self.wheel_radius, 1.6 * self.wheel_radius)
     }
+
+    /// The tilt |θb| (rad) at which the drawn body's lower edge touches the ground: its far
+    /// corner, at height `r + 2l cos θ − (d/2) sin θ` for thickness d, is at 0, so
+    /// `θ = acos(−r/R) − atan2(d/2, 2l)` with `R = hypot(2l, d/2)`. Above π/2 for any robot.
+    pub fn ground_angle(&self) -> f64 {
+        let g = self.usable();
+        let (long, half) = (2.0 * g.body_length, g.body_thickness() / 2.0);
+        (-g.wheel_radius / long.hypot(half)).clamp(-1.0, 1.0).acos() - half.atan2(long)
+    }
 }
 
 /// One frame.
@@ -83,8 +96,11 @@ pub struct RobotFrame {
     /// The wheel centre's positions `r·θw` over the whole run, `[min, max]` (m): the camera stays
     /// fixed when they fit the window.
     pub x_range: [f64; 2],
-    /// Added to the caption (e.g. "fell at 2.30 s"; empty: nothing).
+    /// Added to the caption (e.g. "under TLS+PF"; empty: nothing).
     pub note: String,
+    /// When the robot fell (s), once it has by this frame's time: the body is drawn lying on
+    /// the ground and labelled "fell at t = … s". `None`: upright (or not yet fallen).
+    pub fallen: Option<f64>,
 }
 
 /// Draws the frame on `area` and returns the side view's layout.
@@ -141,7 +157,12 @@ fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, frame: &RobotFrame
 
     let g = frame.geometry.usable();
     let finite = frame.state.iter().all(|v| v.is_finite());
-    let [theta_w, theta_b, _, _, phi, _] = frame.state.map(|v| if v.is_finite() { v.clamp(-1e12, 1e12) } else { 0.0 });
+    let [theta_w, mut theta_b, _, _, phi, _] = frame.state.map(|v| if v.is_finite() { v.clamp(-1e12, 1e12) } else { 0.0 });
+    let fallen = frame.fallen.filter(|t| t.is_finite());
+    if fallen.is_some() {
+        let ground = g.ground_angle();
+        theta_b = theta_b.clamp(-ground, ground);
+    }
     let r = g.wheel_radius;
     let x = r * theta_w;
 
@@ -212,6 +233,13 @@ fn draw_on<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, frame: &RobotFrame
     let tv = PixelRect { bottom: tv.top + top_side, ..tv };
     draw_top_view(&screen, style, &tv, &g, phi)?;
     text::draw(&screen, style, "top view", ((tv.left + tv.right) / 2.0, bounds.top + pad), &Label::new(small, HPos::Center, VPos::Top))?;
+
+    if let Some(t) = fallen {
+        let l = Label { color: palette::VERMILLION, ..Label::new(body, HPos::Left, VPos::Top) }.bold();
+        let said = format!("fell at t = {t:.2} s");
+        let words = text::fit(&said, body, true, plot.width() - style.px(8.0));
+        text::draw(&screen, style, &words, (plot.left + style.px(4.0), plot.top + style.px(2.0)), &l)?;
+    }
 
     // Caption.
     let label = Label::new(body, HPos::Left, VPos::Top);

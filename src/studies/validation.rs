@@ -2,7 +2,9 @@
 //! F0 and the exact model-based gain that places the desired poles on the true linear model) is
 //! applied to the *nonlinear* robot of eq. (50) from a tilted start with no excitation, and judged:
 //! does the robot stay up, how fast does the body settle, how far does it swing past upright. The
-//! linear model's response is computed beside it, so the effect of the nonlinearity shows.
+//! true linear model's response is computed beside it, so the effect of the nonlinearity shows,
+//! and so is the prediction of the model each gain was designed on (the identified model for an
+//! identified gain), so a model that says "fine" while the robot falls shows too.
 
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -94,9 +96,19 @@ pub struct Verdict {
     pub settling_time: Option<f64>,
     /// Largest swing past upright, opposite to the initial tilt, in percent of |θb(0)|.
     pub overshoot_percent: f64,
-    /// Largest |θb| over the horizon (degrees).
-    pub peak_deg: f64,
+    /// Largest |θb| from [`LATE_PEAK_FROM`] on (degrees): what is left of the swing once the
+    /// start is over (the largest |θb| overall is the initial tilt for any gain that holds the
+    /// body). Absent when the robot fell or the horizon ends before [`LATE_PEAK_FROM`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub late_peak_deg: Option<f64>,
+    /// The θb predicted by the model the gain was designed on ([`ValidationRun::theta_b_predicted`])
+    /// stays finite and within the fall bound over the whole horizon: "the model says it is
+    /// fine". With `stays_up` false: the model says it is fine, the robot falls.
+    pub model_stays_up: bool,
 }
+
+/// The time (s) from which [`Verdict::late_peak_deg`] reads the largest |θb|.
+pub const LATE_PEAK_FROM: f64 = 1.0;
 
 /// One gain on the plant.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -112,6 +124,10 @@ pub struct ValidationRun {
     pub states: Series,
     /// θb of the linear closed loop `x(k+1) = (A + BF) x(k)` with the true discrete model (rad).
     pub theta_b_linear: Vec<f64>,
+    /// θb predicted by the model the gain was designed on, `x(k+1) = (Â + B̂F) x(k)` (rad): the
+    /// identified model (Â1, B̂1) for an identified gain, the nominal model for F0, the true
+    /// linear model for the model-based gain.
+    pub theta_b_predicted: Vec<f64>,
     /// The verdict.
     pub verdict: Verdict,
 }
@@ -154,14 +170,34 @@ pub fn verdict(theta_b: &[f64], h: f64, theta0: f64, bound: f64, horizon_samples
     };
     let sign = theta0.signum();
     let past = theta_b.iter().filter(|x| x.is_finite()).map(|x| (-x * sign).max(0.0)).fold(0.0, f64::max);
-    let peak = theta_b.iter().filter(|x| x.is_finite()).map(|x| x.abs()).fold(0.0, f64::max);
+    // the first sample at or after LATE_PEAK_FROM (a hair of tolerance for k·h rounding)
+    let from = (LATE_PEAK_FROM / h - 1e-9).ceil().max(0.0) as usize;
+    let late_peak = (stays_up && from < theta_b.len()).then(|| theta_b[from..].iter().map(|x| x.abs()).fold(0.0, f64::max).to_degrees());
     Verdict {
         stays_up,
         fall_time: fall.map(|k| k as f64 * h),
         settling_time: settling,
         overshoot_percent: 100.0 * past / theta0.abs(),
-        peak_deg: peak.to_degrees(),
+        late_peak_deg: late_peak,
+        model_stays_up: false,
     }
+}
+
+/// What the model a gain was designed on says beside what the robot does, in words:
+/// "the model says it is fine, the robot falls" when its prediction stays within the bound and
+/// the robot falls ([`Verdict::model_stays_up`], [`Verdict::stays_up`]).
+pub fn model_reading(v: &Verdict) -> &'static str {
+    match (v.model_stays_up, v.stays_up) {
+        (true, false) => "the model says it is fine, the robot falls",
+        (true, true) => "the model says it is fine, and the robot stays up",
+        (false, false) => "the model predicts the fall too",
+        (false, true) => "the model predicts a fall, the robot stays up",
+    }
+}
+
+/// Whether a predicted θb (rad) stays finite and within `bound` for `horizon_samples` samples.
+fn within(theta_b: &[f64], bound: f64, horizon_samples: usize) -> bool {
+    theta_b.len() > horizon_samples && theta_b.iter().all(|x| x.is_finite() && x.abs() <= bound)
 }
 
 /// Where the closed loop of [`closed_loop`] stops: a state overflowed or |θb| passed `stop`.
@@ -195,10 +231,12 @@ pub fn closed_loop(propagator: &Propagator, gains: &[DMatrix<f64>; 2], x0: [f64;
     out
 }
 
-/// θb of the linear closed loop with the true discrete models, from `x0`.
-fn linear_theta_b(models: &crate::experiment::Models, gains: &[DMatrix<f64>; 2], x0: [f64; 6], samples: usize) -> Vec<f64> {
-    let m = &models.truth[0];
-    let acl = &m.a + &m.b * &gains[0];
+/// θb of the linear closed loop `x(k+1) = (a + b F1) x(k)` of subsystem 1, from `x0`.
+fn linear_theta_b(a: &DMatrix<f64>, b: &DMatrix<f64>, gains: &[DMatrix<f64>; 2], x0: [f64; 6], samples: usize) -> Vec<f64> {
+    if a.shape() != (4, 4) || b.nrows() != 4 || b.ncols() != gains[0].nrows() || gains[0].ncols() != 4 {
+        return vec![f64::NAN; samples + 1];
+    }
+    let acl = a + b * &gains[0];
     let mut x = nalgebra::DVector::from_iterator(4, SUBSYSTEM_STATES[0].iter().map(|&i| x0[i]));
     let mut out = Vec::with_capacity(samples + 1);
     out.push(x[1]);
@@ -230,6 +268,8 @@ struct PlannedGain {
     label: String,
     kind: GainKind,
     gains: [DMatrix<f64>; 2],
+    /// Subsystem 1's model the gain was designed on, (Â, B̂); `None`: the true linear model.
+    design: Option<(DMatrix<f64>, DMatrix<f64>)>,
 }
 
 /// Every gain of a run, ready to be applied to the nonlinear robot one at a time: what
@@ -281,12 +321,13 @@ impl ValidationPlan {
             Ok(g) => {
                 let mut it = g.into_iter();
                 if let (Some(a), Some(b)) = (it.next(), it.next()) {
-                    gains.push(PlannedGain { label: "model".into(), kind: GainKind::Model, gains: [a, b] });
+                    gains.push(PlannedGain { label: "model".into(), kind: GainKind::Model, gains: [a, b], design: None });
                 }
             }
             Err(e) => skipped.push(("model".into(), e.to_string())),
         }
-        gains.push(PlannedGain { label: "F0".into(), kind: GainKind::Initial, gains: v.initial_gain.clone() });
+        let nominal = &models.nominal[0];
+        gains.push(PlannedGain { label: "F0".into(), kind: GainKind::Initial, gains: v.initial_gain.clone(), design: Some((nominal.a.clone(), nominal.b.clone())) });
         if let (Some(s1), Some(s2)) = (result.subsystems.first(), result.subsystems.get(1)) {
             for solve in &s1.solves {
                 let other = s2.solve(solve.id());
@@ -294,7 +335,8 @@ impl ValidationPlan {
                     (Some(a), Some(b)) => {
                         let f1 = crate::config::matrix_from_ragged(&a.f, "f")?;
                         let f2 = crate::config::matrix_from_ragged(&b.f, "f")?;
-                        gains.push(PlannedGain { label: solve.label.clone(), kind: GainKind::Identified, gains: [f1, f2] });
+                        let design = (crate::config::matrix_from_ragged(&a.a, "a")?, crate::config::matrix_from_ragged(&a.b, "b")?);
+                        gains.push(PlannedGain { label: solve.label.clone(), kind: GainKind::Identified, gains: [f1, f2], design: Some(design) });
                     }
                     _ => {
                         let why = solve.error.clone().or_else(|| other.and_then(|o| o.error.clone())).unwrap_or_else(|| "no gain".into());
@@ -368,15 +410,16 @@ impl ValidationPlan {
     fn complete(&self, g: &PlannedGain, computed: ComputedRun) -> ValidationRun {
         let theta0 = self.settings.tilt_deg.to_radians();
         let theta_b: Vec<f64> = computed.states.chunks(6).filter_map(|x| x.get(1).copied()).collect();
-        let verdict = verdict(&theta_b, self.h, theta0, self.settings.bound_deg.to_radians(), self.samples);
-        ValidationRun {
-            label: computed.label,
-            kind: computed.kind,
-            gains: computed.gains,
-            states: Series { width: 6, data: computed.states },
-            theta_b_linear: linear_theta_b(&self.models, &g.gains, self.x0(), self.samples),
-            verdict,
-        }
+        let bound = self.settings.bound_deg.to_radians();
+        let mut verdict = verdict(&theta_b, self.h, theta0, bound, self.samples);
+        let truth = &self.models.truth[0];
+        let theta_b_linear = linear_theta_b(&truth.a, &truth.b, &g.gains, self.x0(), self.samples);
+        let theta_b_predicted = match &g.design {
+            Some((a, b)) => linear_theta_b(a, b, &g.gains, self.x0(), self.samples),
+            None => theta_b_linear.clone(),
+        };
+        verdict.model_stays_up = within(&theta_b_predicted, bound, self.samples);
+        ValidationRun { label: computed.label, kind: computed.kind, gains: computed.gains, states: Series { width: 6, data: computed.states }, theta_b_linear, theta_b_predicted, verdict }
     }
 
     /// The result of `runs` (one per gain, in order).
@@ -500,7 +543,7 @@ pub fn apply_gains(config: &Config, label: &str, gains: [&[f64]; 2], settings: &
         samples: ((settings.horizon / h).round() as usize).max(1),
         propagator: Propagator::shared(&config.robot.constants(1.0), h, v.integrator)?,
         models,
-        gains: vec![PlannedGain { label: label.to_string(), kind: GainKind::Identified, gains: g }],
+        gains: vec![PlannedGain { label: label.to_string(), kind: GainKind::Identified, gains: g, design: None }],
         skipped: Vec::new(),
     };
     plan.run(0).ok_or_else(|| Error::Internal("the gain to apply was lost".into()))

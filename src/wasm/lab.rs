@@ -44,6 +44,23 @@ pub fn schema() -> Result<JsValue, JsValue> {
     js_sys::JSON::parse(&crate::schema::schema_json()).map_err(|_| internal("the schema is not JSON"))
 }
 
+/// A desired pole pair typed as a continuous mode (see [`crate::design::damped_pair`]): damping
+/// ratio `zeta`, natural frequency `wn` (rad/s) or else the settling time `settling` (s), for the
+/// sampling period `period` (s). Returns `{s: [[re, im], [re, im]], z: [[re, im], [re, im]], wn}`;
+/// a bad value is refused naming `damping.zeta`, `damping.wn` or `damping.settling`.
+#[wasm_bindgen(js_name = dampedPair)]
+pub fn damped_pair(zeta: f64, wn: Option<f64>, settling: Option<f64>, period: f64) -> Result<JsValue, JsValue> {
+    let p = crate::design::damped_pair(zeta, wn, settling, period).map_err(js_err)?;
+    #[derive(Serialize)]
+    struct Out {
+        s: [[f64; 2]; 2],
+        z: [[f64; 2]; 2],
+        wn: f64,
+    }
+    let pair = |v: [crate::linalg::C64; 2]| v.map(|c| [c.re, c.im]);
+    to_js(&Out { s: pair(p.s), z: pair(p.z), wn: p.wn })
+}
+
 /// The six Table 2 presets `{id, label, description, config}`.
 #[wasm_bindgen]
 pub fn presets() -> Result<JsValue, JsValue> {
@@ -657,6 +674,8 @@ fn validation_summary(v: &crate::studies::ValidationResult) -> Result<JsValue, J
         kind: crate::studies::GainKind,
         gains: &'a [Vec<f64>; 2],
         verdict: crate::studies::Verdict,
+        /// [`crate::studies::model_reading`] of the verdict.
+        reading: &'static str,
         samples: usize,
     }
     #[derive(Serialize)]
@@ -667,7 +686,7 @@ fn validation_summary(v: &crate::studies::ValidationResult) -> Result<JsValue, J
         runs: Vec<Run<'a>>,
         skipped: &'a [(String, String)],
     }
-    let runs = v.runs.iter().map(|x| Run { label: &x.label, kind: x.kind, gains: &x.gains, verdict: x.verdict, samples: x.states.len() }).collect();
+    let runs = v.runs.iter().map(|x| Run { label: &x.label, kind: x.kind, gains: &x.gains, verdict: x.verdict, reading: crate::studies::model_reading(&x.verdict), samples: x.states.len() }).collect();
     to_js(&Summary { settings: v.settings, samples: v.time.len(), runs, skipped: &v.skipped })
 }
 
@@ -705,14 +724,15 @@ impl PageLab {
     }
 
     /// The frames of an animation source: `experiment` (the samples of the last run's record)
-    /// or `validation` (the samples of the horizon; a robot that fell shows its last state
-    /// from then on).
+    /// or `validation` (the samples of the horizon; with `run`, the samples of that run, which
+    /// end just past its fall when the robot fell: the animation stops with the body down).
     #[wasm_bindgen(js_name = frameCount)]
-    pub fn frame_count(&self, source: &str) -> Result<u32, JsValue> {
-        match source {
-            "experiment" => Ok(self.last()?.1.time.len() as u32),
-            "validation" => Ok(self.validation()?.time.len() as u32),
-            other => Err(refuse("source", format!("must be experiment or validation (got \"{other}\")"))),
+    pub fn frame_count(&self, source: &str, run: Option<u32>) -> Result<u32, JsValue> {
+        match (source, run) {
+            ("experiment", _) => Ok(self.last()?.1.time.len() as u32),
+            ("validation", None) => Ok(self.validation()?.time.len() as u32),
+            ("validation", Some(k)) => self.validation()?.runs.get(k as usize).map(|r| r.states.len().max(1) as u32).ok_or_else(|| refuse("run", format!("must be a run of the validation (got {k})"))),
+            (other, _) => Err(refuse("source", format!("must be experiment or validation (got \"{other}\")"))),
         }
     }
 

@@ -466,3 +466,40 @@ fn the_independent_check_refuses_a_slightly_wrong_gain() {
     let (ratio, error) = coefficient_error(&a, &b, &wrong, &poles, PLACED);
     assert!(ratio > 10.0, "a wrong gain passed: error {error:e}, {ratio} times the tolerance");
 }
+
+#[test]
+fn a_pole_pair_typed_as_damping_and_natural_frequency_maps_by_z_equals_exp_st() {
+    use ddpp::design::damped_pair;
+    let t = 0.1;
+    // ζ = 0.5, ωn = 2 rad/s: s = −1 ± j√3, z = e^{−0.1}(cos 0.1√3 ± j sin 0.1√3), written out
+    let p = damped_pair(0.5, Some(2.0), None, t).unwrap();
+    let (r, a) = ((-0.1f64).exp(), 0.1 * 3f64.sqrt());
+    assert!((p.s[0].re + 1.0).abs() < 1e-12 && (p.s[0].im - 3f64.sqrt()).abs() < 1e-12, "{:?}", p.s);
+    assert!((p.z[0].re - r * a.cos()).abs() < 1e-12 && (p.z[0].im - r * a.sin()).abs() < 1e-12, "{:?}", p.z);
+    assert_eq!(p.z[1], p.z[0].conj(), "an exact conjugate");
+    // the settling time gives ωn = 4/(ζ ts): ts = 4 s at ζ = 0.5 is ωn = 2, the same pair
+    let q = damped_pair(0.5, None, Some(4.0), t).unwrap();
+    assert!((q.wn - 2.0).abs() < 1e-12 && (q.z[0] - p.z[0]).norm() < 1e-12);
+    // ζ ≥ 1: two real poles e^{(−ζωn ± ωn√(ζ²−1))T}
+    let o = damped_pair(2.0, Some(1.0), None, t).unwrap();
+    let d = 3f64.sqrt();
+    assert!(o.z.iter().all(|z| z.im == 0.0) && (o.z[0].re - ((-2.0 + d) * t).exp()).abs() < 1e-12 && (o.z[1].re - ((-2.0 - d) * t).exp()).abs() < 1e-12, "{:?}", o.z);
+    // the pair is accepted as desired poles
+    let poles = [p.z[0], p.z[1], ddpp::linalg::C64::new(0.5, 0.0), ddpp::linalg::C64::new(0.6, 0.0)];
+    assert!(ddpp::design::validate_poles(&poles, 4, "desiredPoles.sub1").is_ok());
+    // refusals name the field and the bad value
+    let refused = |zeta: f64, wn: Option<f64>, ts: Option<f64>| damped_pair(zeta, wn, ts, t).unwrap_err().to_string();
+    for (e, field, value) in [
+        (refused(0.0, Some(2.0), None), "damping.zeta", "(got 0)"),
+        (refused(f64::NAN, Some(2.0), None), "damping.zeta", "(got NaN)"),
+        (refused(11.0, Some(2.0), None), "damping.zeta", "(got 11)"),
+        (refused(0.5, Some(-3.0), None), "damping.wn", "(got ωn = -3)"),
+        (refused(0.5, None, Some(0.0)), "damping.settling", "(got 0)"),
+        // π/T = 31.4 rad/s: ωd = 40·√0.75 = 34.6 aliases
+        (refused(0.5, Some(40.0), None), "damping.wn", "Nyquist"),
+        (refused(0.5, None, None), "damping.wn", "missing"),
+    ] {
+        assert!(e.starts_with(field) && e.contains(value), "{e}");
+    }
+    assert!(damped_pair(0.5, Some(2.0), None, 0.0).unwrap_err().to_string().starts_with("samplingPeriod"));
+}

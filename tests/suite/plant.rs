@@ -21,7 +21,7 @@ fn the_initial_and_the_model_based_gains_keep_the_robot_up_and_settle() {
         let verdict = run.verdict;
         assert!(verdict.stays_up, "{}: {verdict:?}", run.label);
         assert!(verdict.settling_time.is_some_and(|t| t < 10.0), "{}: {verdict:?}", run.label);
-        assert!(verdict.peak_deg >= 5.0 - 1e-9 && verdict.peak_deg < 30.0);
+        assert!(verdict.late_peak_deg.is_some_and(|p| p < 5.0), "{}: the swing left after 1 s is below the tilt: {verdict:?}", run.label);
     }
     // Every solve of the default run produced a gain for both subsystems.
     assert!(v.skipped.is_empty(), "{:?}", v.skipped);
@@ -38,6 +38,9 @@ fn a_destabilising_gain_falls_and_says_when() {
     // No feedback: the upright body is unstable (open-loop eigenvalue 1.78 per sample).
     let run = apply_gains(&c, "zero", [&[0.0; 4], &[0.0; 2]], &ValidationSettings::default()).unwrap();
     let t = run.verdict.fall_time.expect("the robot must fall");
+    assert_eq!(run.verdict.late_peak_deg, None, "no late peak after a fall");
+    // its prediction (the true linear model, for a gain given by hand) diverges too
+    assert!(!run.verdict.model_stays_up);
     assert!(!run.verdict.stays_up && t > 0.0 && t < 3.0, "{:?}", run.verdict);
     // The simulation stops once the body is past 90°, the linear model keeps growing.
     assert!(run.states.len() < run.theta_b_linear.len());
@@ -221,4 +224,76 @@ fn a_trajectory_that_goes_on_after_the_fall_is_refused() {
     runs[0].states[k] = 2.0;
     let e = refusal(&plan, runs);
     assert!(e.contains("goes on after the fall at sample 40"), "{e}");
+}
+
+#[test]
+fn the_late_peak_is_the_largest_tilt_from_one_second_on() {
+    let c = Config::default();
+    let r = ddpp::run(&c).unwrap();
+    let s = ValidationSettings::default();
+    let v = validate_gains(&c, &r, &s).unwrap();
+    let mut checked = 0;
+    for run in v.runs.iter().filter(|r| r.verdict.stays_up) {
+        // derived here from the trajectory and the time axis: every sample at t ≥ 1 s
+        let want = run.states.iter().zip(&v.time).filter(|(_, t)| **t >= 1.0 - 1e-9).map(|(x, _)| x[1].abs().to_degrees()).fold(0.0, f64::max);
+        let got = run.verdict.late_peak_deg.expect("a run that stays up has a late peak");
+        assert!((got - want).abs() < 1e-12, "{}: {got} vs {want}", run.label);
+        // it is not the initial tilt (which the overall peak always is for these gains)
+        let overall = run.states.iter().map(|x| x[1].abs().to_degrees()).fold(0.0, f64::max);
+        assert!((overall - s.tilt_deg).abs() < 1e-9 && got < overall, "{}: {got} vs {overall}", run.label);
+        checked += 1;
+    }
+    assert!(checked >= 2, "{checked}");
+    assert_eq!(ddpp::studies::LATE_PEAK_FROM, 1.0);
+    // a horizon shorter than 1 s has none
+    let short = validate_gains(&c, &r, &ValidationSettings { horizon: 0.5, ..s }).unwrap();
+    assert!(short.runs.iter().all(|r| r.verdict.late_peak_deg.is_none()));
+}
+
+#[test]
+fn each_gain_is_predicted_by_the_model_it_was_designed_on() {
+    let c = Config::default();
+    let r = ddpp::run(&c).unwrap();
+    let v = validate_gains(&c, &r, &ValidationSettings::default()).unwrap();
+    let sub1 = &r.subsystems[0];
+    // the model-based gain: the true linear model
+    assert_eq!(v.runs[0].theta_b_predicted, v.runs[0].theta_b_linear);
+    for run in v.runs.iter().filter(|r| r.kind == GainKind::Identified) {
+        let solve = sub1.solves.iter().find(|s| s.label == run.label).and_then(|s| s.outcome.as_ref()).expect("the solve");
+        // x(k+1) = (Â + B̂ F1) x(k) from the tilt, written out here
+        let mut x = [0.0, ddpp::studies::ValidationSettings::default().tilt_deg.to_radians(), 0.0, 0.0];
+        let mut want = vec![x[1]];
+        for _ in 1..v.time.len() {
+            let u: f64 = (0..4).map(|j| solve.f[0][j] * x[j]).sum();
+            let next: Vec<f64> = (0..4).map(|i| (0..4).map(|j| solve.a[i][j] * x[j]).sum::<f64>() + solve.b[i][0] * u).collect();
+            x.copy_from_slice(&next);
+            want.push(x[1]);
+        }
+        assert_eq!(run.theta_b_predicted.len(), want.len());
+        let worst = run.theta_b_predicted.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-12, "{}: {worst}", run.label);
+        let bounded = want.iter().all(|t| t.abs() <= 30f64.to_radians());
+        assert_eq!(run.verdict.model_stays_up, bounded, "{}", run.label);
+        // the identified model with its own gain has the desired poles: it says "fine"
+        assert!(run.verdict.model_stays_up, "{}", run.label);
+    }
+}
+
+#[test]
+fn at_ten_times_the_noise_the_model_says_it_is_fine_and_the_robot_falls() {
+    let mut c = Config::default();
+    c.experiment.noise_scale = 10.0;
+    let r = ddpp::run(&c).unwrap();
+    let v = validate_gains(&c, &r, &ValidationSettings::default()).unwrap();
+    let misled: Vec<&str> = v.runs.iter().filter(|r| r.verdict.model_stays_up && !r.verdict.stays_up).map(|r| r.label.as_str()).collect();
+    assert!(!misled.is_empty(), "some identified gain falls while its model says it is fine");
+    for run in &v.runs {
+        let want = match (run.verdict.model_stays_up, run.verdict.stays_up) {
+            (true, false) => "the model says it is fine, the robot falls",
+            (true, true) => "the model says it is fine, and the robot stays up",
+            (false, false) => "the model predicts the fall too",
+            (false, true) => "the model predicts a fall, the robot stays up",
+        };
+        assert_eq!(ddpp::studies::model_reading(&run.verdict), want);
+    }
 }

@@ -315,7 +315,12 @@ fn the_monte_carlo_and_validation_sections_hold_their_studies_numbers() {
     for (run, (label, text)) in v.runs.iter().zip(&verdicts) {
         assert_eq!(&run.label, label);
         assert_eq!(text, if run.verdict.stays_up { "stays up" } else { "falls" }, "{label}");
-        close(value(&cells, "validation-table", label, "peak"), run.verdict.peak_deg, "peak");
+        match run.verdict.late_peak_deg {
+            Some(p) => close(value(&cells, "validation-table", label, "latePeak"), p, "late peak"),
+            None => assert!(cells.iter().any(|c| c.table == "validation-table" && c.tag.attr("data-col") == Some(label.as_str()) && c.tag.attr("data-metric") == Some("latePeak") && c.text == "–"), "{label}"),
+        }
+        let model = cells.iter().find(|c| c.table == "validation-table" && c.tag.attr("data-col") == Some(label.as_str()) && c.tag.attr("data-metric") == Some("model")).map(|c| c.text.as_str());
+        assert_eq!(model, Some(ddpp::studies::model_reading(&run.verdict)), "{label}");
     }
     let svgs = tokens(&html).into_iter().filter(|t| matches!(t, Token::Start(tag) if tag.name == "svg")).count();
     assert_eq!(svgs, 6, "Figs. 2–5, the Monte Carlo and the validation");
