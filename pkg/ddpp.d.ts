@@ -57,10 +57,10 @@ export class Lab {
     figureSvg(name: string): string;
     /**
      * The frames of an animation source: `experiment` (the samples of the last run's record)
-     * or `validation` (the samples of the horizon; a robot that fell shows its last state
-     * from then on).
+     * or `validation` (the samples of the horizon; with `run`, the samples of that run, which
+     * end just past its fall when the robot fell: the animation stops with the body down).
      */
-    frameCount(source: string): number;
+    frameCount(source: string, run?: number | null): number;
     /**
      * A lab with empty caches.
      */
@@ -195,6 +195,15 @@ export class Sweep {
 export function chartSvg(spec: any, width: number, height: number): string;
 
 /**
+ * A desired pole pair typed as a continuous mode (see [`crate::design::damped_pair`]): damping
+ * ratio `zeta`, natural frequency `wn` (rad/s) or else the settling time `settling` (s), for the
+ * sampling period `period` (s). Returns a `Float64Array` `[s1.re, s1.im, s2.re, s2.im, z1.re,
+ * z1.im, z2.re, z2.im, ωn]` (no serde: the lab module's size); a bad value is refused naming
+ * `damping.zeta`, `damping.wn` or `damping.settling`.
+ */
+export function dampedPair(zeta: number, wn: number | null | undefined, settling: number | null | undefined, period: number): any;
+
+/**
  * Decodes a location hash into `{config, presetId}` against the configuration's allow-list
  * (see [`crate::urlstate`]); throws an `Error` naming the link or the setting.
  */
@@ -309,6 +318,7 @@ export interface InitOutput {
     readonly __wbg_montecarlo_free: (a: number, b: number) => void;
     readonly __wbg_sweep_free: (a: number, b: number) => void;
     readonly chartSvg: (a: any, b: number, c: number) => [number, number, number, number];
+    readonly dampedPair: (a: number, b: number, c: number, d: number, e: number, f: number) => [number, number, number];
     readonly decodeHash: (a: number, b: number) => [number, number, number];
     readonly defaultPoles: (a: number) => [number, number, number];
     readonly defaults: () => [number, number, number];
@@ -322,7 +332,7 @@ export interface InitOutput {
     readonly lab_drawResponses: (a: number, b: any, c: number, d: number, e: number) => [number, number, number];
     readonly lab_drawRobot: (a: number, b: any, c: number, d: number, e: number, f: number, g: number) => [number, number, number];
     readonly lab_figureSvg: (a: number, b: number, c: number) => [number, number, number, number];
-    readonly lab_frameCount: (a: number, b: number, c: number) => [number, number, number];
+    readonly lab_frameCount: (a: number, b: number, c: number, d: number) => [number, number, number];
     readonly lab_new: () => number;
     readonly lab_panelSvg: (a: number, b: number, c: number, d: number, e: number, f: number, g: number) => [number, number, number, number];
     readonly lab_resultJson: (a: number) => [number, number, number, number];

@@ -172,15 +172,17 @@ export class Lab {
     }
     /**
      * The frames of an animation source: `experiment` (the samples of the last run's record)
-     * or `validation` (the samples of the horizon; a robot that fell shows its last state
-     * from then on).
+     * or `validation` (the samples of the horizon; with `run`, the samples of that run, which
+     * end just past its fall when the robot fell: the animation stops with the body down).
      * @param {string} source
+     * @param {number | null} [run]
      * @returns {number}
      */
-    frameCount(source) {
+    frameCount(source, run) {
+        const val2 = +(isLikeNone(run) ? Number.MAX_SAFE_INTEGER : (run) >>> 0);
         const ptr0 = passStringToWasm0(source, wasm.__wbindgen_malloc, wasm.__wbindgen_realloc);
         const len0 = WASM_VECTOR_LEN;
-        const ret = wasm.lab_frameCount(this.__wbg_ptr, ptr0, len0);
+        const ret = wasm.lab_frameCount(this.__wbg_ptr, ptr0, len0, val2);
         if (ret[2]) {
             throw takeFromExternrefTable0(ret[1]);
         }
@@ -631,6 +633,26 @@ export function chartSvg(spec, width, height) {
     } finally {
         wasm.__wbindgen_free(deferred2_0, deferred2_1, 1);
     }
+}
+
+/**
+ * A desired pole pair typed as a continuous mode (see [`crate::design::damped_pair`]): damping
+ * ratio `zeta`, natural frequency `wn` (rad/s) or else the settling time `settling` (s), for the
+ * sampling period `period` (s). Returns a `Float64Array` `[s1.re, s1.im, s2.re, s2.im, z1.re,
+ * z1.im, z2.re, z2.im, ωn]` (no serde: the lab module's size); a bad value is refused naming
+ * `damping.zeta`, `damping.wn` or `damping.settling`.
+ * @param {number} zeta
+ * @param {number | null | undefined} wn
+ * @param {number | null | undefined} settling
+ * @param {number} period
+ * @returns {any}
+ */
+export function dampedPair(zeta, wn, settling, period) {
+    const ret = wasm.dampedPair(zeta, !isLikeNone(wn), isLikeNone(wn) ? 0 : wn, !isLikeNone(settling), isLikeNone(settling) ? 0 : settling, period);
+    if (ret[2]) {
+        throw takeFromExternrefTable0(ret[1]);
+    }
+    return takeFromExternrefTable0(ret[0]);
 }
 
 /**

@@ -5,6 +5,7 @@ export const __wbg_lab_free: (a: number, b: number) => void;
 export const __wbg_montecarlo_free: (a: number, b: number) => void;
 export const __wbg_sweep_free: (a: number, b: number) => void;
 export const chartSvg: (a: any, b: number, c: number) => [number, number, number, number];
+export const dampedPair: (a: number, b: number, c: number, d: number, e: number, f: number) => [number, number, number];
 export const decodeHash: (a: number, b: number) => [number, number, number];
 export const defaultPoles: (a: number) => [number, number, number];
 export const defaults: () => [number, number, number];
@@ -18,7 +19,7 @@ export const lab_drawPoleMap: (a: number, b: any, c: number, d: number, e: numbe
 export const lab_drawResponses: (a: number, b: any, c: number, d: number, e: number) => [number, number, number];
 export const lab_drawRobot: (a: number, b: any, c: number, d: number, e: number, f: number, g: number) => [number, number, number];
 export const lab_figureSvg: (a: number, b: number, c: number) => [number, number, number, number];
-export const lab_frameCount: (a: number, b: number, c: number) => [number, number, number];
+export const lab_frameCount: (a: number, b: number, c: number, d: number) => [number, number, number];
 export const lab_new: () => number;
 export const lab_panelSvg: (a: number, b: number, c: number, d: number, e: number, f: number, g: number) => [number, number, number, number];
 export const lab_resultJson: (a: number) => [number, number, number, number];

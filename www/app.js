@@ -4,6 +4,7 @@
 
 import { drawPoleMap, drawPanel, drawMessage, drawn, shownText } from './figures.js';
 import { attachPoleInteraction, attachCrosshair, polesText } from './interact.js';
+import { attachDamping } from './damping.js';
 import { exportPng, exportSvg, exportCsv, exportJson } from './exports.js';
 import { exportReport } from './report.js';
 import { attachTabs } from './tabs.js';
@@ -366,6 +367,7 @@ function attachFigureTools() {
     canvas.addEventListener('blur', scheduleDraw);
   });
   state.crosshair = attachCrosshair([...document.querySelectorAll('canvas.timeplot')], () => state.result);
+  attachDamping({ api: () => state.api, period: () => state.config?.samplingPeriod ?? 0.1, poles: poleHost.poles, selected: poleHost.selected, apply: poleHost.apply, editable: poleHost.editable, guarded });
   document.addEventListener('click', guarded((e) => {
     const b = e.target.closest?.('button[data-export]');
     if (!b || !state.result) return;

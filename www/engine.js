@@ -15,7 +15,7 @@ import { installSchema } from './schema.js';
 
 const GLUE = '../pkg/ddpp.js';
 const EXPORTS = [
-  'Lab', 'defaults', 'presets', 'paperTable', 'parsePoles', 'version', 'decodeHash', 'encodeHash', 'freshSeed', 'schema', 'robotPresets',
+  'Lab', 'defaults', 'presets', 'paperTable', 'parsePoles', 'version', 'decodeHash', 'encodeHash', 'freshSeed', 'schema', 'robotPresets', 'dampedPair',
   // the studies (protocol.js)
   'runSeeds', 'sweepChunk', 'noiseValues', 'MonteCarlo', 'Sweep', 'validateConfig',
 ];

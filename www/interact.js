@@ -23,6 +23,26 @@ export function polesText(poles) {
   return poles.map(poleText).join(', ');
 }
 
+/**
+ * The real pole a real pole `i` splits with when dragged off the real axis: the nearest other
+ * real pole (a pair snapped onto the axis is two equal real poles, so it reopens as it was), or
+ * -1 when there is none (the pole then stays on the axis).
+ */
+export function splitPartnerOf(poles, i) {
+  if (poles[i][1] !== 0) return -1;
+  let best = -1;
+  let dist = Infinity;
+  poles.forEach(([r, m], j) => {
+    if (j === i || m !== 0) return;
+    const d = Math.abs(r - poles[i][0]);
+    if (d < dist) {
+      dist = d;
+      best = j;
+    }
+  });
+  return best;
+}
+
 /** The index of the complex conjugate partner of pole i, or -1 for a real pole. */
 export function partnerOf(poles, i) {
   const [re, im] = poles[i];
@@ -42,13 +62,17 @@ export function partnerOf(poles, i) {
 
 /**
  * Moves pole `i` of `poles` to z = [re, im] under the rules of the page: a complex pole drags its
- * conjugate with it and snaps onto the real axis within `snap` (data units), a real pole stays on
- * the real axis, and every pole stays strictly inside the unit circle. Returns the new list.
+ * conjugate `partner` with it and snaps onto the real axis within `snap` (data units); a real
+ * pole moves along the real axis, and splits with the real pole `split` (splitPartnerOf) into a
+ * complex pair once it is dragged more than `snap` off the axis (back within `snap`, the pair
+ * closes and `split` returns to where it was in `poles`); with no `split` a real pole stays on
+ * the axis. Every pole stays strictly inside the unit circle. Returns the new list.
  */
-export function movePole(poles, i, partner, z, snap) {
+export function movePole(poles, i, partner, z, snap, split = -1) {
   let [re, im] = z;
   const out = poles.map((p) => [...p]);
-  if (partner < 0) im = 0;
+  if (partner < 0 && split >= 0 && Math.abs(im) >= snap) partner = split;
+  else if (partner < 0) im = 0;
   else if (Math.abs(im) < snap) im = 0;
   const r = Math.hypot(re, im);
   if (r > MAX_RADIUS) {
@@ -57,10 +81,12 @@ export function movePole(poles, i, partner, z, snap) {
   }
   re = roundPole(re);
   im = roundPole(im);
-  // Keep the dragged pole on the side it started on (the list stays self-conjugate either way).
-  const sign = poles[i][1] < 0 ? -1 : 1;
-  out[i] = [re, sign * Math.abs(im)];
-  if (partner >= 0) out[partner] = [re, -sign * Math.abs(im)];
+  // Keep the dragged pole on the side it started on (the list stays self-conjugate either way);
+  // a real pole splitting goes to the side it was dragged to.
+  const sign = poles[i][1] < 0 || (poles[i][1] === 0 && z[1] < 0) ? -1 : 1;
+  // (+ 0: no −0 on the axis)
+  out[i] = [re, sign * Math.abs(im) + 0];
+  if (partner >= 0) out[partner] = [re, -sign * Math.abs(im) + 0];
   return out;
 }
 
@@ -78,14 +104,14 @@ function devicePoint(canvas, e, dpr) {
  */
 export function attachPoleInteraction(canvas, sub, host) {
   let drag = null;
-  canvas.addEventListener('pointerdown', (e) => {
+  /** The desired pole within grabbing distance of the pointer, or -1 (none, or editing is off). */
+  const poleAt = (e) => {
     const d = drawn.get(canvas);
-    if (!d || d.kind !== 'poles' || !host.editable(sub)) return;
-    const poles = host.poles(sub);
+    if (!d || d.kind !== 'poles' || !host.editable(sub)) return -1;
     const [px, py] = devicePoint(canvas, e, d.dpr);
     let best = -1;
     let dist = GRAB_PX * d.dpr;
-    poles.forEach(([re, im], j) => {
+    host.poles(sub).forEach(([re, im], j) => {
       const [x, y] = toPixel(d.layout, re, im);
       const dd = Math.hypot(x - px, y - py);
       if (dd < dist) {
@@ -93,24 +119,46 @@ export function attachPoleInteraction(canvas, sub, host) {
         best = j;
       }
     });
+    return best;
+  };
+  // The cursor says what a press does: grab over a pole, grabbing while one is dragged.
+  const cursor = (grab, grabbing) => {
+    canvas.classList.toggle('can-grab', grab && !grabbing);
+    canvas.classList.toggle('grabbing', grabbing);
+  };
+  canvas.addEventListener('pointerdown', (e) => {
+    const best = poleAt(e);
     if (best < 0) return;
     e.preventDefault();
     canvas.setPointerCapture?.(e.pointerId);
-    drag = { index: best, partner: partnerOf(poles, best), start: poles };
+    const poles = host.poles(sub);
+    // the start list: a split pole's partner returns there when the pair closes again. The pole
+    // follows the pointer's movement from here (not its place on the canvas), so that a layout
+    // change above the map during the drag (a warning line appearing) does not move it.
+    const d = drawn.get(canvas);
+    const [gx, gy] = toPixel(d.layout, poles[best][0], poles[best][1]);
+    const [px, py] = devicePoint(canvas, e, d.dpr);
+    drag = { index: best, partner: partnerOf(poles, best), split: splitPartnerOf(poles, best), start: poles, from: [e.clientX, e.clientY], offset: [gx - px, gy - py], at: [px, py] };
+    cursor(true, true);
     host.select(sub, best);
   });
   canvas.addEventListener('pointermove', (e) => {
-    if (!drag) return;
+    if (!drag) return void cursor(poleAt(e) >= 0, false);
     const d = drawn.get(canvas);
     if (!d) return;
-    const [px, py] = devicePoint(canvas, e, d.dpr);
+    const px = drag.at[0] + (e.clientX - drag.from[0]) * d.dpr + drag.offset[0];
+    const py = drag.at[1] + (e.clientY - drag.from[1]) * d.dpr + drag.offset[1];
     const z = toData(d.layout, px, py);
     const snap = Math.abs(toData(d.layout, px, py + SNAP_PX * d.dpr)[1] - z[1]);
-    host.apply(sub, movePole(host.poles(sub), drag.index, drag.partner, z, snap));
+    host.apply(sub, movePole(drag.start, drag.index, drag.partner, z, snap, drag.split));
   });
-  const end = () => {
+  const end = (e) => {
     drag = null;
+    cursor(e?.type === 'pointerup' && poleAt(e) >= 0, false);
   };
+  canvas.addEventListener('pointerleave', () => {
+    if (!drag) cursor(false, false);
+  });
   canvas.addEventListener('pointerup', end);
   canvas.addEventListener('pointercancel', end);
   canvas.addEventListener('keydown', (e) => {
@@ -131,8 +179,9 @@ export function attachPoleInteraction(canvas, sub, host) {
     const [dx, dy] = moves[e.key];
     const partner = partnerOf(poles, i);
     const [re, im] = poles[i];
-    // Up/down on a real pole does nothing (it stays on the axis); on a pair it opens or closes it.
-    host.apply(sub, movePole(poles, i, partner, [re + dx, im + (poles[i][1] < 0 ? -dy : dy)], step / 2));
+    // Up/down on a pair opens or closes it; on a real pole it splits it with the nearest other
+    // real pole into a pair (none: it stays on the axis).
+    host.apply(sub, movePole(poles, i, partner, [re + dx, im + (poles[i][1] < 0 ? -dy : dy)], step / 2, splitPartnerOf(poles, i)));
   });
 }
 
@@ -195,9 +244,14 @@ export function attachCrosshair(canvases, getResult) {
       p.line.style.height = `${(d.layout.plot.bottom - d.layout.plot.top) / d.dpr}px`;
       const lines = readout(result, d.kind, d.index, sample).map(([label, v, unit]) => `${label} ${fmt(v)} ${unit}`);
       p.box.textContent = `t = ${fmt(t)} s · ${lines.join(' · ')}`;
-      const right = x > p.canvas.clientWidth * 0.6;
-      p.box.style.left = right ? '' : `${x + 6}px`;
-      p.box.style.right = right ? `${p.canvas.clientWidth - x + 6}px` : '';
+      // Beside the line, on the side with more room, and kept whole inside the canvas: the box
+      // may wrap (at most the canvas's width), and is shifted in from an edge it would cross.
+      const width = p.canvas.clientWidth;
+      p.box.style.right = '';
+      p.box.style.left = '0px';
+      const w = Math.min(p.box.offsetWidth, width);
+      const want = x > width / 2 ? x - 6 - w : x + 6;
+      p.box.style.left = `${Math.max(0, Math.min(width - w, want))}px`;
       p.box.style.top = `${d.layout.plot.top / d.dpr + 2}px`;
     }
   };

@@ -288,9 +288,21 @@ function keptWords() {
   return ' The verdicts and responses shown are of an earlier setting of the controls, not the one on screen.';
 }
 
+/** The late peak's column heading, from the module's time (schema().plant.latePeakFrom). */
+export function latePeakHeading() {
+  return `Peak |θb| after ${schema().plant.latePeakFrom} s`;
+}
+
+/** The runs whose model says "fine" while the robot falls, in words ('' when there are none). */
+export function misledWords(v) {
+  const misled = v.runs.filter((r) => r.verdict.modelStaysUp && !r.verdict.staysUp).map((r) => r.label);
+  if (!misled.length) return '';
+  return `${misled.join(', ')}: the model says it is fine, the robot falls. ${misled.length === 1 ? 'Its' : 'Each'} identified model, with its own gain, keeps θb within ±${v.settings.boundDeg}°; the nonlinear robot under the same gain passes the bound.`;
+}
+
 function renderTable() {
   const v = state.validation;
-  const head = el('thead', {}, [el('tr', {}, ['Gain', 'What it is', 'On the robot', 'Settling (2 %)', 'Overshoot', 'Peak |θb|'].map((t) => el('th', { text: t, attrs: { scope: 'col' } })))]);
+  const head = el('thead', {}, [el('tr', {}, ['Gain', 'What it is', 'On the robot', 'Settling (2 %)', 'Overshoot', latePeakHeading(), 'Its model says'].map((t) => el('th', { text: t, attrs: { scope: 'col' } })))]);
   const rows = v.runs.map((r) => el('tr', {}, [
     el('th', { text: r.label, attrs: { scope: 'row' } }),
     el('td', { text: gainWhat(r), cls: 'what' }),
@@ -298,13 +310,17 @@ function renderTable() {
     el('td', { text: typeof r.verdict.settlingTime === 'number' ? `${r.verdict.settlingTime.toFixed(2)} s` : '–' }),
     // after a fall the swing and the peak say nothing about the controller
     el('td', { text: r.verdict.staysUp ? `${r.verdict.overshootPercent.toFixed(1)} %` : '–' }),
-    el('td', { text: r.verdict.staysUp ? `${r.verdict.peakDeg.toPrecision(3)}°` : '–' }),
+    el('td', { text: typeof r.verdict.latePeakDeg === 'number' ? `${r.verdict.latePeakDeg.toPrecision(3)}°` : '–' }),
+    el('td', { text: r.reading, cls: r.verdict.modelStaysUp && !r.verdict.staysUp ? 'fell' : '' }),
   ]));
-  for (const [label, why] of v.skipped) rows.push(el('tr', {}, [el('th', { text: label, attrs: { scope: 'row' } }), el('td', { text: `no gain: ${why}`, cls: 'failed', attrs: { colspan: '5' } })]));
+  for (const [label, why] of v.skipped) rows.push(el('tr', {}, [el('th', { text: label, attrs: { scope: 'row' } }), el('td', { text: `no gain: ${why}`, cls: 'failed', attrs: { colspan: '6' } })]));
+  const misled = misledWords(v);
+  byId('plant-reading').textContent = misled;
+  byId('plant-reading').hidden = !misled;
   byId('plant-table').replaceChildren(el('caption', { cls: 'sr-only', text: 'Verdict of each gain on the nonlinear robot' }), head, el('tbody', {}, rows));
 }
 
-/** The gains whose linear-model response can be dashed: none, or one of the runs (default: the selected solve). */
+/** The gains whose model's prediction can be dashed: none, or one of the runs (default: the selected solve). */
 function fillLinearChoice(selected) {
   const select = byId('plant-linear');
   const labels = state.validation.runs.map((r) => r.label);
@@ -315,9 +331,13 @@ function fillLinearChoice(selected) {
   select.value = chosen !== null && (chosen === '' || labels.includes(chosen)) ? chosen : (labels.includes(selected) ? selected : '');
 }
 
+/**
+ * The animation's sources: the experiment and every run. It opens on the run of the selected
+ * solve (the estimator chosen above), or keeps the source the user chose for that selection.
+ */
 function fillSources() {
   const select = byId('anim-source');
-  const before = select.value;
+  const selected = host.result()?.selected;
   const options = [el('option', { text: 'the experiment (F0 with the exciting signal)' })];
   options[0].value = 'experiment';
   state.validation.runs.forEach((r, i) => {
@@ -326,7 +346,11 @@ function fillSources() {
     options.push(o);
   });
   select.replaceChildren(...options);
-  select.value = [...select.options].some((o) => o.value === before) ? before : 'experiment';
+  const has = (value) => [...select.options].some((o) => o.value === value);
+  const choice = state.sourceChoice;
+  const ofSelected = state.validation.runs.findIndex((r) => r.label === selected);
+  if (choice && choice.selected === selected && has(choice.value)) select.value = choice.value;
+  else select.value = ofSelected >= 0 ? `validation:${ofSelected}` : 'experiment';
   setSource(select.value, false);
 }
 
@@ -368,9 +392,10 @@ function period() {
 
 function setSource(value, redraw = true) {
   state.source = value;
-  const [source] = sourceParts();
+  const [source, run] = sourceParts();
   try {
-    state.frames = host.result() ? host.lab().frameCount(source) : 0;
+    // a run ends just past its fall: the animation stops there, with the body on the ground
+    state.frames = host.result() ? host.lab().frameCount(source, source === 'validation' ? run : undefined) : 0;
   } catch {
     state.frames = 0;
   }
@@ -491,7 +516,8 @@ export function attachPlant(hostArg, options = {}) {
     cancelledKey: '', // the setting whose validation the user cancelled: not started again until something changes or Simulate is pressed
     trapNext: false, // test hook: the next validation's worker traps (testhooks.js) before it starts
     adopted: [], // the settings and mode of every validation taken, in order (for the tests)
-    linearChoice: null, // the user's choice of dashed linear response ('' none), or null: the selected solve
+    linearChoice: null, // the user's choice of dashed prediction ('' none), or null: the selected solve
+    sourceChoice: null, // the animation source the user chose, {value, selected}: kept while that solve stays selected
     version: 0,
     frames: 0,
     row: 0,
@@ -510,6 +536,7 @@ export function attachPlant(hostArg, options = {}) {
   }));
   byId('anim-source').addEventListener('change', host.guarded(() => {
     pause();
+    state.sourceChoice = { value: byId('anim-source').value, selected: host.result()?.selected };
     setSource(byId('anim-source').value);
   }));
   byId('plant-linear').addEventListener('change', host.guarded(() => {

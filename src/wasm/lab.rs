@@ -46,19 +46,15 @@ pub fn schema() -> Result<JsValue, JsValue> {
 
 /// A desired pole pair typed as a continuous mode (see [`crate::design::damped_pair`]): damping
 /// ratio `zeta`, natural frequency `wn` (rad/s) or else the settling time `settling` (s), for the
-/// sampling period `period` (s). Returns `{s: [[re, im], [re, im]], z: [[re, im], [re, im]], wn}`;
-/// a bad value is refused naming `damping.zeta`, `damping.wn` or `damping.settling`.
+/// sampling period `period` (s). Returns a `Float64Array` `[s1.re, s1.im, s2.re, s2.im, z1.re,
+/// z1.im, z2.re, z2.im, ωn]` (no serde: the lab module's size); a bad value is refused naming
+/// `damping.zeta`, `damping.wn` or `damping.settling`.
 #[wasm_bindgen(js_name = dampedPair)]
 pub fn damped_pair(zeta: f64, wn: Option<f64>, settling: Option<f64>, period: f64) -> Result<JsValue, JsValue> {
     let p = crate::design::damped_pair(zeta, wn, settling, period).map_err(js_err)?;
-    #[derive(Serialize)]
-    struct Out {
-        s: [[f64; 2]; 2],
-        z: [[f64; 2]; 2],
-        wn: f64,
-    }
-    let pair = |v: [crate::linalg::C64; 2]| v.map(|c| [c.re, c.im]);
-    to_js(&Out { s: pair(p.s), z: pair(p.z), wn: p.wn })
+    let [s1, s2] = p.s;
+    let [z1, z2] = p.z;
+    Ok(float_array(&[s1.re, s1.im, s2.re, s2.im, z1.re, z1.im, z2.re, z2.im, p.wn]))
 }
 
 /// The six Table 2 presets `{id, label, description, config}`.

@@ -68,7 +68,8 @@ export async function runFigures(browser, url) {
   await check('dragging a real desired pole moves it along the real axis, reruns, and never leaves the unit circle', async () => {
     const page = await openPage(browser, url, problems);
     await setAndRender(page, '#noise-scale', '1');
-    await dragPole(page, 'fig-pole-sub1', [0.763, 0], [0.70, 0.12]);
+    // within the snap distance of the axis (8 px; 0.003 is about 1 px): along the axis, no split
+    await dragPole(page, 'fig-pole-sub1', [0.763, 0], [0.70, 0.003]);
     const poles = parsePoles(await page.inputValue('#poles-sub1'));
     assert(poles.length === 4 && poles.every(([, im]) => im === 0), `not all real: ${JSON.stringify(poles)}`);
     assert(poles.some(([re]) => Math.abs(re - 0.70) < 0.01), `no pole near 0.70: ${JSON.stringify(poles)}`);
@@ -92,6 +93,131 @@ export async function runFigures(browser, url) {
     await dragPole(page, 'fig-pole-sub1', upper, [0.45, 0.004]);
     poles = parsePoles(await page.inputValue('#poles-sub1'));
     assert(poles.every(([, im]) => im === 0) && poles.filter(([re]) => Math.abs(re - 0.45) < 0.01).length === 2, `no snap: ${JSON.stringify(poles)}`);
+    await page.close();
+  });
+
+  await check('a real desired pole dragged off the axis splits into a complex pair with the nearest real pole; a snapped pair reopens', async () => {
+    const page = await openPage(browser, url, problems);
+    await setAndRender(page, '#poles-sub1', '0.2, 0.5, 0.6, 0.8');
+    // 0.5 splits with 0.6 (the nearest other real pole); 0.2 and 0.8 stay
+    await dragPole(page, 'fig-pole-sub1', [0.5, 0], [0.45, 0.3]);
+    let poles = parsePoles(await page.inputValue('#poles-sub1'));
+    const upper = poles.find(([, im]) => im > 0);
+    const lower = poles.find(([, im]) => im < 0);
+    assert(upper && lower && Math.abs(upper[0] - 0.45) < 0.01 && Math.abs(upper[1] - 0.3) < 0.01 && upper[0] === lower[0] && upper[1] === -lower[1], `no pair: ${JSON.stringify(poles)}`);
+    assert(poles.some(([re, im]) => re === 0.2 && im === 0) && poles.some(([re, im]) => re === 0.8 && im === 0), `the other poles moved: ${JSON.stringify(poles)}`);
+    assert(/up to date/.test(await page.textContent('#status')), 'the split did not rerun');
+    // snapped onto the axis: two equal real poles
+    await dragPole(page, 'fig-pole-sub1', upper, [0.4, 0.002]);
+    poles = parsePoles(await page.inputValue('#poles-sub1'));
+    assert(poles.every(([, im]) => im === 0) && poles.filter(([re]) => Math.abs(re - 0.4) < 0.01).length === 2, `no snap: ${JSON.stringify(poles)}`);
+    // a new drag on the snapped pair reopens it, into the lower half this time
+    await dragPole(page, 'fig-pole-sub1', [0.4, 0], [0.35, -0.25]);
+    poles = parsePoles(await page.inputValue('#poles-sub1'));
+    const pair = poles.filter(([, im]) => im !== 0);
+    assert(pair.length === 2 && pair.every(([re]) => Math.abs(re - 0.35) < 0.01) && pair.some(([, im]) => Math.abs(im + 0.25) < 0.01) && pair[0][1] === -pair[1][1], `not reopened: ${JSON.stringify(poles)}`);
+    // the keyboard: ↑ on a real pole splits it too
+    await setAndRender(page, '#poles-sub2', '0.3, 0.7');
+    await page.focus('#fig-pole-sub2');
+    const n = await renderCount(page);
+    await page.keyboard.press('ArrowUp');
+    await waitForRender(page, n);
+    const two = parsePoles(await page.inputValue('#poles-sub2'));
+    assert(two.length === 2 && two[0][0] === 0.3 && two[1][0] === 0.3 && Math.abs(two[0][1] - 0.01) < 1e-12 && two[1][1] === -two[0][1], `↑ did not split: ${JSON.stringify(two)}`);
+    await page.close();
+  });
+
+  await check('the pole map\'s cursor is grab over a desired pole and grabbing while dragging', async () => {
+    const page = await openPage(browser, url, problems);
+    await page.locator('#fig-pole-sub1').scrollIntoViewIfNeeded();
+    const cursor = () => page.$eval('#fig-pole-sub1', (c) => getComputedStyle(c).cursor);
+    const [x, y] = await zToPage(page, 'fig-pole-sub1', 0.763, 0);
+    await page.mouse.move(x, y + 60);
+    assert(await cursor() !== 'grab', `away from the poles: ${await cursor()}`);
+    await page.mouse.move(x, y);
+    assert(await cursor() === 'grab', `over a pole: ${await cursor()}`);
+    await page.mouse.down();
+    assert(await cursor() === 'grabbing', `pressed: ${await cursor()}`);
+    const n = await renderCount(page);
+    await page.mouse.move(x - 10, y);
+    await page.mouse.up();
+    await waitForRender(page, n);
+    await page.mouse.move(x, y + 60);
+    assert(!['grab', 'grabbing'].includes(await cursor()), `after the drag, away: ${await cursor()}`);
+    await page.close();
+  });
+
+  await check('crosshair readouts stay whole inside the plot at both edges (wrapped on a narrow plot, never cut)', async () => {
+    for (const width of [1400, 390]) {
+      const page = await openPage(browser, url, problems, { width, height: 900 });
+      await page.evaluate(() => window.ddpp.showTab('panel-signals'));
+      await page.waitForFunction(() => window.ddpp.figure('fig-state-1')?.kind === 'state', null, { timeout: TIMEOUT });
+      await page.locator('#fig-state-1').scrollIntoViewIfNeeded();
+      const fig = await page.evaluate(() => window.ddpp.figure('fig-state-1'));
+      const box = await page.locator('#fig-state-1').boundingBox();
+      for (const t of [0.2, 45.8]) {
+        const [px, py] = toPixel(fig.layout, t, (fig.layout.y.min + fig.layout.y.max) / 2);
+        await page.mouse.move(box.x + px / fig.dpr, box.y + py / fig.dpr);
+        await settle(page);
+        const r = await page.$eval('#fig-state-1 ~ .readout', (el) => ({ hidden: el.hidden, ...el.getBoundingClientRect().toJSON(), scroll: el.scrollWidth, client: el.clientWidth, text: el.textContent }));
+        assert(!r.hidden && r.left >= box.x - 0.5 && r.right <= box.x + box.width + 0.5, `${width} px, t = ${t}: the readout [${r.left}, ${r.right}] leaves the plot [${box.x}, ${box.x + box.width}]`);
+        assert(r.scroll <= r.client + 1 && /measured/.test(r.text), `${width} px, t = ${t}: the readout is cut (${r.scroll} > ${r.client}): "${r.text}"`);
+      }
+      await page.close();
+    }
+  });
+
+  await check('poles typed as ζ and ωn (or a settling time) go in through z = exp(sT), shown; bad values are refused naming the field and the value', async () => {
+    const page = await openPage(browser, url, problems);
+    await setAndRender(page, '#poles-sub2', '0.3, 0.7');
+    await page.click('#damping summary');
+    await page.selectOption('#damping-sub', '1');
+    await page.fill('#damping-zeta', '0.5');
+    await page.fill('#damping-wn', '2');
+    const T = await page.evaluate(() => window.ddpp.config.samplingPeriod);
+    // s = −1 ± j√3 (ζ = 0.5, ωn = 2), z = e^{−T}(cos √3T ± j sin √3T), written out here
+    const zr = Math.exp(-T) * Math.cos(Math.sqrt(3) * T);
+    const zi = Math.exp(-T) * Math.sin(Math.sqrt(3) * T);
+    const shown = await page.textContent('#damping-map');
+    assert(shown.includes('s = -1.000 ± 1.732j rad/s') && shown.includes(`z = exp(sT) = ${zr.toPrecision(4)} ± ${zi.toPrecision(4)}j`) && shown.includes(`T = ${T.toPrecision(4)} s`), `mapping "${shown}"`);
+    let n = await renderCount(page);
+    await page.click('#damping-set');
+    await waitForRender(page, n);
+    const poles = parsePoles(await page.inputValue('#poles-sub2'));
+    assert(poles.length === 2 && Math.abs(poles[0][0] - zr) < 1e-12 && Math.abs(Math.abs(poles[0][1]) - zi) < 1e-12 && poles[0][1] === -poles[1][1], `poles ${JSON.stringify(poles)}`);
+    assert(/up to date/.test(await page.textContent('#status')), 'the pair did not rerun');
+    // a settling time instead: ts = 4/(ζωn) = 4 s is the same pair
+    await page.fill('#damping-wn', '');
+    await page.fill('#damping-ts', '4');
+    assert((await page.textContent('#damping-map')).includes(`${zr.toPrecision(4)} ± ${zi.toPrecision(4)}j`), 'the settling time gives another pair');
+    // refusals: the field's label and the bad value, at the field, and nothing changes
+    const before = await page.inputValue('#poles-sub2');
+    for (const [id, value, want] of [['damping-zeta', '0', /^Damping ratio ζ must be above 0 and at most 10 \(got 0\)/], ['damping-zeta', '-2', /Damping ratio ζ .*\(got -2\)/], ['damping-ts', '0', /^Settling time must be a positive time in s \(got 0\)/]]) {
+      await page.fill('#damping-zeta', '0.5');
+      await page.fill('#damping-ts', '4');
+      await page.fill(`#${id}`, value);
+      const error = await page.textContent(`#${id}-error`);
+      assert(want.test(error) && (await page.getAttribute(`#${id}`, 'aria-invalid')) === 'true', `${id} = ${value}: "${error}"`);
+      await page.click('#damping-set');
+      assert(await page.inputValue('#poles-sub2') === before, `${id} = ${value} changed the poles`);
+    }
+    await page.fill('#damping-zeta', '0.5');
+    await page.fill('#damping-ts', '');
+    await page.fill('#damping-wn', '40');
+    assert(/^Natural frequency ωn gives a damped frequency .* Nyquist frequency π\/T .*\(got ωn = 40\)/.test(await page.textContent('#damping-wn-error')), `Nyquist: "${await page.textContent('#damping-wn-error')}"`);
+    await page.fill('#damping-wn', '');
+    assert(/^Natural frequency ωn is missing/.test(await page.textContent('#damping-wn-error')), `empty: "${await page.textContent('#damping-wn-error')}"`);
+    // into Λ1: the selected pole and the nearest other real pole are replaced, the rest stay
+    await setAndRender(page, '#poles-sub1', '0.2, 0.5, 0.6, 0.8');
+    await page.fill('#damping-wn', '2');
+    await page.selectOption('#damping-sub', '0');
+    n = await renderCount(page);
+    await page.click('#damping-set');
+    await waitForRender(page, n);
+    const one = parsePoles(await page.inputValue('#poles-sub1'));
+    // no pole chosen on the map: the first (0.2), with its nearest real pole 0.5
+    assert(one.length === 4 && Math.abs(one[0][0] - zr) < 1e-12 && one[1][0] === one[0][0] && one[1][1] === -one[0][1] && one[0][1] !== 0, `Λ1 ${JSON.stringify(one)}`);
+    assert(JSON.stringify(one.slice(2)) === JSON.stringify([[0.6, 0], [0.8, 0]]), `the other poles of Λ1 moved: ${JSON.stringify(one)}`);
     await page.close();
   });
 

@@ -22,14 +22,23 @@ function tableRows(page) {
   return page.$$eval('#plant-table tbody tr', (trs) => trs.map((tr) => [...tr.children].map((c) => c.textContent)));
 }
 
-/** Checks the verdict table against the CLI's runs (the words, the settling time, the overshoot and the peak, as the page rounds them). */
+/** What a gain's model says beside what the robot does, from the two verdicts (the CLI's words). */
+export function readingOf(v) {
+  if (v.modelStaysUp) return v.staysUp ? 'the model says it is fine, and the robot stays up' : 'the model says it is fine, the robot falls';
+  return v.staysUp ? 'the model predicts a fall, the robot stays up' : 'the model predicts the fall too';
+}
+
+/** Checks the verdict table against the CLI's runs (the words, the settling time, the overshoot, the peak after 1 s and the model's reading, as the page rounds them). */
 async function assertTableIs(page, want) {
   const rows = await tableRows(page);
   assert(rows.length === want.runs.length + want.skipped.length, `${rows.length} rows, the CLI has ${want.runs.length} runs`);
+  const heads = await page.$$eval('#plant-table thead th', (ths) => ths.map((t) => t.textContent));
+  assert(heads[5] === 'Peak |θb| after 1 s' && heads[6] === 'Its model says', `headings ${JSON.stringify(heads)}`);
   want.runs.forEach((r, i) => {
     const v = r.verdict;
     const words = v.staysUp ? 'stays up' : `falls at t = ${v.fallTime.toFixed(2)} s`;
-    const expected = [r.label, null, words, typeof v.settlingTime === 'number' ? `${v.settlingTime.toFixed(2)} s` : '–', v.staysUp ? `${v.overshootPercent.toFixed(1)} %` : '–', v.staysUp ? `${v.peakDeg.toPrecision(3)}°` : '–'];
+    const late = typeof v.latePeakDeg === 'number' ? `${v.latePeakDeg.toPrecision(3)}°` : '–';
+    const expected = [r.label, null, words, typeof v.settlingTime === 'number' ? `${v.settlingTime.toFixed(2)} s` : '–', v.staysUp ? `${v.overshootPercent.toFixed(1)} %` : '–', late, readingOf(v)];
     expected.forEach((cell, k) => assert(cell === null || rows[i][k] === cell, `${r.label}, column ${k}: "${rows[i][k]}", the CLI gives "${cell}"`));
   });
 }
@@ -41,7 +50,8 @@ async function assertVerdictsAre(page, want) {
   got.runs.forEach((r, i) => {
     const w = want.runs[i];
     assert(r.label === w.label && r.verdict.staysUp === w.verdict.staysUp, `${r.label}: ${JSON.stringify(r.verdict)}, the CLI ${JSON.stringify(w.verdict)}`);
-    for (const k of ['fallTime', 'settlingTime', 'overshootPercent', 'peakDeg']) {
+    assert(r.verdict.modelStaysUp === w.verdict.modelStaysUp, `${r.label} modelStaysUp: ${r.verdict.modelStaysUp}, the CLI ${w.verdict.modelStaysUp}`);
+    for (const k of ['fallTime', 'settlingTime', 'overshootPercent', 'latePeakDeg']) {
       const [x, y] = [r.verdict[k], w.verdict[k]];
       const same = x === y || (typeof x === 'number' && typeof y === 'number' && Math.abs(x - y) <= 1e-9 * Math.max(1, Math.abs(y)));
       assert(same, `${r.label} ${k}: ${x}, the CLI ${y}`);

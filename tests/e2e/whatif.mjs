@@ -9,6 +9,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { ROOT, TIMEOUT, check, assert, openPage, setValue, settle, frames, until, watchWorkersClose, waitForRender, renderCount } from './lib.mjs';
 import { cli, compareMedians, NATIVE_TOLERANCE } from './studies.mjs';
+import { readingOf } from './plant.mjs';
 
 const OUT = path.join(ROOT, 'tests', 'e2e', 'out');
 
@@ -219,7 +220,10 @@ export async function runWhatIf(browser, url) {
       assert(rows[i][0] === r.label, `row ${i} is ${rows[i][0]}, the CLI's ${r.label}`);
       const words = r.verdict.staysUp ? 'stays up' : `falls at t = ${r.verdict.fallTime.toFixed(2)} s`;
       assert(rows[i][2] === words, `${r.label}: "${rows[i][2]}", the CLI says ${words}`);
-      assert(rows[i][5] === `${r.verdict.peakDeg.toPrecision(3)}°`, `${r.label}: peak ${rows[i][5]}`);
+      // the peak from 1 s on (the overall peak is the initial tilt), and what its model says
+      const late = typeof r.verdict.latePeakDeg === 'number' ? `${r.verdict.latePeakDeg.toPrecision(3)}°` : '–';
+      assert(rows[i][5] === late && (!r.verdict.staysUp || r.verdict.latePeakDeg < 5), `${r.label}: peak after 1 s ${rows[i][5]}, the CLI ${late}`);
+      assert(rows[i][6] === readingOf(r.verdict), `${r.label}: "${rows[i][6]}"`);
     });
     const responses = await shows(page, 'fig-plant-responses');
     assert(responses?.layout.x.min <= 0 && responses.layout.x.max >= cliValidate.time[cliValidate.time.length - 1] * 0.99, `the responses' time axis ${JSON.stringify(responses?.layout.x)} does not span the CLI's horizon`);
@@ -243,6 +247,31 @@ export async function runWhatIf(browser, url) {
       const words = r.verdict.staysUp ? 'stays up' : `falls at t = ${r.verdict.fallTime.toFixed(2)} s`;
       assert(row && row[2] === words, `${r.label}: "${row?.[2]}", the CLI says ${words}`);
     }
+    // "the model says it is fine, the robot falls", said in words for the gains the numbers give
+    const misled = want.runs.filter((r) => r.verdict.modelStaysUp && !r.verdict.staysUp).map((r) => r.label);
+    assert(misled.length > 0, 'at 10× noise no identified model says fine while its robot falls: pick another setting');
+    const said = await page.textContent('#plant-reading');
+    assert(await page.isVisible('#plant-reading') && said.startsWith(`${misled.join(', ')}: the model says it is fine, the robot falls.`), `the page says "${said}", the CLI's numbers give ${misled.join(', ')}`);
+    // the animation opens on the selected solve, and its dashed prediction is that solve's model
+    const selected = await page.evaluate(() => window.ddpp.result.selected);
+    const k = want.runs.findIndex((r) => r.label === selected);
+    const run = want.runs[k];
+    assert(k >= 0 && !run.verdict.staysUp, `the selected solve ${selected} should fall at 10× noise for this check`);
+    assert(await page.inputValue('#anim-source') === `validation:${k}`, `the animation shows ${await page.inputValue('#anim-source')}, not ${selected}`);
+    assert(await page.inputValue('#plant-linear') === selected, 'the dashed prediction is not of the selected solve');
+    const svg = await page.evaluate((l) => window.ddpp.lab.validationSvg(l, ''), selected);
+    assert(svg.includes(`${selected}: its identified model predicts`), 'the prediction is not in the legend');
+    // played, it stops at the fall: the last sample of the run (just past it), not the horizon
+    const samples = run.states.length;
+    const max = await page.$eval('#anim-scrub', (el) => Number(el.max));
+    assert(max === samples - 1 && samples < want.time.length, `the scrubber runs to ${max}; the run has ${samples} samples of ${want.time.length}`);
+    await page.$eval('#anim-scrub', (el) => { el.value = '0'; el.dispatchEvent(new Event('input', { bubbles: true })); });
+    await page.click('#anim-play');
+    await until(page, () => !window.ddpp.plant.state.playing);
+    const end = await page.evaluate(() => ({ row: window.ddpp.plant.state.row, frame: window.ddpp.figure('fig-robot')?.frame, time: document.querySelector('#anim-time').textContent }));
+    const h = want.time[1] - want.time[0];
+    assert(end.row === samples - 1 && end.frame === `validation:${k}@${samples - 1}` && (samples - 1) * h >= run.verdict.fallTime, `stopped at ${JSON.stringify(end)}, the fall at ${run.verdict.fallTime} s`);
+    assert(end.time === `${((samples - 1) * h).toFixed(2)} s`, `time "${end.time}"`);
     const m = await renderCount(page);
     await setValue(page, '#noise-scale', '1');
     await waitForRender(page, m);
@@ -317,7 +346,10 @@ export async function runWhatIf(browser, url) {
     await until(page, () => /from a 5° tilt/.test(document.querySelector('#plant-status').textContent));
   });
 
-  await check('what-if: the animation plays, pauses and scrubs, from the experiment and from a run on the plant', async () => {
+  await check('what-if: the animation opens on the selected solve, and plays, pauses and scrubs, from the experiment and from a run on the plant', async () => {
+    const selected = cliValidate.runs.findIndex((r) => r.label === 'TLS+PF');
+    assert(await page.inputValue('#anim-source') === `validation:${selected}`, `the animation opens on ${await page.inputValue('#anim-source')}, not the selected solve TLS+PF`);
+    await page.selectOption('#anim-source', 'experiment');
     assert((await shows(page, 'fig-robot'))?.frame?.startsWith('experiment@'), `the robot canvas shows ${JSON.stringify(await shows(page, 'fig-robot'))?.slice(0, 120)}, not the experiment`);
     await page.click('#anim-play');
     assert((await page.textContent('#anim-play')) === 'Pause', 'Play did not turn into Pause');
@@ -359,7 +391,8 @@ export async function runWhatIf(browser, url) {
     await until(p, () => document.querySelectorAll('#plant-table tbody tr').length > 0);
     assert(!(await p.isEnabled('#anim-play')), 'Play is enabled under reduced motion');
     assert(/Motion is reduced/.test(await p.textContent('#anim-hint')), 'the hint does not say motion is reduced');
-    assert((await p.evaluate(() => window.ddpp.figure('fig-robot')))?.frame === 'experiment@0', 'no still frame of the experiment at sample 0');
+    const still = (await p.evaluate(() => window.ddpp.figure('fig-robot')))?.frame;
+    assert(/^validation:\d+@0$/.test(still), `no still frame of the selected solve's run at sample 0: ${still}`);
     await p.focus('#anim-scrub');
     await p.keyboard.press('ArrowRight');
     assert(await p.evaluate(() => window.ddpp.plant.state.row) === 1, 'the arrow key did not step the slider');
