@@ -175,7 +175,7 @@ pub fn damped_pair(zeta: f64, wn: Option<f64>, settling: Option<f64>, period: f6
     let upper = (s[0] * period).exp();
     // the conjugate exactly, so that the pole list stays self-conjugate to the last bit
     let z = if zeta < 1.0 { [upper, upper.conj()] } else { [upper, (s[1] * period).exp()] };
-    if !(upper.norm() < 1.0) {
+    if upper.norm() >= 1.0 || upper.norm().is_nan() {
         return Err(Error::invalid(field, format!("is too slow for T = {} s: |z| rounds to 1 (got ωn = {})", Num(period), Sig(wn, 4))));
     }
     Ok(DampedPair { s, z, wn })

@@ -1,8 +1,8 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "5438273b96ffb8f3",
-  stamp: "9fa2282bd874c388",
+  version: "4b4f15d4fe1844b6",
+  stamp: "b6a4e8f159d5f733",
   files: [
     ["www/app.js", "88ca44cbb3dada05d3cbe309d90b5222e0e106feeb7a6d7ea8c935d3f1cab05c"],
     ["www/damping.js", "ad076c4b626eb6f5b5040322ec73369babcefe6e78e4cbbedc89fe00640b1b15"],
@@ -61,7 +61,7 @@ self.DDPP_PRECACHE = {
     ["www/wire.js", "1f5a9e2b7d5a1f565aa783d0c320f9e4b03674bc8a12a0a5a9f83715556ea9ab"],
     ["www/worker.js", "dd3a6775dd29838682b701dd91bb7e3c82b253accf25e4bdaf044e1b020405ee"],
     ["pkg/ddpp.js", "b9d06fbebe51add32bcc5135b324356669bda48248a952aec0fe5ae6c0fcb1a8"],
-    ["pkg/ddpp_bg.wasm", "3d62bdf3f457fd0743aea0dc4f2b8edc48a6d3310ca17481eedf529b4c88c860"],
+    ["pkg/ddpp_bg.wasm", "d3b56a9967ce6b5027156640da62ad28333d733239226e31074f64931930f9ea"],
   ],
   lazy: [
     ["pkg/ddpp_own.js", "023ff59d7f5b00c6760f184d8e4bc6a94f084415a75befc4a4427888eee108c2"],
