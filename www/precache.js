@@ -1,7 +1,7 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "4b4f15d4fe1844b6",
+  version: "ac91694c86282a22",
   stamp: "b6a4e8f159d5f733",
   files: [
     ["www/app.js", "88ca44cbb3dada05d3cbe309d90b5222e0e106feeb7a6d7ea8c935d3f1cab05c"],
@@ -52,7 +52,7 @@ self.DDPP_PRECACHE = {
     ["www/scrollregions.js", "1012da17498918d5421828488268b1d19a44f22053faf9d9bc1809eed71a9e9f"],
     ["www/studies.js", "024cc192810fb7057e4a3ca6e528ad5c78e3ec329237cdadbce86a6a23cce5b9"],
     ["www/studyui.js", "8f3faf6844598e7248416a03ef3cb0add5bf1f647e4f1519cee315af7e5d26c9"],
-    ["www/style.css", "1cdbd6656e3cc5af8d71b574e06ddcb4887bbcea3326595aaf29e7b4e5b2bccc"],
+    ["www/style.css", "f2d278493d006c49b950121309585f9e64514678b69de34e252071ca9ca617e4"],
     ["www/tables.js", "b47c7c2893589d42abc0efc63a1f77ed7d6856244d826128470f04a9e19a76c6"],
     ["www/tabs.js", "95d6d27589523baa1c2e06bb14be79dd7e10b0925aff188fbd39b410e3d3785f"],
     ["www/testhooks.js", "d743cae958e4c02c1cc29bd8e16c7c01ff53b3a87bf0472e70c8b5ee0d6d3ca6"],
