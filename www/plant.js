@@ -297,7 +297,8 @@ export function latePeakHeading() {
 export function misledWords(v) {
   const misled = v.runs.filter((r) => r.verdict.modelStaysUp && !r.verdict.staysUp).map((r) => r.label);
   if (!misled.length) return '';
-  return `${misled.join(', ')}: the model says it is fine, the robot falls. ${misled.length === 1 ? 'Its' : 'Each'} identified model, with its own gain, keeps θb within ±${v.settings.boundDeg}°; the nonlinear robot under the same gain passes the bound.`;
+  const one = misled.length === 1;
+  return `${misled.join(', ')}: the model says it is fine, the robot falls. The model ${one ? 'the gain was' : 'each gain was'} designed on predicts θb within ±${v.settings.boundDeg}° for the whole horizon (dashed); the nonlinear robot under the same gain passes the bound.`;
 }
 
 function renderTable() {

@@ -1,7 +1,7 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "ac91694c86282a22",
+  version: "890c4a7a1d78d7c0",
   stamp: "b6a4e8f159d5f733",
   files: [
     ["www/app.js", "88ca44cbb3dada05d3cbe309d90b5222e0e106feeb7a6d7ea8c935d3f1cab05c"],
@@ -32,7 +32,7 @@ self.DDPP_PRECACHE = {
     ["www/ownrunner.js", "7f6471750e5108c44efd382581128fbb4fa2a5a284638a48c8ec696db3af8337"],
     ["www/ownworker.js", "4ca34ccbdc57b8232f5d65eca1a645d604cec42bc6d33dd678d004717bae1974"],
     ["www/paths.js", "479727947eda43fbffea2d438187fd9197b3f35185da6a8243217d7c1d254145"],
-    ["www/plant.js", "9f7c20762772ba42669a719667ef46b3826c3b2069fea71b60f9082c42084f05"],
+    ["www/plant.js", "818df33be9a6af34fff1b8c15e481d9e078d5842a44f4070858388064de2e71a"],
     ["www/plantprotocol.js", "cf9671e5dec1a08337f5fa38acb3447991f1db44a13d6b085de88b8853ee8bb1"],
     ["www/plantrunner.js", "179e3a8be26e83e63c10850f2561d75e56364c2fcb3b8cedbafbd96c1884de7f"],
     ["www/plantworker.js", "354a755431997c45987546883b8b5f97a1fc3bb1b07534971f2cbc2d5a650754"],
