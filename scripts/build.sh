@@ -29,7 +29,11 @@ for f in ddpp_own.js ddpp_own_bg.wasm ddpp_own.d.ts ddpp_own_bg.wasm.d.ts; do cp
 opt=scripts/node_modules/.bin/wasm-opt
 if [ -x "$opt" ]; then
   for m in ddpp_bg ddpp_own_bg; do
-    "$opt" -O3 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals \
+    # --low-memory-unused: rustc links wasm32 stack-first (the stack grows down from 1 MiB to 0,
+    # the data lies above it), so the low 1 KiB is touched only by a stack within 1 KiB of
+    # overflowing; the assumption lets binaryen fold constant offsets into loads and stores
+    # (-3.7 KiB gzipped of the lab module, no slower).
+    "$opt" -O3 --low-memory-unused --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals \
       --strip-debug --strip-producers "pkg/$m.wasm" -o "pkg/$m.opt.wasm"
     mv "pkg/$m.opt.wasm" "pkg/$m.wasm"
   done
