@@ -166,7 +166,8 @@ export class Sweep {
     free(): void;
     [Symbol.dispose](): void;
     /**
-     * Adds a worker's record for value number `index`.
+     * Adds a worker's record for value number `index`; refuses runs beyond
+     * [`crate::schema::MAX_SWEEP_RUNS`] in all.
      */
     add(index: number, meta: any, data: Float64Array | number[]): void;
     /**

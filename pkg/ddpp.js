@@ -514,7 +514,8 @@ export class Sweep {
         wasm.__wbg_sweep_free(ptr, 0);
     }
     /**
-     * Adds a worker's record for value number `index`.
+     * Adds a worker's record for value number `index`; refuses runs beyond
+     * [`crate::schema::MAX_SWEEP_RUNS`] in all.
      * @param {number} index
      * @param {any} meta
      * @param {Float64Array | number[]} data

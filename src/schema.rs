@@ -11,6 +11,13 @@
 /// sweep's records are kept for every value, so the boundary refuses longer lists.
 pub const MAX_SWEEP_VALUES: usize = 200;
 
+/// Most runs (values × seeds) of one sweep in the page: its accumulator keeps the five metrics
+/// of each solve and subsystem per run (~0.4 KB), so 100 000 runs hold ~40 MB of the module's
+/// memory (which never shrinks) and take ~45 s on two cores; the seed and value limits alone
+/// would allow 2 million runs, more than the module's memory takes. The page's Sweep refuses
+/// more (and the page checks it before it starts); the CLI, native, has no such limit.
+pub const MAX_SWEEP_RUNS: usize = 100_000;
+
 /// Largest seed index a study takes (seeds are 32-bit).
 pub const MAX_SEED_INDEX: u32 = u32::MAX;
 
@@ -34,7 +41,7 @@ pub fn table2_label(symbol: &str, sub: usize) -> String {
 ///                                                     paper: of paperTable())
 ///   estimators: [{name, label}]                       every method
 ///   panels:     [name]                                what an embedded page may show
-///   studies:    {maxSeeds, maxValues, maxNoiseSteps, maxSeedIndex, vary: [..], axes: [..],
+///   studies:    {maxSeeds, maxValues, maxSweepRuns, maxNoiseSteps, maxSeedIndex, vary: [..], axes: [..],
 ///                sweepMetrics: [k]}
 ///   validation: [{key, lo, hi, unit}]                 the settings of the validation on the plant
 ///   dataset:    {maxBytes, maxRows, maxColumns, maxCells, maxStates} }
@@ -98,6 +105,7 @@ pub fn schema_json() -> String {
     w.open('{');
     w.number("maxSeeds", crate::studies::MAX_SEEDS as f64);
     w.number("maxValues", MAX_SWEEP_VALUES as f64);
+    w.number("maxSweepRuns", MAX_SWEEP_RUNS as f64);
     w.number("maxNoiseSteps", crate::studies::MAX_NOISE_STEPS as f64);
     w.number("maxSeedIndex", f64::from(MAX_SEED_INDEX));
     w.texts("vary", &VARY);
@@ -260,6 +268,7 @@ mod tests {
         }
         assert!(crate::studies::Vary::parse("neither", "vary").is_err());
         assert_eq!(s["studies"]["maxSeeds"], crate::studies::MAX_SEEDS);
+        assert_eq!(s["studies"]["maxSweepRuns"], MAX_SWEEP_RUNS);
     }
 
     #[test]

@@ -1,8 +1,8 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "de994df0cf27814a",
-  stamp: "fbfcc4120f41f365",
+  version: "0fb4d696f9474ebd",
+  stamp: "e37776bf33bb6f53",
   files: [
     ["www/app.js", "9b7bf576363a05b7e3fcbd879669346a65365de9a1607b6494b3d72021e0d425"],
     ["www/embed.js", "3944d5f202be163bee70e069d13c582e295dd2c30ea0696453b0e9cbfe16456a"],
@@ -16,7 +16,7 @@ self.DDPP_PRECACHE = {
     ["www/icons/icon-192.png", "68d8b50753e0a71019c7e52849305bc7249de5817cfeb8c9a7259476278ba0ea"],
     ["www/icons/icon-512.png", "abe55e54b77db140b220e34a296bf9e40e6f13c26a1c1c4e790681c583fd6acb"],
     ["www/icons/icon.svg", "b3379aee91a5675969bb8774bac8c193c71d293bf29d32799c2914fb0c6cf7a5"],
-    ["www/index.html", "54866b40a3285e59ce8094d28c000bcc942734f75e41517f440eae327c92adcb"],
+    ["www/index.html", "ceac610d958b5ddd77e6842e0ab2cee6675477b445bedf7a85767b6c75960381"],
     ["www/interact.js", "5a902cc00a6be3f1bd074f4c973e2ff086a241785bbfe018150a773e59543cb6"],
     ["www/lesson.css", "fb3a1d8eade02a92b8a30725c3db774871887c84ee88c8a1f049d900ce2eea6e"],
     ["www/lesson.js", "777e3dad648b123d235463b0f99c1955f3902921bc051e43c5295b6c06afe1d1"],
@@ -36,7 +36,7 @@ self.DDPP_PRECACHE = {
     ["www/plantrunner.js", "179e3a8be26e83e63c10850f2561d75e56364c2fcb3b8cedbafbd96c1884de7f"],
     ["www/plantworker.js", "354a755431997c45987546883b8b5f97a1fc3bb1b07534971f2cbc2d5a650754"],
     ["www/projector.js", "f81db534fb311e8876283c868e955b542cc435d027305b2f065b7a7dbc946ca3"],
-    ["www/protocol.js", "92c8a3911a79257d6559f3f6f50d0c8249af6b3669ebff0f3219648d692822e7"],
+    ["www/protocol.js", "3547f52b852871d70d30f87a06b64db7b3e46ef53b54c3613a6b5878d448ad2f"],
     ["www/quickbar.js", "1ccc7981ebef25a2c9a96ed811432ad0b1911362a1e1b3e42ac00a857dabc5a4"],
     ["www/reading.js", "76d74a3360b5290908d7c4b52f35b2704b98bda0b378dbcc5a9f1386a56a6b98"],
     ["www/report.js", "70f7713328468c2da70808e5b361e0494e03dc09f0dd0f7f7525554e5787eb49"],
@@ -50,8 +50,9 @@ self.DDPP_PRECACHE = {
     ["www/schema.js", "84c6503e825319ea51b6694ae29ea3c3a746503608a176ccd7621c1ae8dc2d0e"],
     ["www/scrollregions.js", "1012da17498918d5421828488268b1d19a44f22053faf9d9bc1809eed71a9e9f"],
     ["www/studies.js", "024cc192810fb7057e4a3ca6e528ad5c78e3ec329237cdadbce86a6a23cce5b9"],
-    ["www/studyui.js", "8f3faf6844598e7248416a03ef3cb0add5bf1f647e4f1519cee315af7e5d26c9"],
-    ["www/style.css", "202a6b70d8be93b475bfa41e306c706971b0e1642b0c9018fa4c13011a72da93"],
+    ["www/studyreading.js", "e5bacd11fbaf2967b449720e21d3b412ac83cd816bd9e8dfbf3db7201b1517a4"],
+    ["www/studyui.js", "56d68b062e81bec3542becb21708202ad137d563692e26804be460b95a94c874"],
+    ["www/style.css", "9e6bf4ddf79ab0501e7ff8f16a9d26b879c2f7e0589663fc5678fb857b4ccfdc"],
     ["www/tables.js", "b47c7c2893589d42abc0efc63a1f77ed7d6856244d826128470f04a9e19a76c6"],
     ["www/tabs.js", "95d6d27589523baa1c2e06bb14be79dd7e10b0925aff188fbd39b410e3d3785f"],
     ["www/testhooks.js", "d743cae958e4c02c1cc29bd8e16c7c01ff53b3a87bf0472e70c8b5ee0d6d3ca6"],
@@ -59,11 +60,11 @@ self.DDPP_PRECACHE = {
     ["www/urlstate.js", "3fab8aa8b52adbd8889d5819448dae0013467200b53024169ea5dbc5de3d6efe"],
     ["www/wire.js", "1f5a9e2b7d5a1f565aa783d0c320f9e4b03674bc8a12a0a5a9f83715556ea9ab"],
     ["www/worker.js", "dd3a6775dd29838682b701dd91bb7e3c82b253accf25e4bdaf044e1b020405ee"],
-    ["pkg/ddpp.js", "99d9f29f449c37611bb438971ef46bb614953c020ba02dae77b8e0448eaa80ae"],
-    ["pkg/ddpp_bg.wasm", "eb7d9b814a870b0a7d503a36e5a7ab25640501e4bf8ac94c368a01c8850f483c"],
+    ["pkg/ddpp.js", "4dfff648c9f71782e2a811a255b880172d61a3f32f56903b780bead4526845b2"],
+    ["pkg/ddpp_bg.wasm", "8263484b081bebd1a4248ac3aa85df0f9c70c63790300f3d7f09b86f19105fd9"],
   ],
   lazy: [
     ["pkg/ddpp_own.js", "023ff59d7f5b00c6760f184d8e4bc6a94f084415a75befc4a4427888eee108c2"],
-    ["pkg/ddpp_own_bg.wasm", "a4d5b7f93112a2da7e81559f4b3de6335a6502055807878bae8231de89d13ae7"],
+    ["pkg/ddpp_own_bg.wasm", "2a0ba985ccbc1273561f0a9ecc38a07276e55c053db584bbdb68a03ed5474024"],
   ],
 };

@@ -28,18 +28,10 @@ import { isTrap } from './engine.js';
 import { schema } from './schema.js';
 import { own, isObject, isWhole, describe, messageOf, invalid, refusal, errorReplyOf, readErrorData } from './wire.js';
 
-/**
- * Most runs (values × seeds) of one sweep, a limit of the page's own: the main thread keeps
- * ~0.9 KB per run and the sweep's summary copies it all, so 100 000 runs already take ~180 MB of
- * the module's memory (and ~45 s on two cores); the module's limits (schema().studies: 200
- * values, 10 000 seeds) would allow 2 million runs, which would exhaust its memory and trap the
- * page's instance.
- */
-export const MAX_SWEEP_RUNS = 100000;
 /** Reply reasons of an error message. */
 export const REASONS = Object.freeze(['malformed', 'failed', 'trap', 'unavailable']);
 
-/** The module's limits of a study (schema().studies: maxSeeds, maxValues, maxSeedIndex, vary, axes). */
+/** The module's limits of a study (schema().studies: maxSeeds, maxValues, maxSweepRuns (values × seeds of one sweep: the main thread's accumulator keeps ~0.4 KB per run), maxSeedIndex, vary, axes). */
 export function studyLimits() {
   return schema().studies;
 }
@@ -95,8 +87,9 @@ export function normalizeStudy(kind, options) {
     const axis = own(options, 'axis');
     if (!axes.includes(axis)) throw invalid('axis', `must be ${oneOf(axes)} (got ${describe(axis)})`, describe(axis));
     const study = { kind, config, axis, values: checkValues(axis, own(options, 'values')), seeds: checkSeeds(own(options, 'seeds') ?? 100) };
-    if (study.values.length * study.seeds > MAX_SWEEP_RUNS) {
-      throw refusal('seeds', `a sweep may run at most ${MAX_SWEEP_RUNS} experiments, values × seeds (got ${study.values.length} × ${study.seeds}): use fewer seeds or values`, `${study.values.length} × ${study.seeds}`);
+    const { maxSweepRuns } = studyLimits();
+    if (study.values.length * study.seeds > maxSweepRuns) {
+      throw refusal('seeds', `a sweep may run at most ${maxSweepRuns} experiments, values × seeds (got ${study.values.length} × ${study.seeds}): use fewer seeds or values`, `${study.values.length} × ${study.seeds}`);
     }
     return study;
   }

@@ -6,7 +6,8 @@
 // failure never blanks them.
 
 import { StudyRunner } from './studies.js';
-import { MAX_SWEEP_RUNS, studyLimits } from './protocol.js';
+import { studyLimits } from './protocol.js';
+import { monteCarloReading, sweepReading, sweepSettingWords, monteCarloSettingWords, settingOf, bestWords, sweepCsv } from './studyreading.js';
 import { schema } from './schema.js';
 import { sizeCanvas, drawn, drawMessage } from './figures.js';
 import { download, exportPng } from './exports.js';
@@ -98,8 +99,8 @@ function runMonteCarlo() {
   }
   const study = studies.montecarlo;
   setRunning('mc', true);
-  say(status, `Monte Carlo of ${opts.seeds} seeds started (varying ${opts.vary === 'both' ? 'both seeds' : `the ${opts.vary} seed`}).`);
   const started = { config, seeds: opts.seeds, vary: opts.vary };
+  say(status, `Monte Carlo started: ${monteCarloSettingWords(started)}.`);
   runner.runMonteCarlo({ config, seeds: opts.seeds, vary: opts.vary }, {
     keepAccumulator: true,
     onProgress: (p) => progress('mc', p, runner),
@@ -142,6 +143,7 @@ function drawMonteCarlo(force) {
   const zoom = byId('mc-zoom').checked;
   const lab = host.lab();
   renderMcTable(study, k);
+  renderMcReading(study, k);
   renderMcNotes(study);
   for (const s of [0, 1]) {
     const dist = byId(`fig-mc-dist-sub${s + 1}`);
@@ -166,6 +168,18 @@ function renderMcNotes(study) {
   ];
   list.replaceChildren(...items);
   box.hidden = items.length === 0;
+}
+
+/** The Monte Carlo in plain words, from its numbers (studyreading.js), for the metric shown. */
+function renderMcReading(study, k) {
+  const list = byId('mc-reading');
+  const key = `${study.version}|${k}`;
+  if (!list || list.dataset.key === key || !study.summary) return;
+  list.dataset.key = key;
+  list.replaceChildren(...monteCarloReading(study.summary, k).map((r) => el('li', { text: r.text, attrs: { 'data-sub': String(r.sub + 1) } })));
+  const setting = byId('mc-setting');
+  if (setting && study.started) setting.textContent = `Ran at: ${monteCarloSettingWords({ ...study.started, seeds: study.summary.seeds })}.`;
+  byId('mc-reading-box').hidden = list.children.length === 0;
 }
 
 /** The numbers behind the distributions, as a table (the figures' text alternative). */
@@ -253,8 +267,9 @@ function readSweep(config) {
       }
     }
   }
-  if (!errors.length && values && values.length * seeds.value > MAX_SWEEP_RUNS) {
-    const message = `Seeds per point × values must be at most ${MAX_SWEEP_RUNS.toLocaleString('en-US').replace(/,/g, ' ')} runs (got ${values.length} × ${seeds.value})`;
+  const { maxSweepRuns } = studyLimits();
+  if (!errors.length && values && values.length * seeds.value > maxSweepRuns) {
+    const message = `Seeds per point × values must be at most ${maxSweepRuns.toLocaleString('en-US').replace(/,/g, ' ')} runs (got ${values.length} × ${seeds.value})`;
     fieldError('sweep-seeds', message);
     errors.push(message);
   }
@@ -279,9 +294,8 @@ function runSweep() {
   }
   const study = studies.sweep;
   setRunning('sweep', true);
-  const what = opts.axis === 'prefilterOrder' ? `M = ${opts.values[0]} … ${opts.values.at(-1)}` : `noise × ${opts.values[0]} … ${opts.values.at(-1)}`;
-  say(status, `Sweep of ${what} (${opts.values.length} values × ${opts.seeds} seeds) started.`);
   const started = { config, ...opts };
+  say(status, `Sweep started: ${sweepSettingWords(started)}.`);
   runner.runSweep({ config, axis: opts.axis, values: opts.values, seeds: opts.seeds }, {
     keepAccumulator: true,
     onProgress: (p) => progress('sweep', p, runner),
@@ -298,7 +312,7 @@ function runSweep() {
         showBest(study.summary);
         drawSweep(true);
       });
-      say(status, endWords('Sweep', outcome, started.seeds), outcome.status === 'failed' ? 'error' : 'info');
+      say(status, `${endWords('Sweep', outcome, started.seeds)} Setting: ${sweepSettingWords(started)}.`, outcome.status === 'failed' ? 'error' : 'info');
       progress('sweep', { done: outcome.done, total: outcome.total }, runner, outcome.status);
       if (outcome.error?.trap && outcome.error.where !== 'worker') host.onTrap(new WebAssembly.RuntimeError(outcome.error.message), 'running the sweep');
       refresh();
@@ -314,9 +328,7 @@ function showBest(summary) {
     return;
   }
   const order = summary.axis === 'prefilterOrder';
-  byId('sweep-best').textContent = order
-    ? `Best prefilter order: M = ${Math.round(best)} (smallest median δλ(Ad1) of TLS+PF over ${summary.seeds} seeds).`
-    : `Smallest median δλ(Ad1) of TLS+PF at noise × ${Number(best.toPrecision(3))}.`;
+  byId('sweep-best').textContent = bestWords(summary);
   const use = byId('sweep-use-best');
   use.hidden = !order;
   use.textContent = `Use M = ${Math.round(best)}`;
@@ -332,12 +344,34 @@ function drawSweep(force) {
     return;
   }
   renderSweepTable(study);
+  renderSweepReading(study);
   for (const k of schema().studies.sweepMetrics) {
     for (const s of [0, 1]) {
       const canvas = byId(`fig-sweep-${k}-sub${s + 1}`);
       drawStudyCanvas(canvas, `${study.version}`, force, (dpr) => ({ layout: study.acc.draw(canvas, s, k, dpr), kind: `sweep-${metricSymbol(k)}-`, index: s + 1 }));
     }
   }
+}
+
+/** The sweep in plain words, from its numbers (studyreading.js), and the setting it ran at under its heading. */
+function renderSweepReading(study) {
+  const list = byId('sweep-reading');
+  const key = `${study.version}`;
+  if (!list || list.dataset.key === key || !study.summary || !study.started) return;
+  list.dataset.key = key;
+  list.replaceChildren(...sweepReading(study.summary, settingOf(study.started.config)).map((t) => el('li', { text: t })));
+  byId('sweep-reading-box').hidden = list.children.length === 0;
+  byId('sweep-setting').textContent = `Ran at: ${sweepSettingWords({ ...study.started, seeds: study.summary.seeds })}.`;
+}
+
+/** The sweep's exports: its summary (the CLI's sweep --json shape) with the setting it ran at, or its quantiles as CSV with the setting in comment lines. */
+function exportSweep(kind) {
+  const study = studies.sweep;
+  if (!study.summary || !study.started) return;
+  const words = sweepSettingWords({ ...study.started, seeds: study.summary.seeds });
+  const name = study.summary.axis === 'noiseScale' ? 'sweep-noise' : 'sweep-prefilter';
+  if (kind === 'csv') download(new Blob([sweepCsv(study.summary, words)], { type: 'text/csv' }), `ddpp-${name}.csv`);
+  else download(new Blob([JSON.stringify({ setting: { words, ...settingOf(study.started.config), axis: study.started.axis, values: study.started.values, seedsPerPoint: study.summary.seeds, config: study.started.config }, ...study.summary }, null, 1)], { type: 'application/json' }), `ddpp-${name}.json`);
 }
 
 /** The medians behind the sweep's δλ(Ad) curves, one row per value (the figures' text alternative). */
@@ -360,7 +394,7 @@ function renderSweepTable(study) {
     return el('td', { text: `${typeof a === 'number' ? fmt(a) : '–'} · ${typeof b === 'number' ? fmt(b) : '–'}` });
   };
   table.replaceChildren(
-    el('caption', { text: `δλ(Ad), median over ${summary.seeds} seeds at each ${byM ? 'prefilter order' : 'noise factor'}: subsystem 1 · subsystem 2` }),
+    el('caption', { text: `δλ(Ad), median over ${summary.seeds} seeds at each ${byM ? `prefilter order, at noise × ${settingOf(study.started?.config).noiseScale}` : 'noise factor'}: subsystem 1 · subsystem 2` }),
     el('thead', {}, [el('tr', {}, [el('th', { text: byM ? 'prefilter order' : 'noise factor', attrs: { scope: 'col' } }), ...labels.map((l) => el('th', { text: l, attrs: { scope: 'col' } }))])]),
     el('tbody', {}, summary.points.map((p) => el('tr', {}, [el('th', { text: value(p), attrs: { scope: 'row' } }), ...labels.map((l) => cell(p.curves?.find((c) => c.label === l)))]))),
   );
@@ -421,6 +455,7 @@ function syncExports() {
   for (const b of document.querySelectorAll('#card-montecarlo button[data-study-export]')) b.disabled = !mc;
   for (const b of document.querySelectorAll('#card-sweep button[data-study-export]')) b.disabled = !sw;
   byId('mc-json').disabled = !studies.montecarlo.summary;
+  for (const id of ['sweep-csv', 'sweep-json']) byId(id).disabled = !studies.sweep.summary;
 }
 
 function progress(prefix, p, r, ended) {
@@ -502,6 +537,8 @@ export function attachStudies(hostArg) {
   byId('mc-json').addEventListener('click', host.guarded(() => {
     if (studies.montecarlo.summary) download(new Blob([JSON.stringify(studies.montecarlo.summary, null, 1)], { type: 'application/json' }), 'ddpp-montecarlo.json');
   }));
+  byId('sweep-csv').addEventListener('click', host.guarded(() => exportSweep('csv')));
+  byId('sweep-json').addEventListener('click', host.guarded(() => exportSweep('json')));
   document.addEventListener('click', host.guarded((e) => {
     const b = e.target.closest?.('button[data-study-export]');
     if (b) exportStudy(b);

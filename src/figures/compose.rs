@@ -329,12 +329,12 @@ pub fn sweep_file_name(axis: SweepAxis) -> &'static str {
 /// [`FigureError`] if the SVG backend fails.
 pub fn sweep_figure(sw: &SweepResult) -> Result<String, FigureError> {
     let (what, title) = match sw.axis {
-        SweepAxis::PrefilterOrder => ("the prefilter order M", "Sweep — the prefilter order M"),
-        SweepAxis::NoiseScale => ("a factor on every noise level", "Sweep — the noise level"),
+        SweepAxis::PrefilterOrder => ("the prefilter order M", format!("Sweep — the prefilter order M, at noise × {}", (sw.at * 1000.0).round() / 1000.0)),
+        SweepAxis::NoiseScale => ("a factor on every noise level", format!("Sweep — the noise level, at M = {}", sw.at.round())),
     };
     let best = match (sw.axis, sw.best) {
-        (SweepAxis::PrefilterOrder, Some(b)) => format!(" Ring and ▼ (best): the order with the smallest median δλ(Ad1) of TLS+PF, M = {}.", b.round()),
-        (SweepAxis::NoiseScale, Some(b)) => format!(" Ring and ▼ (best): the factor with the smallest median δλ(Ad1) of TLS+PF, {}.", (b * 1000.0).round() / 1000.0),
+        (SweepAxis::PrefilterOrder, Some(b)) => format!(" Ring and ▼ (best): the order with the smallest median δλ(Ad1) of TLS+PF (subsystem 1), M = {}.", b.round()),
+        (SweepAxis::NoiseScale, Some(b)) => format!(" Ring and ▼ (best): the factor with the smallest median δλ(Ad1) of TLS+PF (subsystem 1), {}.", (b * 1000.0).round() / 1000.0),
         _ => String::new(),
     };
     let current = match sw.axis {
@@ -342,7 +342,7 @@ pub fn sweep_figure(sw: &SweepResult) -> Result<String, FigureError> {
         SweepAxis::NoiseScale => format!("factor {}", (sw.current * 1000.0).round() / 1000.0),
     };
     let sheet = Sheet {
-        title: title.into(),
+        title,
         caption: format!(
             "The median over {} seeds per point (lines) and the 10–90 % range (bands) as {what} moves; the same seeds at every point. Dashed (current): the configuration's own value, {current}.{best}",
             sw.seeds

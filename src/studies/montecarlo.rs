@@ -202,37 +202,132 @@ pub struct SolveSummary {
     pub subsystems: Vec<SubsystemSummary>,
 }
 
+/// What the summaries need of many seeds, taken in as the records arrive ([`Tally::add`]), so
+/// that a long study does not keep every record: each seed's five metrics per solve and
+/// subsystem (the quantiles stay exact: the same as over the whole record), the achieved poles of
+/// the first `cloud_seeds` seeds only (the cloud's), and per solve and subsystem the seeds whose
+/// closed loop is unstable, counted on arrival. Ten numbers per solve and seed instead of an
+/// [`Outcomes`] record's 22.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tally {
+    /// The solves, in record order.
+    pub solves: Vec<SolveId>,
+    /// Their labels.
+    pub labels: Vec<String>,
+    /// Poles per subsystem.
+    pub pole_counts: [usize; 2],
+    /// Seeds whose whole run failed, with the reason.
+    pub failed_runs: Vec<(usize, String)>,
+    /// Seeds whose poles are kept.
+    cloud_seeds: usize,
+    /// Seeds taken in.
+    seeds: usize,
+    /// Per seed, per solve and subsystem, the five metrics.
+    metrics: Vec<f64>,
+    /// The poles of the first `cloud_seeds` seeds, as in a record.
+    poles: Vec<f64>,
+    /// Per solve and subsystem, the seeds with an unstable closed loop.
+    unstable: Vec<usize>,
+}
+
+impl Tally {
+    /// An empty tally for records shaped like `like`, keeping the poles of `cloud_seeds` seeds.
+    pub fn empty(like: &Outcomes, cloud_seeds: usize) -> Tally {
+        let n = like.solves.len();
+        Tally { solves: like.solves.clone(), labels: like.labels.clone(), pole_counts: like.pole_counts, failed_runs: Vec::new(), cloud_seeds, seeds: 0, metrics: Vec::new(), poles: Vec::new(), unstable: vec![0; 2 * n] }
+    }
+
+    /// The tally of a whole record, with the poles of the first [`CLOUD_SEEDS`] seeds.
+    pub fn of(o: &Outcomes) -> Tally {
+        let mut t = Tally::empty(o, CLOUD_SEEDS);
+        t.take(o);
+        t
+    }
+
+    /// Takes in the next seeds of the study.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] when the record comes from other solves or shapes.
+    pub fn add(&mut self, o: &Outcomes) -> Result<()> {
+        if o.solves != self.solves || o.pole_counts != self.pole_counts || o.data.len() != o.indices.len() * o.record_width() {
+            return Err(Error::invalid("outcomes", "chunks of different studies cannot be merged"));
+        }
+        self.take(o);
+        Ok(())
+    }
+
+    fn take(&mut self, o: &Outcomes) {
+        let n = self.solves.len();
+        let width = o.record_width();
+        for row in 0..o.indices.len() {
+            let at = |i: usize| o.data.get(row * width + i).copied().unwrap_or(f64::NAN);
+            self.metrics.extend((0..10 * n).map(at));
+            if self.seeds < self.cloud_seeds {
+                self.poles.extend((10 * n..width).map(at));
+            }
+            for (i, count) in self.unstable.iter_mut().enumerate() {
+                let p = o.poles(row, i / 2, i % 2);
+                if !p.is_empty() && p.iter().all(|z| z[0].is_finite() && z[1].is_finite()) && p.iter().any(|z| z[0].hypot(z[1]) >= 1.0) {
+                    *count += 1;
+                }
+            }
+            self.seeds += 1;
+        }
+        self.failed_runs.extend(o.failed_runs.iter().cloned());
+    }
+
+    /// Seeds taken in.
+    pub fn seeds(&self) -> usize {
+        self.seeds
+    }
+
+    /// Metric `k` of subsystem `sub` of solve `solve` for the seed at position `row`.
+    pub fn metric(&self, row: usize, solve: usize, sub: usize, k: usize) -> f64 {
+        self.metrics.get((row * self.solves.len() + solve) * 10 + sub * 5 + k).copied().unwrap_or(f64::NAN)
+    }
+
+    /// The kept poles of subsystem `sub` of solve `solve` for the seed at position `row` (none
+    /// beyond the first `cloud_seeds`).
+    fn poles(&self, row: usize, solve: usize, sub: usize) -> Vec<[f64; 2]> {
+        let per_solve = 2 * (self.pole_counts[0] + self.pole_counts[1]);
+        let start = (row * self.solves.len() + solve) * per_solve + if sub == 0 { 0 } else { 2 * self.pole_counts[0] };
+        let count = self.pole_counts.get(sub).copied().unwrap_or(0);
+        (0..count).filter_map(|p| Some([*self.poles.get(start + 2 * p)?, *self.poles.get(start + 2 * p + 1)?])).collect()
+    }
+
+    /// Per solve and subsystem, the quantiles of every metric and the pole cloud.
+    pub fn summaries(&self) -> Vec<SolveSummary> {
+        let rows = self.seeds;
+        let kept = rows.min(self.cloud_seeds);
+        (0..self.solves.len())
+            .map(|si| {
+                let subsystems = (0..2)
+                    .map(|sub| {
+                        let mut failures = 0;
+                        let metrics = (0..5)
+                            .map(|k| {
+                                let mut v: Vec<f64> = (0..rows).map(|r| self.metric(r, si, sub, k)).collect();
+                                if k == 0 {
+                                    failures = v.iter().filter(|x| !x.is_finite()).count();
+                                }
+                                Quantiles::of(&mut v)
+                            })
+                            .collect();
+                        let cloud = (0..kept).flat_map(|r| self.poles(r, si, sub)).filter(|z| z[0].is_finite() && z[1].is_finite()).collect();
+                        let unstable = self.unstable.get(2 * si + sub).copied().unwrap_or(0);
+                        SubsystemSummary { metrics, failures, cloud, unstable }
+                    })
+                    .collect();
+                SolveSummary { label: self.labels.get(si).cloned().unwrap_or_default(), id: self.solves[si], subsystems }
+            })
+            .collect()
+    }
+}
+
 /// The summary of [`Outcomes`]: per solve and subsystem, the quantiles of every metric and the
-/// pole cloud.
+/// pole cloud (of the first [`CLOUD_SEEDS`] seeds); see [`Tally::summaries`].
 pub fn summarize(o: &Outcomes) -> Vec<SolveSummary> {
-    let rows = o.indices.len();
-    (0..o.solves.len())
-        .map(|si| {
-            let subsystems = (0..2)
-                .map(|sub| {
-                    let mut failures = 0;
-                    let metrics = (0..5)
-                        .map(|k| {
-                            let mut v: Vec<f64> = (0..rows).map(|r| o.metric(r, si, sub, k)).collect();
-                            if k == 0 {
-                                failures = v.iter().filter(|x| !x.is_finite()).count();
-                            }
-                            Quantiles::of(&mut v)
-                        })
-                        .collect();
-                    let cloud = (0..rows.min(CLOUD_SEEDS)).flat_map(|r| o.poles(r, si, sub)).filter(|z| z[0].is_finite() && z[1].is_finite()).collect();
-                    let unstable = (0..rows)
-                        .filter(|&r| {
-                            let p = o.poles(r, si, sub);
-                            !p.is_empty() && p.iter().all(|z| z[0].is_finite() && z[1].is_finite()) && p.iter().any(|z| z[0].hypot(z[1]) >= 1.0)
-                        })
-                        .count();
-                    SubsystemSummary { metrics, failures, cloud, unstable }
-                })
-                .collect();
-            SolveSummary { label: o.labels.get(si).cloned().unwrap_or_default(), id: o.solves[si], subsystems }
-        })
-        .collect()
+    Tally::of(o).summaries()
 }
 
 /// A Monte Carlo study.
@@ -322,7 +417,7 @@ pub fn printed(value: f64) -> String {
 /// smallest or above the largest (the paper's single run is then not reproduced by any seed),
 /// or outside the 10–90 % band (a softer note). Empty unless `paper` (the setting is the
 /// paper's, [`super::table2::is_paper_setting`]).
-pub fn paper_notes(o: &Outcomes, summaries: &[SolveSummary], paper: bool) -> Vec<PaperNote> {
+pub fn paper_notes(o: &Tally, summaries: &[SolveSummary], paper: bool) -> Vec<PaperNote> {
     let mut out = Vec::new();
     if !paper {
         return out;
@@ -333,7 +428,7 @@ pub fn paper_notes(o: &Outcomes, summaries: &[SolveSummary], paper: bool) -> Vec
             for (k, q) in s.metrics.iter().enumerate() {
                 let (Some(q), Some(value)) = (q, super::table2::paper_value(&summary.label, sub, k)) else { continue };
                 let half = printed_half_unit(value);
-                let values: Vec<f64> = (0..o.indices.len()).map(|r| o.metric(r, si, sub, k)).filter(|x| x.is_finite()).collect();
+                let values: Vec<f64> = (0..o.seeds()).map(|r| o.metric(r, si, sub, k)).filter(|x| x.is_finite()).collect();
                 let (position, beyond) = if value + half < q.min {
                     (PaperPosition::BelowAll, 0)
                 } else if value - half > q.max {
@@ -431,29 +526,38 @@ pub fn montecarlo(config: &Config, seeds: usize, vary: Vary, threads: Option<usi
     config.validate()?;
     let threads = thread_count(threads)?;
     let parts = map_chunks(seeds, threads, |r| run_seeds(config, vary, r))?;
-    let mut it = parts.into_iter();
-    let mut all = it.next().ok_or_else(|| Error::Internal("no chunk".into()))?;
-    for p in it {
-        all.merge(p)?;
+    let first = parts.first().ok_or_else(|| Error::Internal("no chunk".into()))?;
+    let mut tally = Tally::empty(first, CLOUD_SEEDS);
+    for p in &parts {
+        tally.add(p)?;
     }
-    montecarlo_summary(config, vary, &all)
+    montecarlo_result(config, vary, &tally)
 }
 
-/// The [`MonteCarloResult`] of the seeds recorded in `outcomes` (all of a study, or the part
-/// that has arrived: the page summarises partial results as its workers report).
+/// The [`MonteCarloResult`] of the seeds recorded in `outcomes` (a whole record; see
+/// [`montecarlo_result`]).
 ///
 /// # Errors
 /// A validation error of `config`.
 pub fn montecarlo_summary(config: &Config, vary: Vary, outcomes: &Outcomes) -> Result<MonteCarloResult> {
+    montecarlo_result(config, vary, &Tally::of(outcomes))
+}
+
+/// The [`MonteCarloResult`] of the seeds taken in by `tally` (the page's accumulator takes the
+/// workers' records in as they arrive and summarises what has).
+///
+/// # Errors
+/// A validation error of `config`.
+pub fn montecarlo_result(config: &Config, vary: Vary, tally: &Tally) -> Result<MonteCarloResult> {
     let v = config.validate()?;
-    let solves = summarize(outcomes);
+    let solves = tally.summaries();
     Ok(MonteCarloResult {
-        seeds: outcomes.indices.len(),
+        seeds: tally.seeds(),
         vary,
         desired_poles: v.poles.iter().map(|p| crate::experiment::pairs(p)).collect(),
-        paper_notes: paper_notes(outcomes, &solves, super::table2::is_paper_setting(config)),
+        paper_notes: paper_notes(tally, &solves, super::table2::is_paper_setting(config)),
         stability_notes: stability_notes(&solves),
         solves,
-        failed_runs: outcomes.failed_runs.clone(),
+        failed_runs: tally.failed_runs.clone(),
     })
 }

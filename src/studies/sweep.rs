@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::seeds::check_seeds;
-use super::montecarlo::{seeds_of, summarize, Outcomes, SubsystemSummary, Vary};
+use super::montecarlo::{seeds_of, Outcomes, SubsystemSummary, Tally, Vary};
 use super::parallel::{map_chunks, thread_count};
 use crate::config::Config;
 use crate::error::{Error, Num, Result};
@@ -63,6 +63,10 @@ pub struct SweepResult {
     pub seeds: usize,
     /// The configuration's own value of the setting (marked in the figure).
     pub current: f64,
+    /// The setting the sweep ran at, beside what it moves: the noise factor of a prefilter
+    /// sweep, the prefilter order of a noise sweep (the configuration's selected order; 1: none).
+    #[serde(default)]
+    pub at: f64,
     /// The points, in order of value.
     pub points: Vec<SweepPoint>,
     /// The prefilter order with the smallest median δλ(Ad1) of TLS+PF (a prefilter sweep only).
@@ -142,19 +146,19 @@ pub fn sweep_chunk(config: &Config, axis: SweepAxis, values: &[f64], range: std:
     Ok(per_value)
 }
 
-/// The [`SweepResult`] of the records `outcomes` (one per value; all seeds or those that have
-/// arrived).
+/// The [`SweepResult`] of the tallies `outcomes` (one per value, [`Tally`]: all seeds or those
+/// that have arrived; a sweep draws no pole cloud, so they need keep no poles).
 ///
 /// # Errors
-/// [`Error::Invalid`] when the records do not match the values.
-pub fn sweep_summary<O: std::borrow::Borrow<Outcomes>>(config: &Config, axis: SweepAxis, values: &[f64], outcomes: &[O]) -> Result<SweepResult> {
+/// [`Error::Invalid`] when the tallies do not match the values.
+pub fn sweep_summary<O: std::borrow::Borrow<Tally>>(config: &Config, axis: SweepAxis, values: &[f64], outcomes: &[O]) -> Result<SweepResult> {
     if outcomes.len() != values.len() {
         return Err(Error::invalid("outcomes", format!("one record per value is needed ({} values, {} records)", values.len(), outcomes.len())));
     }
     let mut points = Vec::new();
     for (o, &x) in outcomes.iter().zip(values) {
         let o = o.borrow();
-        let summaries = summarize(o);
+        let summaries = o.summaries();
         let curves = curve_ids(axis, x, config)
             .into_iter()
             .filter_map(|(label, id)| {
@@ -169,8 +173,12 @@ pub fn sweep_summary<O: std::borrow::Borrow<Outcomes>>(config: &Config, axis: Sw
         SweepAxis::PrefilterOrder => config.solver.prefilter.order as f64,
         SweepAxis::NoiseScale => config.experiment.noise_scale,
     };
-    let seeds = outcomes.first().map(|o| o.borrow().indices.len()).unwrap_or(0);
-    let mut result = SweepResult { axis, seeds, current, points, best: None };
+    let seeds = outcomes.first().map(|o| o.borrow().seeds()).unwrap_or(0);
+    let at = match axis {
+        SweepAxis::PrefilterOrder => config.experiment.noise_scale,
+        SweepAxis::NoiseScale => config.solver.prefilter.selected_order() as f64,
+    };
+    let mut result = SweepResult { axis, seeds, current, at, points, best: None };
     // The best prefilter order; along the noise level the smallest is trivially best, not marked.
     if axis == SweepAxis::PrefilterOrder {
         let medians: Vec<(f64, f64)> = result.curve("TLS+PF", 0, 0).iter().zip(values).filter_map(|(q, x)| q.map(|q| (*x, q.median))).collect();
@@ -186,16 +194,13 @@ fn sweep(config: &Config, axis: SweepAxis, values: Vec<f64>, seeds: usize, threa
         with_value(config, axis, x).validate()?;
     }
     let parts = map_chunks(seeds, threads, |range| sweep_chunk(config, axis, &values, range))?;
-    let mut merged: Vec<Option<Outcomes>> = vec![None; values.len()];
+    let mut merged: Vec<Option<Tally>> = vec![None; values.len()];
     for part in parts {
-        for (i, o) in part.into_iter().enumerate() {
-            match &mut merged[i] {
-                Some(acc) => acc.merge(o)?,
-                slot => *slot = Some(o),
-            }
+        for (slot, o) in merged.iter_mut().zip(&part) {
+            slot.get_or_insert_with(|| Tally::empty(o, 0)).add(o)?;
         }
     }
-    let merged: Vec<Outcomes> = merged.into_iter().map(|o| o.ok_or_else(|| Error::Internal("a sweep point has no seeds".into()))).collect::<Result<_>>()?;
+    let merged: Vec<Tally> = merged.into_iter().map(|o| o.ok_or_else(|| Error::Internal("a sweep point has no seeds".into()))).collect::<Result<_>>()?;
     sweep_summary(config, axis, &values, &merged)
 }
 

@@ -215,7 +215,9 @@ pub fn noise_values(low: f64, high: f64, steps: u32) -> Result<Vec<f64>, JsValue
 pub struct MonteCarlo {
     config: crate::config::Config,
     vary: crate::studies::Vary,
-    all: Option<crate::studies::Outcomes>,
+    /// The seeds so far, taken in as they arrive (per seed only the metrics, and the poles of
+    /// the cloud's seeds).
+    all: Option<crate::studies::Tally>,
     /// The summary of `all`, kept for the drawings until more seeds arrive.
     summary: Option<crate::studies::MonteCarloResult>,
 }
@@ -234,12 +236,10 @@ impl MonteCarlo {
     /// number of seeds so far.
     pub fn add(&mut self, meta: JsValue, data: &[f64]) -> Result<u32, JsValue> {
         let o = outcomes_from_js(meta, data)?;
-        match &mut self.all {
-            Some(all) => all.merge(o).map_err(js_err)?,
-            None => self.all = Some(o),
-        }
+        let all = self.all.get_or_insert_with(|| crate::studies::Tally::empty(&o, crate::studies::CLOUD_SEEDS));
+        all.add(&o).map_err(js_err)?;
         self.summary = None;
-        Ok(self.all.as_ref().map(|a| a.indices.len() as u32).unwrap_or(0))
+        Ok(all.seeds() as u32)
     }
 
     /// The summary of the seeds so far (the CLI's `montecarlo --json` shape).
@@ -252,7 +252,7 @@ impl MonteCarlo {
     fn result(&mut self) -> Result<&crate::studies::MonteCarloResult, JsValue> {
         if self.summary.is_none() {
             let all = self.all.as_ref().ok_or_else(|| plain("no seeds yet"))?;
-            self.summary = Some(crate::studies::montecarlo_summary(&self.config, self.vary, all).map_err(js_err)?);
+            self.summary = Some(crate::studies::montecarlo_result(&self.config, self.vary, all).map_err(js_err)?);
         }
         self.summary.as_ref().ok_or_else(|| internal("no summary"))
     }
@@ -309,7 +309,8 @@ pub struct Sweep {
     config: crate::config::Config,
     axis: crate::studies::SweepAxis,
     values: Vec<f64>,
-    parts: Vec<Option<crate::studies::Outcomes>>,
+    /// Per value, the seeds so far (their metrics only: a sweep draws no cloud).
+    parts: Vec<Option<crate::studies::Tally>>,
     /// The summary of `parts`, kept for the drawings until more seeds arrive.
     summary: Option<crate::studies::SweepResult>,
 }
@@ -325,15 +326,17 @@ impl Sweep {
         Ok(Sweep { config: c, axis: axis_of(axis)?, values, parts, summary: None })
     }
 
-    /// Adds a worker's record for value number `index`.
+    /// Adds a worker's record for value number `index`; refuses runs beyond
+    /// [`crate::schema::MAX_SWEEP_RUNS`] in all.
     pub fn add(&mut self, index: u32, meta: JsValue, data: &[f64]) -> Result<(), JsValue> {
         let o = outcomes_from_js(meta, data)?;
         let n = self.parts.len();
-        let slot = self.parts.get_mut(index as usize).ok_or_else(|| refuse("index", format!("must be below {n} (got {index})")))?;
-        match slot {
-            Some(acc) => acc.merge(o).map_err(js_err)?,
-            None => *slot = Some(o),
+        let runs = self.parts.iter().flatten().map(|t| t.seeds()).sum::<usize>() + o.indices.len();
+        if runs > crate::schema::MAX_SWEEP_RUNS {
+            return Err(refuse("seeds", format!("a sweep may run at most {} experiments, values × seeds (got {runs} or more)", crate::schema::MAX_SWEEP_RUNS)));
         }
+        let slot = self.parts.get_mut(index as usize).ok_or_else(|| refuse("index", format!("must be below {n} (got {index})")))?;
+        slot.get_or_insert_with(|| crate::studies::Tally::empty(&o, 0)).add(&o).map_err(js_err)?;
         self.summary = None;
         Ok(())
     }
@@ -360,7 +363,7 @@ impl Sweep {
 impl Sweep {
     fn result(&mut self) -> Result<&crate::studies::SweepResult, JsValue> {
         if self.summary.is_none() {
-            let parts: Vec<&crate::studies::Outcomes> = self.parts.iter().map(|p| p.as_ref().ok_or_else(|| plain("sweep: a value has no seeds yet"))).collect::<Result<_, _>>()?;
+            let parts: Vec<&crate::studies::Tally> = self.parts.iter().map(|p| p.as_ref().ok_or_else(|| plain("sweep: a value has no seeds yet"))).collect::<Result<_, _>>()?;
             self.summary = Some(crate::studies::sweep_summary(&self.config, self.axis, &self.values, &parts).map_err(js_err)?);
         }
         self.summary.as_ref().ok_or_else(|| internal("no summary"))

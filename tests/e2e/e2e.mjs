@@ -22,6 +22,7 @@ import { runLesson } from './lesson.mjs';
 import { runA11y } from './a11y.mjs';
 import { runReading } from './reading.mjs';
 import { runRobotParams } from './robotparams.mjs';
+import { runStudyReadings } from './studyreadings.mjs';
 
 const OUT = path.join(ROOT, 'tests', 'e2e', 'out');
 const METRIC_KEYS = ['dlAd1', 'dA1', 'dB1', 'dlA1', 'dG1', 'dlAd2', 'dA2', 'dB2', 'dlA2', 'dG2'];
@@ -343,6 +344,7 @@ try {
   await runReading(browser, server.url);
   await runA11y(browser, server.url);
   await runRobotParams(browser, server.url);
+  await runStudyReadings(browser, server.url);
 } catch (e) {
   results.failed += 1;
   console.log(`FAILED setup: ${e?.message ?? e}`);

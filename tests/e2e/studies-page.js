@@ -3,7 +3,7 @@
 // tests/e2e/studies.mjs and bench-studies.mjs. window.ddpp.renderCount becomes 1 once the module
 // is ready, which is what lib.mjs's openPage waits for.
 
-import { loadEngine } from '../../www/engine.js';
+import { loadEngine, rawExportsOf } from '../../www/engine.js';
 import { StudyRunner, createStudyWorker } from '../../www/studies.js';
 
 const status = document.getElementById('status');
@@ -116,6 +116,15 @@ window.studiesTest = Object.freeze({
     terminated: created.filter((w) => w.runner === runnerName && w.terminated).length,
   }),
   singleMonteCarlo,
+  /**
+   * The main thread's module memory in bytes (it only grows: its high-water mark) and the JS heap
+   * in use (performance.memory, Chromium; null elsewhere), after a full garbage collection when
+   * the browser exposes one (--js-flags=--expose-gc, as bench-studies.mjs launches it).
+   */
+  memory: () => {
+    globalThis.gc?.();
+    return { wasm: rawExportsOf(api)?.memory?.buffer?.byteLength ?? null, heap: performance.memory?.usedJSHeapSize ?? null, collected: typeof globalThis.gc === 'function' };
+  },
   hardwareConcurrency: () => navigator.hardwareConcurrency,
 });
 status.textContent = 'Ready.';

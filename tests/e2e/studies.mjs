@@ -1,5 +1,7 @@
 // Browser checks of the studies (www/studies.js, www/worker.js, www/protocol.js) on the test page
 // tests/e2e/studies.html: progress and partial summaries of a Monte Carlo run on Web Workers,
+// the studies ten times larger (10 000 noise-only seeds and 2 000 both-seed runs to their end,
+// with the module's memory flat; an M sweep of 1…50 × 1000 seeds cancelled midway),
 // cancelling it midway, a 60-seed run against `ddpp montecarlo --seeds 60 --json`, an M sweep
 // against `ddpp sweep --prefilter-order 1..8 --seeds 20 --json`, a worker whose module traps,
 // and the main-thread fallback. e2e.mjs calls runStudies(browser, url) with its server's URL of
@@ -106,6 +108,77 @@ export async function runStudies(browser, url) {
     const cores = await page.evaluate(() => window.studiesTest.hardwareConcurrency());
     const state = await page.evaluate(() => window.studiesTest.state('default'));
     assert(state.created === Math.min(8, Math.max(1, cores)) && state.workerCount === state.created, `${state.created} workers created, ${state.workerCount} alive, ${cores} cores`);
+  });
+
+  /** Runs a big Monte Carlo to its end and checks its progress events and summaries; resolves to the module's memory {before, after} (bytes). */
+  const bigMonteCarlo = async (seeds, vary) => {
+    const config = await page.evaluate(() => window.studiesTest.defaults());
+    const before = await page.evaluate(() => window.studiesTest.memory());
+    const { outcome, log } = await runOnPage(page, 'default', 'montecarlo', { config, seeds, vary });
+    const after = await page.evaluate(() => window.studiesTest.memory());
+    assert(outcome.status === 'done' && outcome.mode === 'workers', `status ${outcome.status} (${outcome.mode}): ${outcome.error?.message}`);
+    const done = log.progress.map((p) => p.done);
+    assert(done[0] === 0 && done.at(-1) === seeds, `progress from ${done[0]} to ${done.at(-1)}`);
+    assert(done.every((d, i) => i === 0 || d > done[i - 1]), 'progress did not increase at every step');
+    assert(log.progress.every((p) => p.total === seeds), 'a progress event with another total');
+    // One event per chunk: at least 4 chunks per worker, so dozens of events at this size.
+    assert(done.length >= 40, `only ${done.length} progress events`);
+    const partial = log.summaries.filter((x) => !x.final);
+    assert(partial.length >= 2 && partial.every((x, i) => x.seeds < seeds && (i === 0 || x.seeds > partial[i - 1].seeds)), `${partial.length} partial summaries, seeds ${partial.map((x) => x.seeds)}`);
+    assert(log.summaries.at(-1).final && outcome.summary.seeds === seeds, `final summary of ${outcome.summary.seeds} seeds`);
+    // The quantiles count every seed whose solve succeeded; the cloud keeps the first 2000 seeds' poles only.
+    for (const sv of outcome.summary.solves) {
+      sv.subsystems.forEach((x, sub) => {
+        const n = x.metrics[0]?.n ?? 0;
+        assert(n + x.failures === seeds, `${sv.label} subsystem ${sub + 1}: ${n} solved + ${x.failures} failed ≠ ${seeds}`);
+        const poles = sub === 0 ? 4 : 2;
+        const want = Math.min(seeds, 2000) * poles;
+        assert(x.failures > 0 ? x.cloud.length <= want : x.cloud.length === want, `${sv.label} subsystem ${sub + 1}: a cloud of ${x.cloud.length} poles (${x.failures} failures; the first 2000 seeds' poles are ${want})`);
+      });
+    }
+    return { before: before.wasm, after: after.wasm, outcome };
+  };
+
+  await check('studies: a 10 000-seed noise-only Monte Carlo runs to its end on workers with progress and partial summaries; the module\'s memory stays flat (a second run takes none more)', async () => {
+    const first = await bigMonteCarlo(10000, 'noise');
+    const second = await bigMonteCarlo(10000, 'noise');
+    assert(JSON.stringify(first.outcome.summary) === JSON.stringify(second.outcome.summary), 'the same 10 000 seeds gave another summary the second time');
+    // The module's memory only grows: the first run may grow it, the second reuses what the first
+    // freed (up to the allocator's fragmentation, which the arrival order of the chunks and the
+    // timing of the partial summaries change: at most a tenth of the first run's growth, or 1 MiB).
+    const again = second.after - first.after;
+    assert(again <= Math.max(1 << 20, 0.1 * (first.after - first.before)), `the module's memory grew by ${again} bytes more on the second run (${first.before} → ${first.after} → ${second.after})`);
+    // Every record kept whole would be 10 000 × 110 numbers (8.8 MB) in the accumulator alone.
+    const grown = first.after - first.before;
+    console.log(`       (module memory ${(first.before / 1048576).toFixed(1)} → ${(first.after / 1048576).toFixed(1)} → ${(second.after / 1048576).toFixed(1)} MiB: before, after the first run, after the second)`);
+    assert(grown < 8.8e6, `the module's memory grew by ${grown} bytes: more than every record kept whole`);
+  });
+
+  await check('studies: a 2 000-seed both-seed Monte Carlo (every seed re-simulates) runs to its end on workers with progress and partial summaries', async () => {
+    await bigMonteCarlo(2000, 'both');
+  });
+
+  await check('studies: a sweep of M = 1…50 × 1000 seeds shows progress and cancels midway: no more events, workers terminated', async () => {
+    const config = await page.evaluate(() => window.studiesTest.defaults());
+    const values = Array.from({ length: 50 }, (_, i) => i + 1);
+    await page.evaluate(([c, v]) => window.studiesTest.start('default', 'sweep', { config: c, axis: 'prefilterOrder', values: v, seeds: 1000 }), [config, values]);
+    // Some seeds merged and summarised: the partial figures exist before the cancel.
+    await until(page, () => (window.studiesTest.log('default').summaries.length ?? 0) >= 1);
+    const workersClosed = watchWorkersClose(page);
+    assert(await page.evaluate(() => window.studiesTest.cancel('default')) === true, 'cancel() found no running sweep');
+    const log = await page.evaluateHandle(() => window.studiesTest.log('default'));
+    const at = await log.evaluate((l) => ({ status: l.outcome?.status, done: l.outcome?.done, total: l.outcome?.total, seeds: l.outcome?.summary?.seeds, progress: l.progress.length, summaries: l.summaries.length }));
+    assert(at.status === 'cancelled' && at.total === 1000 && at.done < 1000, `outcome ${JSON.stringify(at)}`);
+    assert(at.seeds >= 1 && at.progress >= 2, `a cancelled sweep with ${at.seeds} seeds summarised, ${at.progress} progress events`);
+    const state = await page.evaluate(() => window.studiesTest.state('default'));
+    assert(!state.busy && state.workerCount === 0 && state.terminated === state.created, `busy ${state.busy}, ${state.workerCount} workers alive, ${state.created} created, ${state.terminated} terminated`);
+    await workersClosed();
+    // A later study runs to its end; the cancelled sweep's log got nothing more.
+    const next = await page.evaluate((c) => window.studiesTest.run('default', 'montecarlo', { config: c, seeds: 8, vary: 'noise' }), config);
+    assert(next.status === 'done', `the next study: ${next.status}`);
+    const later = await log.evaluate((l) => ({ progress: l.progress.length, summaries: l.summaries.length }));
+    assert(later.progress === at.progress && later.summaries === at.summaries, 'progress or a summary after cancel');
+    await log.dispose();
   });
 
   await check('studies: a run can be cancelled midway: the runner stops, no more progress, workers terminated', async () => {

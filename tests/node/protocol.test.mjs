@@ -11,7 +11,6 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import {
   planChunks, chunkSize, normalizeStudy, chunkMessage, readRequest, handleMessage, readReply, transferList, InOrder,
-  MAX_SWEEP_RUNS,
 } from '../../www/protocol.js';
 import { installSchema } from '../../www/schema.js';
 
@@ -19,7 +18,7 @@ const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '.
 const api = await import(path.join(ROOT, 'pkg', 'ddpp.js'));
 api.initSync({ module: fs.readFileSync(path.join(ROOT, 'pkg', 'ddpp_bg.wasm')) });
 const config = api.defaults();
-const { maxSeeds: MAX_SEEDS, maxValues: MAX_VALUES } = installSchema(api.schema()).studies;
+const { maxSeeds: MAX_SEEDS, maxValues: MAX_VALUES, maxSweepRuns: MAX_SWEEP_RUNS } = installSchema(api.schema()).studies;
 
 /** A deterministic pseudo-random generator (for shuffles). */
 function rng(seed) {
@@ -437,4 +436,27 @@ test('the schema holds what the page reads from it, from the rules that own it',
   assert.equal(config.experiment.noiseStd.length, s.states.length);
   assert.deepEqual(s.validation.map((v) => v.key), ['tiltDeg', 'horizon', 'boundDeg']);
   assert.ok(s.estimators.some((e) => e.label === 'TLS' && e.name === 'tls'));
+});
+
+test('the page\'s Sweep refuses runs beyond schema().studies.maxSweepRuns in all, naming seeds', () => {
+  const { maxSweepRuns, maxValues } = api.schema().studies;
+  // A record of one solve (22 numbers a seed), as many seeds per value as just fits 200 values.
+  const per = Math.floor(maxSweepRuns / maxValues);
+  const one = api.runSeeds(config, 'noise', 0, 1);
+  const record = () => {
+    const width = one.data.length / one.solves.length; // numbers of one solve of one seed
+    return { solves: [one.solves[0]], labels: [one.labels[0]], poleCounts: one.poleCounts, indices: Array.from({ length: per }, (_, i) => i), failedRuns: [], data: new Float64Array(per * width) };
+  };
+  const acc = new api.Sweep(config, 'noiseScale', Array(maxValues).fill(1));
+  try {
+    for (let i = 0; i < maxValues; i++) {
+      const r = record();
+      acc.add(i, r, r.data);
+    }
+    assert.equal(acc.summary().seeds, per, 'the limit itself is allowed');
+    const r = record();
+    assert.throws(() => acc.add(0, r, r.data), (e) => e.field === 'seeds' && new RegExp(`at most ${maxSweepRuns} experiments`).test(e.message));
+  } finally {
+    acc.free();
+  }
 });

@@ -11,7 +11,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 use ddpp::config::{preset, Config};
 use ddpp::experiment::{RunResult, SolveReport, Verdict};
 use ddpp::solver::Method;
-use ddpp::studies::{montecarlo_summary, paper_notes, run_seeds, summarize, Outcomes, PaperPosition, Vary};
+use ddpp::studies::{montecarlo_summary, paper_notes, run_seeds, summarize, Outcomes, PaperPosition, Tally, Vary};
 use nalgebra::DMatrix;
 
 fn matrix(rows: &[Vec<f64>]) -> DMatrix<f64> {
@@ -172,15 +172,15 @@ fn a_printed_value_inside_the_range_but_outside_the_band_gets_the_softer_note() 
         o.data.extend(row);
     }
     let summaries = summarize(&o);
-    let notes = paper_notes(&o, &summaries, true);
+    let notes = paper_notes(&Tally::of(&o), &summaries, true);
     assert_eq!(notes.len(), 1, "{notes:?}");
     assert_eq!((notes[0].position, notes[0].beyond), (PaperPosition::BelowBand, 1));
     assert!(notes[0].text.contains("below the 10–90 % band of the 10 seeds (0.094 … ") && notes[0].text.ends_with("1 of them give less."), "{}", notes[0].text);
-    assert!(paper_notes(&o, &summaries, false).is_empty());
+    assert!(paper_notes(&Tally::of(&o), &summaries, false).is_empty());
     // A printed value within half a unit of the band's edge is not flagged (0.0466 stands for
     // 0.04655 … 0.04665).
     o.data[0] = 0.0466;
-    assert!(paper_notes(&o, &summarize(&o), true).iter().all(|n| n.position != PaperPosition::BelowAll));
+    assert!(paper_notes(&Tally::of(&o), &summarize(&o), true).iter().all(|n| n.position != PaperPosition::BelowAll));
 }
 
 #[test]

@@ -172,3 +172,35 @@ fn table2_equals_a_plain_loop_of_full_runs_over_its_columns() {
         }
     }
 }
+
+#[test]
+fn a_tally_taken_in_chunks_equals_the_whole_record_and_keeps_only_the_clouds_poles() {
+    use ddpp::studies::{run_seeds, summarize, Tally};
+    // Preset (e) has seeds whose gain is unstable: the counts must survive dropping the poles.
+    let c = ddpp::config::preset("e").unwrap().config;
+    let whole = run_seeds(&c, Vary::Both, 0..6).unwrap();
+    let want = summarize(&whole);
+    assert!(want.iter().flat_map(|s| &s.subsystems).any(|x| x.unstable > 0), "no unstable seed to count");
+    // In chunks of 1, 2 and 3 seeds, keeping every seed's poles: the same summary to the bit.
+    let mut all = Tally::empty(&whole, ddpp::studies::CLOUD_SEEDS);
+    for r in [0..1, 1..3, 3..6] {
+        all.add(&run_seeds(&c, Vary::Both, r).unwrap()).unwrap();
+    }
+    assert_eq!(all.seeds(), 6);
+    assert_eq!(all.summaries(), want);
+    // Keeping the poles of 2 seeds only: the same quantiles and unstable counts, the cloud of
+    // the first 2 seeds.
+    let mut lean = Tally::empty(&whole, 2);
+    lean.add(&whole).unwrap();
+    let first_two = summarize(&run_seeds(&c, Vary::Both, 0..2).unwrap());
+    for ((l, w), f) in lean.summaries().iter().zip(&want).zip(&first_two) {
+        for ((ls, ws), fs) in l.subsystems.iter().zip(&w.subsystems).zip(&f.subsystems) {
+            assert_eq!((&ls.metrics, ls.failures, ls.unstable), (&ws.metrics, ws.failures, ws.unstable));
+            assert_eq!(ls.cloud, fs.cloud);
+        }
+    }
+    // A record of other solves is refused.
+    let mut other = run_seeds(&Config::default(), Vary::Noise, 0..1).unwrap();
+    other.solves.reverse();
+    assert!(lean.add(&other).is_err());
+}
