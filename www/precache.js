@@ -1,8 +1,8 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "0fb4d696f9474ebd",
-  stamp: "e37776bf33bb6f53",
+  version: "dd1619ebf9921011",
+  stamp: "3fef2fc5ef9fb052",
   files: [
     ["www/app.js", "9b7bf576363a05b7e3fcbd879669346a65365de9a1607b6494b3d72021e0d425"],
     ["www/embed.js", "3944d5f202be163bee70e069d13c582e295dd2c30ea0696453b0e9cbfe16456a"],
@@ -49,7 +49,7 @@ self.DDPP_PRECACHE = {
     ["www/samples/two-mass.json", "eb0684689cc39166ff148fe879d61385e314b1777444c3a4fdb55eed00106cca"],
     ["www/schema.js", "84c6503e825319ea51b6694ae29ea3c3a746503608a176ccd7621c1ae8dc2d0e"],
     ["www/scrollregions.js", "1012da17498918d5421828488268b1d19a44f22053faf9d9bc1809eed71a9e9f"],
-    ["www/studies.js", "024cc192810fb7057e4a3ca6e528ad5c78e3ec329237cdadbce86a6a23cce5b9"],
+    ["www/studies.js", "5806f79a30d6aa917fbe8f02129087a133a1a9150574a83312f628d89d158283"],
     ["www/studyreading.js", "e5bacd11fbaf2967b449720e21d3b412ac83cd816bd9e8dfbf3db7201b1517a4"],
     ["www/studyui.js", "56d68b062e81bec3542becb21708202ad137d563692e26804be460b95a94c874"],
     ["www/style.css", "9e6bf4ddf79ab0501e7ff8f16a9d26b879c2f7e0589663fc5678fb857b4ccfdc"],
@@ -61,7 +61,7 @@ self.DDPP_PRECACHE = {
     ["www/wire.js", "1f5a9e2b7d5a1f565aa783d0c320f9e4b03674bc8a12a0a5a9f83715556ea9ab"],
     ["www/worker.js", "dd3a6775dd29838682b701dd91bb7e3c82b253accf25e4bdaf044e1b020405ee"],
     ["pkg/ddpp.js", "4dfff648c9f71782e2a811a255b880172d61a3f32f56903b780bead4526845b2"],
-    ["pkg/ddpp_bg.wasm", "8263484b081bebd1a4248ac3aa85df0f9c70c63790300f3d7f09b86f19105fd9"],
+    ["pkg/ddpp_bg.wasm", "f5200439bbd94a37ff4595103de8eaf2d6eab965535bad75221cb67171b2032c"],
   ],
   lazy: [
     ["pkg/ddpp_own.js", "023ff59d7f5b00c6760f184d8e4bc6a94f084415a75befc4a4427888eee108c2"],

@@ -358,9 +358,9 @@ export class StudyRunner {
     run.merged += chunk.to - chunk.from;
   }
 
-  /** Summarises now if the last summary is old enough, else once the interval has passed (longer when summaries are slow, so that they take at most a fifth of the main thread). */
+  /** Summarises now if the last summary is old enough, else once the interval has passed (longer when summaries are slow, so that they take at most a fifth of the main thread); not again while no seed was merged since the last one (a chunk that waits for an earlier one adds none). */
   scheduleSummary(run) {
-    if (run.merged === 0 || run.timer) return;
+    if (run.merged === 0 || run.timer || run.merged === run.summary?.seeds) return;
     const interval = Math.max(this.summaryIntervalMs, SUMMARY_COST_FACTOR * run.summaryMs);
     const wait = run.lastSummaryAt + interval - this.now();
     if (wait <= 0) this.summarise(run, false);

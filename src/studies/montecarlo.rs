@@ -223,9 +223,9 @@ pub struct Tally {
     /// Seeds taken in.
     seeds: usize,
     /// Per seed, per solve and subsystem, the five metrics.
-    metrics: Vec<f64>,
+    metrics: Rows,
     /// The poles of the first `cloud_seeds` seeds, as in a record.
-    poles: Vec<f64>,
+    poles: Rows,
     /// Per solve and subsystem, the seeds with an unstable closed loop.
     unstable: Vec<usize>,
 }
@@ -234,7 +234,9 @@ impl Tally {
     /// An empty tally for records shaped like `like`, keeping the poles of `cloud_seeds` seeds.
     pub fn empty(like: &Outcomes, cloud_seeds: usize) -> Tally {
         let n = like.solves.len();
-        Tally { solves: like.solves.clone(), labels: like.labels.clone(), pole_counts: like.pole_counts, failed_runs: Vec::new(), cloud_seeds, seeds: 0, metrics: Vec::new(), poles: Vec::new(), unstable: vec![0; 2 * n] }
+        let metrics = Rows { width: 10 * n, blocks: Vec::new() };
+        let poles = Rows { width: like.record_width() - 10 * n, blocks: Vec::new() };
+        Tally { solves: like.solves.clone(), labels: like.labels.clone(), pole_counts: like.pole_counts, failed_runs: Vec::new(), cloud_seeds, seeds: 0, metrics, poles, unstable: vec![0; 2 * n] }
     }
 
     /// The tally of a whole record, with the poles of the first [`CLOUD_SEEDS`] seeds.
@@ -261,9 +263,9 @@ impl Tally {
         let width = o.record_width();
         for row in 0..o.indices.len() {
             let at = |i: usize| o.data.get(row * width + i).copied().unwrap_or(f64::NAN);
-            self.metrics.extend((0..10 * n).map(at));
+            self.metrics.push((0..10 * n).map(at));
             if self.seeds < self.cloud_seeds {
-                self.poles.extend((10 * n..width).map(at));
+                self.poles.push((10 * n..width).map(at));
             }
             for (i, count) in self.unstable.iter_mut().enumerate() {
                 let p = o.poles(row, i / 2, i % 2);
@@ -283,16 +285,16 @@ impl Tally {
 
     /// Metric `k` of subsystem `sub` of solve `solve` for the seed at position `row`.
     pub fn metric(&self, row: usize, solve: usize, sub: usize, k: usize) -> f64 {
-        self.metrics.get((row * self.solves.len() + solve) * 10 + sub * 5 + k).copied().unwrap_or(f64::NAN)
+        self.metrics.get(row, solve * 10 + sub * 5 + k)
     }
 
     /// The kept poles of subsystem `sub` of solve `solve` for the seed at position `row` (none
     /// beyond the first `cloud_seeds`).
     fn poles(&self, row: usize, solve: usize, sub: usize) -> Vec<[f64; 2]> {
         let per_solve = 2 * (self.pole_counts[0] + self.pole_counts[1]);
-        let start = (row * self.solves.len() + solve) * per_solve + if sub == 0 { 0 } else { 2 * self.pole_counts[0] };
+        let start = solve * per_solve + if sub == 0 { 0 } else { 2 * self.pole_counts[0] };
         let count = self.pole_counts.get(sub).copied().unwrap_or(0);
-        (0..count).filter_map(|p| Some([*self.poles.get(start + 2 * p)?, *self.poles.get(start + 2 * p + 1)?])).collect()
+        (0..count).map(|p| [self.poles.get(row, start + 2 * p), self.poles.get(row, start + 2 * p + 1)]).collect()
     }
 
     /// Per solve and subsystem, the quantiles of every metric and the pole cloud.
@@ -321,6 +323,37 @@ impl Tally {
                 SolveSummary { label: self.labels.get(si).cloned().unwrap_or_default(), id: self.solves[si], subsystems }
             })
             .collect()
+    }
+}
+
+/// Rows of a tally's numbers in blocks of [`Rows::BLOCK`] rows: the blocks grow without moving
+/// what is kept (a doubling vector would hold up to twice the numbers, and both copies while it
+/// moves, in a memory that never shrinks).
+#[derive(Debug, Clone, PartialEq)]
+struct Rows {
+    /// Numbers per row.
+    width: usize,
+    blocks: Vec<Vec<f64>>,
+}
+
+impl Rows {
+    const BLOCK: usize = 256;
+
+    fn push(&mut self, row: impl Iterator<Item = f64>) {
+        let size = Rows::BLOCK * self.width;
+        match self.blocks.last_mut() {
+            Some(b) if b.len() < size || size == 0 => b.extend(row),
+            _ => {
+                let mut b = Vec::with_capacity(size);
+                b.extend(row);
+                self.blocks.push(b);
+            }
+        }
+    }
+
+    /// Number `i` of row `row` (NaN beyond).
+    fn get(&self, row: usize, i: usize) -> f64 {
+        self.blocks.get(row / Rows::BLOCK).and_then(|b| b.get((row % Rows::BLOCK) * self.width + i)).copied().unwrap_or(f64::NAN)
     }
 }
 
