@@ -1,7 +1,7 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "dd1619ebf9921011",
+  version: "d18a25aa21c8134f",
   stamp: "3fef2fc5ef9fb052",
   files: [
     ["www/app.js", "9b7bf576363a05b7e3fcbd879669346a65365de9a1607b6494b3d72021e0d425"],
@@ -51,7 +51,7 @@ self.DDPP_PRECACHE = {
     ["www/scrollregions.js", "1012da17498918d5421828488268b1d19a44f22053faf9d9bc1809eed71a9e9f"],
     ["www/studies.js", "5806f79a30d6aa917fbe8f02129087a133a1a9150574a83312f628d89d158283"],
     ["www/studyreading.js", "e5bacd11fbaf2967b449720e21d3b412ac83cd816bd9e8dfbf3db7201b1517a4"],
-    ["www/studyui.js", "56d68b062e81bec3542becb21708202ad137d563692e26804be460b95a94c874"],
+    ["www/studyui.js", "b17e64cf1a4e3ac6dc869184eeda48b0e42d3e4cfe472dd7a208e45268036f7c"],
     ["www/style.css", "9e6bf4ddf79ab0501e7ff8f16a9d26b879c2f7e0589663fc5678fb857b4ccfdc"],
     ["www/tables.js", "b47c7c2893589d42abc0efc63a1f77ed7d6856244d826128470f04a9e19a76c6"],
     ["www/tabs.js", "95d6d27589523baa1c2e06bb14be79dd7e10b0925aff188fbd39b410e3d3785f"],

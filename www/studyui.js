@@ -176,7 +176,11 @@ function renderMcReading(study, k) {
   const key = `${study.version}|${k}`;
   if (!list || list.dataset.key === key || !study.summary) return;
   list.dataset.key = key;
-  list.replaceChildren(...monteCarloReading(study.summary, k).map((r) => el('li', { text: r.text, attrs: { 'data-sub': String(r.sub + 1) } })));
+  list.replaceChildren(...monteCarloReading(study.summary, k).map((r) => {
+    const li = el('li', { text: r.text });
+    li.dataset.sub = String(r.sub + 1);
+    return li;
+  }));
   const setting = byId('mc-setting');
   if (setting && study.started) setting.textContent = `Ran at: ${monteCarloSettingWords({ ...study.started, seeds: study.summary.seeds })}.`;
   byId('mc-reading-box').hidden = list.children.length === 0;
