@@ -1,7 +1,7 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "d18a25aa21c8134f",
+  version: "4eb74b61ea162570",
   stamp: "3fef2fc5ef9fb052",
   files: [
     ["www/app.js", "9b7bf576363a05b7e3fcbd879669346a65365de9a1607b6494b3d72021e0d425"],
@@ -49,7 +49,7 @@ self.DDPP_PRECACHE = {
     ["www/samples/two-mass.json", "eb0684689cc39166ff148fe879d61385e314b1777444c3a4fdb55eed00106cca"],
     ["www/schema.js", "84c6503e825319ea51b6694ae29ea3c3a746503608a176ccd7621c1ae8dc2d0e"],
     ["www/scrollregions.js", "1012da17498918d5421828488268b1d19a44f22053faf9d9bc1809eed71a9e9f"],
-    ["www/studies.js", "5806f79a30d6aa917fbe8f02129087a133a1a9150574a83312f628d89d158283"],
+    ["www/studies.js", "5957240869bdb0edd550e18ee6af6dbce27bfa52249352b14447964fedffbb62"],
     ["www/studyreading.js", "e5bacd11fbaf2967b449720e21d3b412ac83cd816bd9e8dfbf3db7201b1517a4"],
     ["www/studyui.js", "b17e64cf1a4e3ac6dc869184eeda48b0e42d3e4cfe472dd7a208e45268036f7c"],
     ["www/style.css", "9e6bf4ddf79ab0501e7ff8f16a9d26b879c2f7e0589663fc5678fb857b4ccfdc"],

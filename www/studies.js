@@ -25,8 +25,13 @@ import { messageOf, errorData, notifier } from './wire.js';
 
 /** Most milliseconds between two partial summaries. */
 export const SUMMARY_INTERVAL_MS = 150;
-/** Partial summaries wait at least this many times as long as the last one took. */
-const SUMMARY_COST_FACTOR = 4;
+/**
+ * Partial summaries wait at least this many times as long as the last one took, so that they take
+ * at most a tenth of the main thread: a summary of 10 000 seeds takes 50–200 ms (the quantiles of
+ * every seed, the clouds crossing to JavaScript), and on two cores the main thread's time is taken
+ * from the workers (at 4, a fifth, a 10 000-seed Monte Carlo spent 20 % of its time summarising).
+ */
+const SUMMARY_COST_FACTOR = 9;
 /** Most workers in the pool. */
 export const MAX_WORKERS = 8;
 /** Milliseconds of main-thread work per animation frame when there are no workers. */
@@ -358,7 +363,7 @@ export class StudyRunner {
     run.merged += chunk.to - chunk.from;
   }
 
-  /** Summarises now if the last summary is old enough, else once the interval has passed (longer when summaries are slow, so that they take at most a fifth of the main thread); not again while no seed was merged since the last one (a chunk that waits for an earlier one adds none). */
+  /** Summarises now if the last summary is old enough, else once the interval has passed (longer when summaries are slow, so that they take at most a tenth of the main thread); not again while no seed was merged since the last one (a chunk that waits for an earlier one adds none). */
   scheduleSummary(run) {
     if (run.merged === 0 || run.timer || run.merged === run.summary?.seeds) return;
     const interval = Math.max(this.summaryIntervalMs, SUMMARY_COST_FACTOR * run.summaryMs);
