@@ -561,7 +561,11 @@ fn the_real_sweeps_mark_the_best_order_and_the_current_setting_at_their_x() {
         }
     }
     let caption: String = texts(figure("sweep-prefilter.svg")).into_iter().map(|t| t.content).collect::<Vec<_>>().join(" ");
-    assert!(caption.contains(&format!("of TLS+PF, M = {best}.")) && caption.contains(&format!("own value, M = {}.", s.prefilter.current)), "{caption}");
+    assert!(caption.contains(&format!("of TLS+PF (subsystem 1), M = {best}.")) && caption.contains(&format!("own value, M = {}.", s.prefilter.current)), "{caption}");
+    // The title states the setting the sweep ran at: the noise factor beside the swept M.
+    assert!(caption.starts_with(&format!("Sweep — the prefilter order M, at noise × {} ", s.prefilter.at)), "{caption}");
+    let noise: String = texts(figure("sweep-noise.svg")).into_iter().map(|t| t.content).collect::<Vec<_>>().join(" ");
+    assert!(noise.starts_with(&format!("Sweep — the noise level, at M = {} ", s.noise.at)), "{noise}");
     let c = from_studies::sweep_chart(&s.noise, 0, 0);
     let (svg, layout) = render_sweep(&c, (600, 360));
     assert!(layout.x.log && has_text(&svg, "0.1") && has_text(&svg, "1") && has_text(&svg, "10"));
