@@ -1,8 +1,8 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "ca0bca3c8d4eefbb",
-  stamp: "b6a4e8f159d5f733",
+  version: "617e90e147b52854",
+  stamp: "3fef2fc5ef9fb052",
   files: [
     ["www/app.js", "77d21997b23d2af1fe270530fbd8143d93318a9bbf85c39014134ffd24b1f475"],
     ["www/changes.js", "4da0fe5d51355734cfa4c228c31fddf0db7309e83dc065f895cbbe528b01b544"],
@@ -19,7 +19,7 @@ self.DDPP_PRECACHE = {
     ["www/icons/icon-192.png", "68d8b50753e0a71019c7e52849305bc7249de5817cfeb8c9a7259476278ba0ea"],
     ["www/icons/icon-512.png", "abe55e54b77db140b220e34a296bf9e40e6f13c26a1c1c4e790681c583fd6acb"],
     ["www/icons/icon.svg", "b3379aee91a5675969bb8774bac8c193c71d293bf29d32799c2914fb0c6cf7a5"],
-    ["www/index.html", "259b0f3070e4d8ae3dae004e0d31ac7654ab17c86332e96ff0f3097c7547ddf0"],
+    ["www/index.html", "ba9696d7e60831ffc0bd7d65c329efb926624baa27173a277dc77c36d84c45bb"],
     ["www/interact.js", "7cbd229cd578e5957e3526f3655aa017952067ce9fa0f33ae8f4d2b0e0334a75"],
     ["www/lesson.css", "758ab97d27503bfb5d50695454255a3965d82a2710eb1a4053a468b49cc49c55"],
     ["www/lessonplayer.js", "dad2fa76afcefe11f1cd070cda7d3a38e7f1ae64d4aa6bcc1e7ac0dca06f6a59"],
@@ -39,7 +39,7 @@ self.DDPP_PRECACHE = {
     ["www/plantrunner.js", "179e3a8be26e83e63c10850f2561d75e56364c2fcb3b8cedbafbd96c1884de7f"],
     ["www/plantworker.js", "354a755431997c45987546883b8b5f97a1fc3bb1b07534971f2cbc2d5a650754"],
     ["www/projector.js", "7495dda2ada0e41e2505246f61369ad871217a4c1e02ac8b0139fef8cd587bd2"],
-    ["www/protocol.js", "92c8a3911a79257d6559f3f6f50d0c8249af6b3669ebff0f3219648d692822e7"],
+    ["www/protocol.js", "3547f52b852871d70d30f87a06b64db7b3e46ef53b54c3613a6b5878d448ad2f"],
     ["www/quickbar.js", "1ccc7981ebef25a2c9a96ed811432ad0b1911362a1e1b3e42ac00a857dabc5a4"],
     ["www/reading.js", "76d74a3360b5290908d7c4b52f35b2704b98bda0b378dbcc5a9f1386a56a6b98"],
     ["www/report.js", "70f7713328468c2da70808e5b361e0494e03dc09f0dd0f7f7525554e5787eb49"],
@@ -53,9 +53,10 @@ self.DDPP_PRECACHE = {
     ["www/schema.js", "84c6503e825319ea51b6694ae29ea3c3a746503608a176ccd7621c1ae8dc2d0e"],
     ["www/scrollregions.js", "1012da17498918d5421828488268b1d19a44f22053faf9d9bc1809eed71a9e9f"],
     ["www/stale.js", "a54254bdf8be240fea087037366018e32f91a0082ce3a953283e80cd25895a6e"],
-    ["www/studies.js", "024cc192810fb7057e4a3ca6e528ad5c78e3ec329237cdadbce86a6a23cce5b9"],
-    ["www/studyui.js", "02776236b2896b239fecf1446f963560b6c9bf27b0330a77e7aa5b221dd82de1"],
-    ["www/style.css", "d6a0698b62f5240d5f19f69f800ba8657600b999b9aa1fdcfe181a00ec73c03f"],
+    ["www/studies.js", "5957240869bdb0edd550e18ee6af6dbce27bfa52249352b14447964fedffbb62"],
+    ["www/studyreading.js", "e5bacd11fbaf2967b449720e21d3b412ac83cd816bd9e8dfbf3db7201b1517a4"],
+    ["www/studyui.js", "0f3ef07d59c8255522538aea97b94349e1f2b2bd9bb45d92fdb3b6319ab41c1f"],
+    ["www/style.css", "f6da9b598c4cfd549264a28035dd31a0435f9919ee84b9c34c74a988dd198a71"],
     ["www/tablereading.js", "a0e5b23fb701bf44f757665d96b126485be173f466af38251eb10ff889338668"],
     ["www/tables.js", "b47c7c2893589d42abc0efc63a1f77ed7d6856244d826128470f04a9e19a76c6"],
     ["www/tabs.js", "95d6d27589523baa1c2e06bb14be79dd7e10b0925aff188fbd39b410e3d3785f"],
@@ -64,11 +65,11 @@ self.DDPP_PRECACHE = {
     ["www/urlstate.js", "3e745827a5fe7beb2efa28969e7eb5f2e399b4c82c1e01fc6b273ecdc8deb0d8"],
     ["www/wire.js", "1f5a9e2b7d5a1f565aa783d0c320f9e4b03674bc8a12a0a5a9f83715556ea9ab"],
     ["www/worker.js", "dd3a6775dd29838682b701dd91bb7e3c82b253accf25e4bdaf044e1b020405ee"],
-    ["pkg/ddpp.js", "6b6e2f8963cfcfda86c7044253cd8727024600c762c8504b78af823f9b6ce199"],
-    ["pkg/ddpp_bg.wasm", "d3b56a9967ce6b5027156640da62ad28333d733239226e31074f64931930f9ea"],
+    ["pkg/ddpp.js", "0365ad27281e9c00f5bca39dab651ce49d628ad3f3be4a345300d22e47309239"],
+    ["pkg/ddpp_bg.wasm", "f5200439bbd94a37ff4595103de8eaf2d6eab965535bad75221cb67171b2032c"],
   ],
   lazy: [
     ["pkg/ddpp_own.js", "218695917ce27332e611067a2d53b04c6008b7ad227f5666b86849cd590e3334"],
-    ["pkg/ddpp_own_bg.wasm", "395756cf72b162bfb5aaeef5b95ace39d9e53c2e4d5e52c727f39544a85e08c3"],
+    ["pkg/ddpp_own_bg.wasm", "2a0ba985ccbc1273561f0a9ecc38a07276e55c053db584bbdb68a03ed5474024"],
   ],
 };
