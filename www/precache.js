@@ -1,8 +1,8 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "617e90e147b52854",
-  stamp: "3fef2fc5ef9fb052",
+  version: "fa97c9cbff0f708f",
+  stamp: "7438aefda71c2a4f",
   files: [
     ["www/app.js", "77d21997b23d2af1fe270530fbd8143d93318a9bbf85c39014134ffd24b1f475"],
     ["www/changes.js", "4da0fe5d51355734cfa4c228c31fddf0db7309e83dc065f895cbbe528b01b544"],
@@ -66,10 +66,10 @@ self.DDPP_PRECACHE = {
     ["www/wire.js", "1f5a9e2b7d5a1f565aa783d0c320f9e4b03674bc8a12a0a5a9f83715556ea9ab"],
     ["www/worker.js", "dd3a6775dd29838682b701dd91bb7e3c82b253accf25e4bdaf044e1b020405ee"],
     ["pkg/ddpp.js", "0365ad27281e9c00f5bca39dab651ce49d628ad3f3be4a345300d22e47309239"],
-    ["pkg/ddpp_bg.wasm", "f5200439bbd94a37ff4595103de8eaf2d6eab965535bad75221cb67171b2032c"],
+    ["pkg/ddpp_bg.wasm", "bf53031192a929afc6c1e822fd27c53494e275e9fffd1709f1ec5360a66cd0d0"],
   ],
   lazy: [
     ["pkg/ddpp_own.js", "218695917ce27332e611067a2d53b04c6008b7ad227f5666b86849cd590e3334"],
-    ["pkg/ddpp_own_bg.wasm", "2a0ba985ccbc1273561f0a9ecc38a07276e55c053db584bbdb68a03ed5474024"],
+    ["pkg/ddpp_own_bg.wasm", "c4e31af4a88081b731d93ab1197dcf78eace9979ff22164fc52ca02e7e0efcb5"],
   ],
 };
