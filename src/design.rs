@@ -158,14 +158,18 @@ pub fn damped_pair(zeta: f64, wn: Option<f64>, settling: Option<f64>, period: f6
         }
         (None, None) => return Err(Error::invalid("damping.wn", "is missing: give ωn or the settling time")),
     };
+    let got = match settling.filter(|_| field == "damping.settling") {
+        Some(ts) => format!("got ts = {} s, so ωn = {}/(ζ·ts) = {} rad/s", Sig(ts, 4), Num(SETTLING_TIME_CONSTANTS), Sig(wn, 4)),
+        None => format!("got ωn = {}", Sig(wn, 4)),
+    };
     if !(wn.is_finite() && wn > 0.0) {
-        return Err(Error::invalid(field, format!("must give a positive finite ωn in rad/s (got ωn = {})", Num(wn))));
+        return Err(Error::invalid(field, format!("must give a positive finite ωn in rad/s ({got})")));
     }
     let nyquist = std::f64::consts::PI / period;
     let s = if zeta < 1.0 {
         let wd = wn * (1.0 - zeta * zeta).sqrt();
         if wd >= nyquist {
-            return Err(Error::invalid(field, format!("gives a damped frequency ωn√(1−ζ²) = {} rad/s at or above the Nyquist frequency π/T = {} rad/s (got ωn = {})", Sig(wd, 4), Sig(nyquist, 4), Sig(wn, 4))));
+            return Err(Error::invalid(field, format!("gives a damped frequency ωn√(1−ζ²) = {} rad/s at or above the Nyquist frequency π/T = {} rad/s ({got})", Sig(wd, 4), Sig(nyquist, 4))));
         }
         [C64::new(-zeta * wn, wd), C64::new(-zeta * wn, -wd)]
     } else {
@@ -176,7 +180,7 @@ pub fn damped_pair(zeta: f64, wn: Option<f64>, settling: Option<f64>, period: f6
     // the conjugate exactly, so that the pole list stays self-conjugate to the last bit
     let z = if zeta < 1.0 { [upper, upper.conj()] } else { [upper, (s[1] * period).exp()] };
     if upper.norm() >= 1.0 || upper.norm().is_nan() {
-        return Err(Error::invalid(field, format!("is too slow for T = {} s: |z| rounds to 1 (got ωn = {})", Num(period), Sig(wn, 4))));
+        return Err(Error::invalid(field, format!("is too slow for T = {} s: |z| rounds to 1 ({got})", Num(period))));
     }
     Ok(DampedPair { s, z, wn })
 }

@@ -167,7 +167,7 @@ pub fn sweep_summary<O: std::borrow::Borrow<Tally>>(config: &Config, axis: Sweep
                 Some(CurvePoint { label, id, subsystems })
             })
             .collect();
-        points.push(SweepPoint { value: x, curves, failed_runs: o.failed_runs.len() });
+        points.push(SweepPoint { value: x, curves, failed_runs: o.failed_runs().len() });
     }
     let current = match axis {
         SweepAxis::PrefilterOrder => config.solver.prefilter.order as f64,
@@ -176,7 +176,8 @@ pub fn sweep_summary<O: std::borrow::Borrow<Tally>>(config: &Config, axis: Sweep
     let seeds = outcomes.first().map(|o| o.borrow().seeds()).unwrap_or(0);
     let at = match axis {
         SweepAxis::PrefilterOrder => config.experiment.noise_scale,
-        SweepAxis::NoiseScale => config.solver.prefilter.selected_order() as f64,
+        // The +PF curves run at the configured order whether or not the selected solve uses it.
+        SweepAxis::NoiseScale => config.solver.prefilter.order as f64,
     };
     let mut result = SweepResult { axis, seeds, current, at, points, best: None };
     // The best prefilter order; along the noise level the smallest is trivially best, not marked.

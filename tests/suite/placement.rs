@@ -498,6 +498,8 @@ fn a_pole_pair_typed_as_damping_and_natural_frequency_maps_by_z_equals_exp_st() 
         // π/T = 31.4 rad/s: ωd = 40·√0.75 = 34.6 aliases
         (refused(0.5, Some(40.0), None), "damping.wn", "Nyquist"),
         (refused(0.5, None, None), "damping.wn", "missing"),
+        // a settling time that aliases is quoted as typed, with the ωn it gives: 4/(0.5·0.2) = 40
+        (refused(0.5, None, Some(0.2)), "damping.settling", "(got ts = 0.2 s, so ωn = 4/(ζ·ts) = 40 rad/s)"),
     ] {
         assert!(e.starts_with(field) && e.contains(value), "{e}");
     }
