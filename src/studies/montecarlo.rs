@@ -211,13 +211,13 @@ pub struct SolveSummary {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tally {
     /// The solves, in record order.
-    pub solves: Vec<SolveId>,
+    solves: Vec<SolveId>,
     /// Their labels.
-    pub labels: Vec<String>,
+    labels: Vec<String>,
     /// Poles per subsystem.
-    pub pole_counts: [usize; 2],
+    pole_counts: [usize; 2],
     /// Seeds whose whole run failed, with the reason.
-    pub failed_runs: Vec<(usize, String)>,
+    failed_runs: Vec<(usize, String)>,
     /// Seeds whose poles are kept.
     cloud_seeds: usize,
     /// Seeds taken in.
@@ -281,6 +281,21 @@ impl Tally {
     /// Seeds taken in.
     pub fn seeds(&self) -> usize {
         self.seeds
+    }
+
+    /// The solves, in record order.
+    pub fn solves(&self) -> &[SolveId] {
+        &self.solves
+    }
+
+    /// The solves' labels (`LS`, `TLS+PF`, `2-step`, …).
+    pub fn labels(&self) -> &[String] {
+        &self.labels
+    }
+
+    /// Seeds whose whole run failed, with the reason.
+    pub fn failed_runs(&self) -> &[(usize, String)] {
+        &self.failed_runs
     }
 
     /// Metric `k` of subsystem `sub` of solve `solve` for the seed at position `row`.
@@ -351,8 +366,12 @@ impl Rows {
         }
     }
 
-    /// Number `i` of row `row` (NaN beyond).
+    /// Number `i` of row `row` (NaN beyond the rows or past the row's width: never a number of
+    /// the next row).
     fn get(&self, row: usize, i: usize) -> f64 {
+        if i >= self.width {
+            return f64::NAN;
+        }
         self.blocks.get(row / Rows::BLOCK).and_then(|b| b.get((row % Rows::BLOCK) * self.width + i)).copied().unwrap_or(f64::NAN)
     }
 }

@@ -100,6 +100,22 @@ fn the_noise_sweep_is_logarithmic_and_errors_grow_with_the_noise() {
 }
 
 #[test]
+fn the_noise_sweep_states_the_order_its_prefilter_curves_ran_at_even_with_the_prefilter_off() {
+    // The +PF curves of a noise sweep use the configured order M; with the selected solve's
+    // prefilter off, "at M = 1" would misstate them.
+    let mut c = Config::default();
+    c.solver.prefilter.enabled = false;
+    c.solver.prefilter.order = 4;
+    let r = sweep_noise(&c, 0.5, 2.0, 2, 2, None).unwrap();
+    assert_eq!(r.at, 4.0);
+    // and the +PF curve is TLS after the order-4 prefilter: the same medians as a run at M = 4
+    let mut on = c.clone();
+    on.solver.prefilter.enabled = true;
+    let with = sweep_noise(&on, 0.5, 2.0, 2, 2, None).unwrap();
+    assert_eq!(r.curve("TLS+PF", 0, 0), with.curve("TLS+PF", 0, 0));
+}
+
+#[test]
 fn a_selected_estimator_beyond_the_paper_gets_its_own_sweep_curve() {
     let mut c = Config::default();
     c.solver.method = ddpp::solver::Method::Bcls;
@@ -203,4 +219,80 @@ fn a_tally_taken_in_chunks_equals_the_whole_record_and_keeps_only_the_clouds_pol
     let mut other = run_seeds(&Config::default(), Vary::Noise, 0..1).unwrap();
     other.solves.reverse();
     assert!(lean.add(&other).is_err());
+}
+
+#[test]
+fn a_tally_of_600_hand_built_seeds_across_its_block_edges_has_the_quantiles_the_values_give() {
+    use ddpp::studies::{run_seeds, Tally, Vary};
+    // The shape (solves, labels, pole counts) of a real record; the numbers are built here so
+    // that every quantile is known in closed form. For each column c, row r holds
+    // (37 r + 11 c) mod 600: over 600 rows a permutation of 0 … 599 (37 and 600 are coprime), so
+    // min 0, max 599 and the percentile q at q·599 exactly.
+    let shape = run_seeds(&Config::default(), Vary::Noise, 0..1).unwrap();
+    let (n, pc) = (shape.solves.len(), shape.pole_counts);
+    let width = shape.record_width();
+    let rows = 600usize;
+    let metric_col = |solve: usize, sub: usize, k: usize| solve * 10 + sub * 5 + k;
+    let pole_col = |solve: usize, sub: usize, p: usize| 10 * n + solve * 2 * (pc[0] + pc[1]) + if sub == 0 { 0 } else { 2 * pc[0] } + 2 * p;
+    let value = |r: usize, c: usize| ((37 * r + 11 * c) % rows) as f64;
+    let record = |r: usize| -> Vec<f64> {
+        let mut x: Vec<f64> = (0..width).map(|c| if c < 10 * n { value(r, c) } else { 0.0 }).collect();
+        // solve 0, subsystem 1, metric 0 fails on every 100th seed
+        if r % 100 == 0 {
+            x[metric_col(0, 0, 0)] = f64::NAN;
+        }
+        // poles: [r/1000, p/10] everywhere (|z| < 1), but solve 0's subsystem-1 first pole at 1.1
+        // on every third seed (unstable)
+        for solve in 0..n {
+            for sub in 0..2 {
+                for p in 0..pc[sub] {
+                    let c = pole_col(solve, sub, p);
+                    x[c] = if solve == 0 && sub == 0 && p == 0 && r % 3 == 0 { 1.1 } else { r as f64 / 1000.0 };
+                    x[c + 1] = p as f64 / 10.0;
+                }
+            }
+        }
+        x
+    };
+    let chunk = |range: std::ops::Range<usize>| ddpp::studies::Outcomes {
+        solves: shape.solves.clone(),
+        labels: shape.labels.clone(),
+        pole_counts: pc,
+        indices: range.clone().collect(),
+        failed_runs: Vec::new(),
+        data: range.flat_map(record).collect(),
+    };
+    // chunks whose edges are not the tally's 256-row block edges
+    let mut t = Tally::empty(&chunk(0..0), 300);
+    for r in [0..100, 100..250, 250..300, 300..513, 513..600] {
+        t.add(&chunk(r)).unwrap();
+    }
+    assert_eq!(t.seeds(), rows);
+    let summaries = t.summaries();
+    assert_eq!(summaries.len(), n);
+    let q = |p: f64| p * 599.0;
+    for (si, s) in summaries.iter().enumerate() {
+        for sub in 0..2 {
+            let x = &s.subsystems[sub];
+            for k in 0..5 {
+                let got = x.metrics[k].as_ref().unwrap();
+                if (si, sub, k) == (0, 0, 0) {
+                    // 6 seeds failed: the 594 values left, counted as failures
+                    assert_eq!((got.n, x.failures), (594, 6));
+                    continue;
+                }
+                assert_eq!(got.n, rows);
+                for (name, have, want) in [("min", got.min, 0.0), ("p10", got.p10, q(0.1)), ("p25", got.p25, q(0.25)), ("median", got.median, q(0.5)), ("p75", got.p75, q(0.75)), ("p90", got.p90, q(0.9)), ("max", got.max, 599.0)] {
+                    assert!((have - want).abs() < 1e-9, "solve {si} sub {sub} metric {k} {name}: {have} vs {want}");
+                }
+            }
+            // the cloud: the first 300 seeds' poles in seed order, nothing after
+            let want: Vec<[f64; 2]> = (0..300)
+                .flat_map(|r| (0..pc[sub]).map(move |p| if si == 0 && sub == 0 && p == 0 && r % 3 == 0 { [1.1, 0.0] } else { [r as f64 / 1000.0, p as f64 / 10.0] }))
+                .collect();
+            assert_eq!(x.cloud, want, "solve {si} sub {sub}");
+            // the unstable seeds are counted over all 600, not the cloud's 300
+            assert_eq!(x.unstable, if si == 0 && sub == 0 { 200 } else { 0 }, "solve {si} sub {sub}");
+        }
+    }
 }
