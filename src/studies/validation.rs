@@ -10,7 +10,7 @@ use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use crate::config::Config;
-use crate::design::place_multi;
+use crate::design::{place_multi, spectral_radius};
 use crate::error::{Error, Result};
 use crate::experiment::{models, RunResult, Series};
 use crate::integrator::{Integrator, Propagator};
@@ -102,8 +102,9 @@ pub struct Verdict {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub late_peak_deg: Option<f64>,
     /// The θb predicted by the model the gain was designed on ([`ValidationRun::theta_b_predicted`])
-    /// stays finite and within the fall bound over the whole horizon: "the model says it is
-    /// fine". With `stays_up` false: the model says it is fine, the robot falls.
+    /// stays finite and within the fall bound over the whole horizon, and that model's closed
+    /// loop is stable (spectral radius below 1): "the model says it is fine". With `stays_up`
+    /// false: the model says it is fine, the robot falls.
     pub model_stays_up: bool,
 }
 
@@ -193,6 +194,16 @@ pub fn model_reading(v: &Verdict) -> &'static str {
         (false, false) => "the model predicts the fall too",
         (false, true) => "the model predicts a fall, the robot stays up",
     }
+}
+
+/// Whether the model's closed loop `a + b f` (subsystem 1) is stable, spectral radius below 1:
+/// a prediction that stays within the bound over the horizon but grows after it is not "fine".
+/// A failed eigenvalue check counts as not stable (the page then does not say "fine").
+fn model_settles(a: &DMatrix<f64>, b: &DMatrix<f64>, f: &DMatrix<f64>) -> bool {
+    if a.shape() != (4, 4) || b.nrows() != 4 || b.ncols() != f.nrows() || f.ncols() != 4 {
+        return false;
+    }
+    spectral_radius(&(a + b * f)).is_ok_and(|r| r < 1.0)
 }
 
 /// Whether a predicted θb (rad) stays finite and within `bound` for `horizon_samples` samples.
@@ -414,11 +425,11 @@ impl ValidationPlan {
         let mut verdict = verdict(&theta_b, self.h, theta0, bound, self.samples);
         let truth = &self.models.truth[0];
         let theta_b_linear = linear_theta_b(&truth.a, &truth.b, &g.gains, self.x0(), self.samples);
-        let theta_b_predicted = match &g.design {
-            Some((a, b)) => linear_theta_b(a, b, &g.gains, self.x0(), self.samples),
-            None => theta_b_linear.clone(),
+        let (theta_b_predicted, model_stable) = match &g.design {
+            Some((a, b)) => (linear_theta_b(a, b, &g.gains, self.x0(), self.samples), model_settles(a, b, &g.gains[0])),
+            None => (theta_b_linear.clone(), model_settles(&truth.a, &truth.b, &g.gains[0])),
         };
-        verdict.model_stays_up = within(&theta_b_predicted, bound, self.samples);
+        verdict.model_stays_up = model_stable && within(&theta_b_predicted, bound, self.samples);
         ValidationRun { label: computed.label, kind: computed.kind, gains: computed.gains, states: Series { width: 6, data: computed.states }, theta_b_linear, theta_b_predicted, verdict }
     }
 
@@ -569,5 +580,24 @@ mod tests {
         let falls = [0.1, 0.2, 0.4, 0.8];
         let v = verdict(&falls, h, t0, 0.5, 99);
         assert!(!v.stays_up && (v.fall_time.unwrap() - 0.3).abs() < 1e-12 && v.settling_time.is_none());
+    }
+
+    #[test]
+    fn a_model_whose_prediction_stays_in_bound_but_grows_is_not_fine() {
+        // θb's mode at 1.0005 per sample: 500 samples from 5° reach 5°·1.0005^500 = 6.4°, inside
+        // a 30° bound, yet the model's closed loop is unstable.
+        let f = DMatrix::zeros(1, 4);
+        let b = DMatrix::zeros(4, 1);
+        let slow = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![0.5, 1.0005, 0.5, 0.5]));
+        let x0 = [0.0, 5f64.to_radians(), 0.0, 0.0, 0.0, 0.0];
+        let predicted = linear_theta_b(&slow, &b, &[f.clone(), DMatrix::zeros(1, 2)], x0, 500);
+        let last = predicted.last().copied().unwrap_or(f64::NAN);
+        assert!((last - 5f64.to_radians() * 1.0005f64.powi(500)).abs() < 1e-12, "{last}");
+        assert!(within(&predicted, 30f64.to_radians(), 500));
+        assert!(!model_settles(&slow, &b, &f));
+        // the same mode at 0.9995 is stable, and a mis-sized model is never "fine"
+        let stable = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![0.5, 0.9995, 0.5, 0.5]));
+        assert!(model_settles(&stable, &b, &f));
+        assert!(!model_settles(&DMatrix::zeros(3, 3), &b, &f));
     }
 }
