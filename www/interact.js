@@ -133,12 +133,10 @@ export function attachPoleInteraction(canvas, sub, host) {
     canvas.setPointerCapture?.(e.pointerId);
     const poles = host.poles(sub);
     // the start list: a split pole's partner returns there when the pair closes again. The pole
-    // follows the pointer's movement from here (not its place on the canvas), so that a layout
-    // change above the map during the drag (a warning line appearing) does not move it.
-    const d = drawn.get(canvas);
-    const [gx, gy] = toPixel(d.layout, poles[best][0], poles[best][1]);
-    const [px, py] = devicePoint(canvas, e, d.dpr);
-    drag = { index: best, partner: partnerOf(poles, best), split: splitPartnerOf(poles, best), start: poles, from: [e.clientX, e.clientY], offset: [gx - px, gy - py], at: [px, py] };
+    // moves from where it was by the pointer's movement, read in data units through the map as
+    // drawn at each move: a layout change during the drag (a warning line above the map, a
+    // legend entry inside it that shifts the plot area) then moves neither the pole nor the axis.
+    drag = { index: best, partner: partnerOf(poles, best), split: splitPartnerOf(poles, best), start: poles, from: [e.clientX, e.clientY] };
     cursor(true, true);
     host.select(sub, best);
   });
@@ -146,10 +144,12 @@ export function attachPoleInteraction(canvas, sub, host) {
     if (!drag) return void cursor(poleAt(e) >= 0, false);
     const d = drawn.get(canvas);
     if (!d) return;
-    const px = drag.at[0] + (e.clientX - drag.from[0]) * d.dpr + drag.offset[0];
-    const py = drag.at[1] + (e.clientY - drag.from[1]) * d.dpr + drag.offset[1];
-    const z = toData(d.layout, px, py);
-    const snap = Math.abs(toData(d.layout, px, py + SNAP_PX * d.dpr)[1] - z[1]);
+    // toData is affine: the difference of two points is the movement in data units.
+    const origin = toData(d.layout, 0, 0);
+    const moved = toData(d.layout, (e.clientX - drag.from[0]) * d.dpr, (e.clientY - drag.from[1]) * d.dpr);
+    const [re0, im0] = drag.start[drag.index];
+    const z = [re0 + moved[0] - origin[0], im0 + moved[1] - origin[1]];
+    const snap = Math.abs(toData(d.layout, 0, SNAP_PX * d.dpr)[1] - origin[1]);
     host.apply(sub, movePole(drag.start, drag.index, drag.partner, z, snap, drag.split));
   });
   const end = (e) => {
