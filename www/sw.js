@@ -139,7 +139,7 @@ async function windowsInScope() {
 }
 
 /** How long a window that is going away may still be listed (a reload's outgoing document, a tab just closed). */
-const SETTLE_MS = 2000;
+const SETTLE_MS = 5000;
 
 /**
  * The number of windows of this scope once the ones going away are gone: counted again every
