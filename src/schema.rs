@@ -40,6 +40,7 @@ pub fn table2_label(symbol: &str, sub: usize) -> String {
 ///   table2:     [{sub, key, paper, label}]            Table 2's ten rows (key: of a result's metrics,
 ///                                                     paper: of paperTable())
 ///   estimators: [{name, label}]                       every method
+///   paperEstimators: [label]                          the estimators of the paper (LS, TLS)
 ///   panels:     [name]                                what an embedded page may show
 ///   lesson:     {maxBytes}                            the largest lesson file
 ///   studies:    {maxSeeds, maxValues, maxSweepRuns, maxNoiseSteps, maxSeedIndex, vary: [..], axes: [..],
@@ -103,6 +104,8 @@ pub fn schema_json() -> String {
         w.close('}');
     }
     w.close(']');
+    let paper: Vec<&str> = crate::solver::METHODS.iter().filter(|m| m.in_paper()).map(|m| m.label()).collect();
+    w.texts("paperEstimators", &paper);
     w.texts("panels", &crate::urlstate::EMBED_PANELS);
     w.key("lesson");
     w.open('{');

@@ -298,7 +298,7 @@ export function misledWords(v) {
   const misled = v.runs.filter((r) => r.verdict.modelStaysUp && !r.verdict.staysUp).map((r) => r.label);
   if (!misled.length) return '';
   const one = misled.length === 1;
-  return `${misled.join(', ')}: the model says it is fine, the robot falls. The model ${one ? 'the gain was' : 'each gain was'} designed on predicts θb within ±${v.settings.boundDeg}° for the whole horizon (dashed); the nonlinear robot under the same gain passes the bound.`;
+  return `${misled.join(', ')}: the model says it is fine, the robot falls. The model ${one ? 'the gain was' : 'each gain was'} designed on predicts θb within ±${v.settings.boundDeg}° for the whole horizon (dashed for the run chosen under "Its model's prediction"); the nonlinear robot under the same gain passes the bound.`;
 }
 
 function renderTable() {

@@ -104,15 +104,19 @@ export function monteCarloReading(summary, k = 0) {
       continue;
     }
     const best = ranked[0];
-    say(`Subsystem ${sub + 1}: over the ${n} seeds, the smallest median ${name} (${metricWhat(k)}) is ${best.label}'s, ${num(best.q.median)}${ranked.length > 1 ? `; the largest is ${ranked.at(-1).label}'s, ${num(ranked.at(-1).q.median)}` : ''}.`);
+    // A median is over the seeds where that solve succeeded: say so when some failed.
+    const of = (s) => (s.q.n < n ? ` (over the ${s.q.n} of ${n} seeds where it succeeded)` : '');
+    say(`Subsystem ${sub + 1}: over the ${n} seeds, the smallest median ${name} (${metricWhat(k)}) is ${best.label}'s, ${num(best.q.median)}${of(best)}${ranked.length > 1 ? `; the largest is ${ranked.at(-1).label}'s, ${num(ranked.at(-1).q.median)}${of(ranked.at(-1))}` : ''}.`);
     const tls = quantilesOf(summary, 'TLS', sub, k);
     const ls = quantilesOf(summary, 'LS', sub, k);
-    if (tls && ls) {
-      const [winner, loser, w, l] = tls.median <= ls.median ? ['TLS', 'LS', tls, ls] : ['LS', 'TLS', ls, tls];
+    if (tls && ls && tls.median === ls.median) {
+      say(`TLS and LS have the same median ${name}, ${num(tls.median)}.`);
+    } else if (tls && ls) {
+      const [winner, loser, w, l] = tls.median < ls.median ? ['TLS', 'LS', tls, ls] : ['LS', 'TLS', ls, tls];
       const apart = w.p90 < l.p10;
       say(apart
         ? `${winner} beats ${loser} over the seeds: its median ${name} is ${num(w.median)} against ${num(l.median)} (${ratio(w.median, l.median)} smaller), and its 10–90 % band (${num(w.p10)} … ${num(w.p90)}) lies wholly below ${loser}'s (${num(l.p10)} … ${num(l.p90)}).`
-        : `${winner}'s median ${name} is below ${loser}'s (${num(w.median)} against ${num(l.median)}), but their 10–90 % bands overlap (${num(w.p10)} … ${num(w.p90)} and ${num(l.p10)} … ${num(l.p90)}): for some seeds ${loser} does better.`);
+        : `${winner}'s median ${name} is below ${loser}'s (${num(w.median)} against ${num(l.median)}), but their 10–90 % bands overlap (${num(w.p10)} … ${num(w.p90)} and ${num(l.p10)} … ${num(l.p90)}): the spreads over the seeds are not apart.`);
     }
     const pf = quantilesOf(summary, 'TLS+PF', sub, k);
     const two = quantilesOf(summary, '2-step', sub, k);
@@ -185,7 +189,7 @@ export function sweepReading(summary, setting) {
         out.push(`${head}.`);
       }
       const own = values.indexOf(setting?.order);
-      if (own >= 0 && own !== at && pf[own] !== null && pf[at] > 0) {
+      if (setting?.prefilter && own >= 0 && own !== at && pf[own] !== null && pf[at] > 0) {
         out.push(`The setting's M = ${setting.order} gives ${num(pf[own])} on subsystem ${sub + 1}, ${num(pf[own] / pf[at])}× the best.`);
       }
     }

@@ -488,7 +488,7 @@ function refresh() {
     const status = byId(name === 'montecarlo' ? 'mc-status' : 'sweep-status');
     // Figures and tables of an earlier setting are dimmed (the status line says why).
     const earlier = Boolean(study.summary) && !sameConfig(study.config, config);
-    for (const e of byId(name === 'montecarlo' ? 'card-montecarlo' : 'card-sweep').querySelectorAll('.plots, .scroll')) {
+    for (const e of byId(name === 'montecarlo' ? 'card-montecarlo' : 'card-sweep').querySelectorAll('.plots, .scroll, .study-reading')) {
       if (e.classList.contains('stale') !== earlier) e.classList.toggle('stale', earlier);
     }
     if (!study.summary || runner.busy) continue;

@@ -14,9 +14,9 @@ function list(items) {
   return items.length > 1 ? `${items.slice(0, -1).join(', ')} and ${items.at(-1)}` : items[0] ?? '';
 }
 
-/** How much larger `worse` is than `best`, in words ("3.2 times", "about the same as"). */
+/** How much larger `worse` is than `best`, in words: "3.2 times", null within 5 % (about the same), '' when no ratio applies (best 0). */
 function factor(best, worse) {
-  if (!(best > 0) || !Number.isFinite(worse / best)) return null;
+  if (!(best > 0) || !Number.isFinite(worse / best)) return '';
   const r = worse / best;
   return r < 1.05 ? null : `${r < 10 ? r.toFixed(1) : Math.round(r)} times`;
 }
@@ -36,10 +36,11 @@ function poleErrorSentence(result, sub) {
   if (tied.length > 1) text = `Subsystem ${sub + 1}: ${list(tied)} share the smallest ${row.label}, ${fmt(best.value)}.`;
   else {
     const by = next ? factor(best.value, next.value) : null;
-    const than = next ? (by ? `; the next, ${next.label}, is ${by} larger (${fmt(next.value)})` : `, about the same as ${next.label} (${fmt(next.value)})`) : '';
+    const than = !next ? '' : by ? `; the next, ${next.label}, is ${by} larger (${fmt(next.value)})`
+      : by === '' ? `; the next, ${next.label}, is larger (${fmt(next.value)})` : `, about the same as ${next.label} (${fmt(next.value)})`;
     text = `Subsystem ${sub + 1}: ${best.label} has the smallest ${row.label}, ${fmt(best.value)}${than}.`;
   }
-  const paper = values.filter((v) => !isTwoStep(v.label));
+  const paper = values.filter((v) => schema().paperEstimators.includes(v.label.replace(/\+PF$/, '')));
   if (isTwoStep(best.label) && paper.length) text += ` Of the paper's estimators, ${paper[0].label} comes closest (${fmt(paper[0].value)}).`;
   // What the prefilter does to TLS here: the +PF column against the raw one.
   const raw = values.find((v) => v.label === 'TLS');

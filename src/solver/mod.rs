@@ -82,6 +82,12 @@ pub enum Method {
 pub const METHODS: [Method; 7] = [Method::Ls, Method::Tls, Method::Bcls, Method::Mixed, Method::Wtls, Method::Iv, Method::TwoStep];
 
 impl Method {
+    /// Whether the paper's method uses this estimator (LS and TLS, eqs. (26)-(30)); the others
+    /// are this tool's additions or, for the 2-step, the conventional baseline it contrasts with.
+    pub fn in_paper(self) -> bool {
+        matches!(self, Method::Ls | Method::Tls)
+    }
+
     /// Short label: `LS`, `TLS`, `2-step`, `BC-LS`, `Mixed`, `W-TLS` or `IV`.
     pub fn label(self) -> &'static str {
         match self {

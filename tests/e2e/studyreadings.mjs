@@ -67,6 +67,19 @@ export async function runStudyReadings(browser, url) {
       const verdict = pf.median < two.median ? 'wins' : pf.median > two.median ? 'loses' : 'ties';
       assert(base && base.includes(`TLS+PF, which ${verdict} on subsystem ${sub + 1}`) && near(numberAfter(base, `its median ${name} is `), two.median), `"${base}" (TLS+PF ${pf.median}, 2-step ${two.median})`);
     }
+    // The reading is of the setting it ran at: another setting dims it with the figures, and
+    // the setting it ran at undims it again.
+    const dimmed = () => page.$eval('#mc-reading-box', (b) => ({ cls: b.classList.contains('stale'), opacity: Number(getComputedStyle(b).opacity) }));
+    assert(!(await dimmed()).cls, 'the reading is dimmed for the setting it ran at');
+    let k = await renderCount(page);
+    await setValue(page, '#noise-scale', '9');
+    await waitForRender(page, k);
+    await until(page, () => document.getElementById('mc-reading-box').classList.contains('stale'));
+    assert((await dimmed()).opacity < 1, `the stale reading is not dimmed: ${JSON.stringify(await dimmed())}`);
+    k = await renderCount(page);
+    await setValue(page, '#noise-scale', '10');
+    await waitForRender(page, k);
+    await until(page, () => !document.getElementById('mc-reading-box').classList.contains('stale'));
   });
 
   await check('readings: a prefilter sweep at noise × 10 names the best M per subsystem from its medians, says whether the prefilter helps, and states its setting in the heading, status, "Best" and exports', async () => {

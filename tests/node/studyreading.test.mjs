@@ -31,6 +31,17 @@ test('the Monte Carlo reading names the smallest median, TLS against LS with the
   assert.equal(metricLabel(4, 1), 'ΔG2');
 });
 
+test('the Monte Carlo reading says when TLS and LS tie, and over how many seeds a median is when some solves failed', () => {
+  const failedSome = { ...q(0.05), n: 7 };
+  const summary = { seeds: 10, solves: [solve('LS', q(0.3), q(0.5)), solve('TLS', q(0.3), q(0.4)), solve('TLS+PF', failedSome, q(0.6)), solve('2-step', q(0.08), q(0.4))] };
+  const r = monteCarloReading(summary, 0);
+  const of = (sub) => r.filter((x) => x.sub === sub).map((x) => x.text);
+  assert.match(of(0)[0], /is TLS\+PF's, 0\.0500 \(over the 7 of 10 seeds where it succeeded\); the largest is T?LS's, 0\.300\.$/);
+  assert.ok(of(0).includes('TLS and LS have the same median δλ(Ad1), 0.300.'), of(0).join(' | '));
+  assert.ok(!of(0).some((t) => /^T?LS (beats|'s median)/.test(t) || /^T?LS's median/.test(t)), of(0).join(' | '));
+  assert.ok(!of(1)[0].includes('seeds where it succeeded'), of(1)[0]);
+});
+
 /** A prefilter-sweep summary: TLS+PF's δλ(Ad1) medians per M (and TLS's, constant), subsystem 2 the same scaled. */
 function sweep(pf, tls, best) {
   return {
@@ -40,10 +51,13 @@ function sweep(pf, tls, best) {
 }
 
 test('the sweep reading says best M = 1 means the prefilter hurts, and when it helps by how much', () => {
-  const hurts = sweepReading(sweep([0.2, 0.3, 0.4], 0.2, 1), { noiseScale: 10, order: 2 });
+  const hurts = sweepReading(sweep([0.2, 0.3, 0.4], 0.2, 1), { noiseScale: 10, order: 2, prefilter: true });
   assert.ok(hurts[0].startsWith('Subsystem 1: the smallest median δλ(Ad1) of TLS+PF is at M = 1 (0.200): best M = 1 means the prefilter hurts at this noise (noise × 10)'), hurts[0]);
   assert.equal(hurts[1], "The setting's M = 2 gives 0.300 on subsystem 1, 1.50× the best.");
-  const helps = sweepReading(sweep([0.2, 0.05, 0.1], 0.2, 2), { noiseScale: 1, order: 2 });
+  // With the prefilter off the setting has no M of its own: no sentence about it.
+  const off = sweepReading(sweep([0.2, 0.3, 0.4], 0.2, 1), { noiseScale: 10, order: 2, prefilter: false });
+  assert.ok(off.length === 2 && off.every((t) => !t.startsWith("The setting's M")), off.join(' | '));
+  const helps = sweepReading(sweep([0.2, 0.05, 0.1], 0.2, 2), { noiseScale: 1, order: 2, prefilter: true });
   assert.ok(helps[0].endsWith('against 0.200 for TLS without a prefilter (M = 1): the prefilter helps at this noise (noise × 1), 4.00× smaller.'), helps[0]);
   assert.equal(helps.length, 2, 'the setting is at the best M: no sentence about it');
   assert.equal(bestWords({ best: 2, seeds: 20 }), 'Best prefilter order for subsystem 1: M = 2, the smallest median δλ(Ad1) (achieved-pole error) of TLS+PF over 20 seeds per point.');
