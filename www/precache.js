@@ -1,8 +1,8 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "fa97c9cbff0f708f",
-  stamp: "7438aefda71c2a4f",
+  version: "cb437cae78144e27",
+  stamp: "240d98b65082e8de",
   files: [
     ["www/app.js", "77d21997b23d2af1fe270530fbd8143d93318a9bbf85c39014134ffd24b1f475"],
     ["www/changes.js", "4da0fe5d51355734cfa4c228c31fddf0db7309e83dc065f895cbbe528b01b544"],
@@ -20,7 +20,7 @@ self.DDPP_PRECACHE = {
     ["www/icons/icon-512.png", "abe55e54b77db140b220e34a296bf9e40e6f13c26a1c1c4e790681c583fd6acb"],
     ["www/icons/icon.svg", "b3379aee91a5675969bb8774bac8c193c71d293bf29d32799c2914fb0c6cf7a5"],
     ["www/index.html", "ba9696d7e60831ffc0bd7d65c329efb926624baa27173a277dc77c36d84c45bb"],
-    ["www/interact.js", "7cbd229cd578e5957e3526f3655aa017952067ce9fa0f33ae8f4d2b0e0334a75"],
+    ["www/interact.js", "89bcb96080e416412de0fa1572fd2dae67bc34e0c5a94afe88cd9d15b3db8d9e"],
     ["www/lesson.css", "758ab97d27503bfb5d50695454255a3965d82a2710eb1a4053a468b49cc49c55"],
     ["www/lessonplayer.js", "dad2fa76afcefe11f1cd070cda7d3a38e7f1ae64d4aa6bcc1e7ac0dca06f6a59"],
     ["www/lessons/example.json", "8cc91b13107ae861ca15a6695d61748faf0cb5b5c7ddc7f1dde2fbbe688617d7"],
@@ -34,7 +34,7 @@ self.DDPP_PRECACHE = {
     ["www/ownrunner.js", "7f6471750e5108c44efd382581128fbb4fa2a5a284638a48c8ec696db3af8337"],
     ["www/ownworker.js", "d872ecfc3e2c77eb0be50f0ca5b2f3b2ac41205f497b444e4e0e02b2a59b0054"],
     ["www/paths.js", "479727947eda43fbffea2d438187fd9197b3f35185da6a8243217d7c1d254145"],
-    ["www/plant.js", "818df33be9a6af34fff1b8c15e481d9e078d5842a44f4070858388064de2e71a"],
+    ["www/plant.js", "db241654925ff0b3ccf123bdd32c9451d8a33d0cbb9d7553cca5a30c59f002bc"],
     ["www/plantprotocol.js", "cf9671e5dec1a08337f5fa38acb3447991f1db44a13d6b085de88b8853ee8bb1"],
     ["www/plantrunner.js", "179e3a8be26e83e63c10850f2561d75e56364c2fcb3b8cedbafbd96c1884de7f"],
     ["www/plantworker.js", "354a755431997c45987546883b8b5f97a1fc3bb1b07534971f2cbc2d5a650754"],
@@ -54,10 +54,10 @@ self.DDPP_PRECACHE = {
     ["www/scrollregions.js", "1012da17498918d5421828488268b1d19a44f22053faf9d9bc1809eed71a9e9f"],
     ["www/stale.js", "a54254bdf8be240fea087037366018e32f91a0082ce3a953283e80cd25895a6e"],
     ["www/studies.js", "5957240869bdb0edd550e18ee6af6dbce27bfa52249352b14447964fedffbb62"],
-    ["www/studyreading.js", "e5bacd11fbaf2967b449720e21d3b412ac83cd816bd9e8dfbf3db7201b1517a4"],
-    ["www/studyui.js", "0f3ef07d59c8255522538aea97b94349e1f2b2bd9bb45d92fdb3b6319ab41c1f"],
+    ["www/studyreading.js", "504f7a8bded58f9dc8520904b4df2702c581ab75788cc94069ad499047aa5975"],
+    ["www/studyui.js", "05cb53bedcde5c975c0c62cbb491dc01b9f65f5ce23873b4ad9c605dc766ad83"],
     ["www/style.css", "f6da9b598c4cfd549264a28035dd31a0435f9919ee84b9c34c74a988dd198a71"],
-    ["www/tablereading.js", "a0e5b23fb701bf44f757665d96b126485be173f466af38251eb10ff889338668"],
+    ["www/tablereading.js", "02f48038b9b77723c8ec56e49a9d02e57d694f9b67af321e5362134fc61a5a85"],
     ["www/tables.js", "b47c7c2893589d42abc0efc63a1f77ed7d6856244d826128470f04a9e19a76c6"],
     ["www/tabs.js", "95d6d27589523baa1c2e06bb14be79dd7e10b0925aff188fbd39b410e3d3785f"],
     ["www/testhooks.js", "d743cae958e4c02c1cc29bd8e16c7c01ff53b3a87bf0472e70c8b5ee0d6d3ca6"],
@@ -66,10 +66,10 @@ self.DDPP_PRECACHE = {
     ["www/wire.js", "1f5a9e2b7d5a1f565aa783d0c320f9e4b03674bc8a12a0a5a9f83715556ea9ab"],
     ["www/worker.js", "dd3a6775dd29838682b701dd91bb7e3c82b253accf25e4bdaf044e1b020405ee"],
     ["pkg/ddpp.js", "0365ad27281e9c00f5bca39dab651ce49d628ad3f3be4a345300d22e47309239"],
-    ["pkg/ddpp_bg.wasm", "bf53031192a929afc6c1e822fd27c53494e275e9fffd1709f1ec5360a66cd0d0"],
+    ["pkg/ddpp_bg.wasm", "362db249662f5a31185d48e7c2dca6816d430ecf3b40e0f457664c0b2d0b6800"],
   ],
   lazy: [
     ["pkg/ddpp_own.js", "218695917ce27332e611067a2d53b04c6008b7ad227f5666b86849cd590e3334"],
-    ["pkg/ddpp_own_bg.wasm", "c4e31af4a88081b731d93ab1197dcf78eace9979ff22164fc52ca02e7e0efcb5"],
+    ["pkg/ddpp_own_bg.wasm", "a34d4a23ba80b726f508f26e0e8d3fd1b10034627f4a2af7c1fef07c8ab0c254"],
   ],
 };
