@@ -287,7 +287,29 @@ fn at_ten_times_the_noise_the_model_says_it_is_fine_and_the_robot_falls() {
     let v = validate_gains(&c, &r, &ValidationSettings::default()).unwrap();
     let misled: Vec<&str> = v.runs.iter().filter(|r| r.verdict.model_stays_up && !r.verdict.stays_up).map(|r| r.label.as_str()).collect();
     assert!(!misled.is_empty(), "some identified gain falls while its model says it is fine");
+    let bound = ValidationSettings::default().bound_deg.to_radians();
+    let horizon = v.time.len();
+    let sub1 = &r.subsystems[0];
     for run in &v.runs {
+        // What the robot did, from its trajectory: every sample of the horizon there (no stop at
+        // a fall) with |θb| within the bound.
+        let theta_b: Vec<f64> = run.states.data.chunks(6).map(|x| x[1]).collect();
+        let robot_up = theta_b.len() == horizon && theta_b.iter().all(|t| t.abs() <= bound);
+        assert_eq!(run.verdict.stays_up, robot_up, "{}", run.label);
+        // What an identified gain's model says, recomputed from (Â1, B̂1, F1) here: its closed
+        // loop has the desired poles (inside the unit circle), so "fine" is a bounded prediction.
+        if run.kind == GainKind::Identified {
+            let solve = sub1.solves.iter().find(|s| s.label == run.label).and_then(|s| s.outcome.as_ref()).expect("the solve");
+            let mut x = [0.0, ValidationSettings::default().tilt_deg.to_radians(), 0.0, 0.0];
+            let mut fine = x[1].abs() <= bound;
+            for _ in 1..horizon {
+                let u: f64 = (0..4).map(|j| solve.f[0][j] * x[j]).sum();
+                let next: Vec<f64> = (0..4).map(|i| (0..4).map(|j| solve.a[i][j] * x[j]).sum::<f64>() + solve.b[i][0] * u).collect();
+                x.copy_from_slice(&next);
+                fine &= x[1].is_finite() && x[1].abs() <= bound;
+            }
+            assert_eq!(run.verdict.model_stays_up, fine, "{}", run.label);
+        }
         let want = match (run.verdict.model_stays_up, run.verdict.stays_up) {
             (true, false) => "the model says it is fine, the robot falls",
             (true, true) => "the model says it is fine, and the robot stays up",
