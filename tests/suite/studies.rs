@@ -238,16 +238,16 @@ fn a_tally_of_600_hand_built_seeds_across_its_block_edges_has_the_quantiles_the_
     let record = |r: usize| -> Vec<f64> {
         let mut x: Vec<f64> = (0..width).map(|c| if c < 10 * n { value(r, c) } else { 0.0 }).collect();
         // solve 0, subsystem 1, metric 0 fails on every 100th seed
-        if r % 100 == 0 {
+        if r.is_multiple_of(100) {
             x[metric_col(0, 0, 0)] = f64::NAN;
         }
         // poles: [r/1000, p/10] everywhere (|z| < 1), but solve 0's subsystem-1 first pole at 1.1
         // on every third seed (unstable)
         for solve in 0..n {
-            for sub in 0..2 {
-                for p in 0..pc[sub] {
+            for (sub, &count) in pc.iter().enumerate() {
+                for p in 0..count {
                     let c = pole_col(solve, sub, p);
-                    x[c] = if solve == 0 && sub == 0 && p == 0 && r % 3 == 0 { 1.1 } else { r as f64 / 1000.0 };
+                    x[c] = if solve == 0 && sub == 0 && p == 0 && r.is_multiple_of(3) { 1.1 } else { r as f64 / 1000.0 };
                     x[c + 1] = p as f64 / 10.0;
                 }
             }
@@ -272,8 +272,7 @@ fn a_tally_of_600_hand_built_seeds_across_its_block_edges_has_the_quantiles_the_
     assert_eq!(summaries.len(), n);
     let q = |p: f64| p * 599.0;
     for (si, s) in summaries.iter().enumerate() {
-        for sub in 0..2 {
-            let x = &s.subsystems[sub];
+        for (sub, (x, &count)) in s.subsystems.iter().zip(&pc).enumerate() {
             for k in 0..5 {
                 let got = x.metrics[k].as_ref().unwrap();
                 if (si, sub, k) == (0, 0, 0) {
@@ -288,7 +287,7 @@ fn a_tally_of_600_hand_built_seeds_across_its_block_edges_has_the_quantiles_the_
             }
             // the cloud: the first 300 seeds' poles in seed order, nothing after
             let want: Vec<[f64; 2]> = (0..300)
-                .flat_map(|r| (0..pc[sub]).map(move |p| if si == 0 && sub == 0 && p == 0 && r % 3 == 0 { [1.1, 0.0] } else { [r as f64 / 1000.0, p as f64 / 10.0] }))
+                .flat_map(|r: usize| (0..count).map(move |p| if si == 0 && sub == 0 && p == 0 && r.is_multiple_of(3) { [1.1, 0.0] } else { [r as f64 / 1000.0, p as f64 / 10.0] }))
                 .collect();
             assert_eq!(x.cloud, want, "solve {si} sub {sub}");
             // the unstable seeds are counted over all 600, not the cloud's 300
