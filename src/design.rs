@@ -159,8 +159,8 @@ pub fn damped_pair(zeta: f64, wn: Option<f64>, settling: Option<f64>, period: f6
         (None, None) => return Err(Error::invalid("damping.wn", "is missing: give ωn or the settling time")),
     };
     let got = match settling.filter(|_| field == "damping.settling") {
-        Some(ts) => format!("got ts = {} s, so ωn = {}/(ζ·ts) = {} rad/s", Sig(ts, 4), Num(SETTLING_TIME_CONSTANTS), Sig(wn, 4)),
-        None => format!("got ωn = {}", Sig(wn, 4)),
+        Some(ts) => format!("got ts = {} s, so ωn = {}/(ζ·ts) = {} rad/s", Num(ts), Num(SETTLING_TIME_CONSTANTS), Sig(wn, 4)),
+        None => format!("got ωn = {}", Num(wn)),
     };
     if !(wn.is_finite() && wn > 0.0) {
         return Err(Error::invalid(field, format!("must give a positive finite ωn in rad/s ({got})")));

@@ -134,22 +134,24 @@ export function attachPoleInteraction(canvas, sub, host) {
     const poles = host.poles(sub);
     // the start list: a split pole's partner returns there when the pair closes again. The pole
     // moves from where it was by the pointer's movement, read in data units through the map as
-    // drawn at each move: a layout change during the drag (a warning line above the map, a
-    // legend entry inside it that shifts the plot area) then moves neither the pole nor the axis.
-    drag = { index: best, partner: partnerOf(poles, best), split: splitPartnerOf(poles, best), start: poles, from: [e.clientX, e.clientY] };
+    // drawn when the drag began: a layout change during the drag (a warning line above the map,
+    // a legend entry inside it that shifts the plot area, a zoomed view re-fitted to the moved
+    // pole) then changes neither where the pole goes nor how far a pixel moves it.
+    const d = drawn.get(canvas);
+    if (!d) return;
+    drag = { index: best, partner: partnerOf(poles, best), split: splitPartnerOf(poles, best), start: poles, from: [e.clientX, e.clientY], layout: d.layout, dpr: d.dpr };
     cursor(true, true);
     host.select(sub, best);
   });
   canvas.addEventListener('pointermove', (e) => {
     if (!drag) return void cursor(poleAt(e) >= 0, false);
-    const d = drawn.get(canvas);
-    if (!d) return;
     // toData is affine: the difference of two points is the movement in data units.
-    const origin = toData(d.layout, 0, 0);
-    const moved = toData(d.layout, (e.clientX - drag.from[0]) * d.dpr, (e.clientY - drag.from[1]) * d.dpr);
+    const { layout, dpr } = drag;
+    const origin = toData(layout, 0, 0);
+    const moved = toData(layout, (e.clientX - drag.from[0]) * dpr, (e.clientY - drag.from[1]) * dpr);
     const [re0, im0] = drag.start[drag.index];
     const z = [re0 + moved[0] - origin[0], im0 + moved[1] - origin[1]];
-    const snap = Math.abs(toData(d.layout, 0, SNAP_PX * d.dpr)[1] - origin[1]);
+    const snap = Math.abs(toData(layout, 0, SNAP_PX * dpr)[1] - origin[1]);
     host.apply(sub, movePole(drag.start, drag.index, drag.partner, z, snap, drag.split));
   });
   const end = (e) => {

@@ -77,7 +77,7 @@ function quantilesOf(summary, label, sub, k) {
   return q && Number.isFinite(q.median) ? q : null;
 }
 
-/** "a is 8.3× smaller than b" style ratio text of two positive medians, or ''. */
+/** "3.2×" (large / small), or '' when no ratio applies (either is 0). */
 function ratio(small, large) {
   return small > 0 && large > 0 ? `${num(large / small)}×` : '';
 }
@@ -109,13 +109,14 @@ export function monteCarloReading(summary, k = 0) {
     say(`Subsystem ${sub + 1}: over the ${n} seeds, the smallest median ${name} (${metricWhat(k)}) is ${best.label}'s, ${num(best.q.median)}${of(best)}${ranked.length > 1 ? `; the largest is ${ranked.at(-1).label}'s, ${num(ranked.at(-1).q.median)}${of(ranked.at(-1))}` : ''}.`);
     const tls = quantilesOf(summary, 'TLS', sub, k);
     const ls = quantilesOf(summary, 'LS', sub, k);
-    if (tls && ls && tls.median === ls.median) {
+    // medians that print the same are a tie in words, whatever their last bits
+    if (tls && ls && num(tls.median) === num(ls.median)) {
       say(`TLS and LS have the same median ${name}, ${num(tls.median)}.`);
     } else if (tls && ls) {
       const [winner, loser, w, l] = tls.median < ls.median ? ['TLS', 'LS', tls, ls] : ['LS', 'TLS', ls, tls];
       const apart = w.p90 < l.p10;
       say(apart
-        ? `${winner} beats ${loser} over the seeds: its median ${name} is ${num(w.median)} against ${num(l.median)} (${ratio(w.median, l.median)} smaller), and its 10–90 % band (${num(w.p10)} … ${num(w.p90)}) lies wholly below ${loser}'s (${num(l.p10)} … ${num(l.p90)}).`
+        ? `${winner} beats ${loser} over the seeds: its median ${name} is ${num(w.median)} against ${num(l.median)}${ratio(w.median, l.median) ? ` (${ratio(w.median, l.median)} smaller)` : ''}, and its 10–90 % band (${num(w.p10)} … ${num(w.p90)}) lies wholly below ${loser}'s (${num(l.p10)} … ${num(l.p90)}).`
         : `${winner}'s median ${name} is below ${loser}'s (${num(w.median)} against ${num(l.median)}), but their 10–90 % bands overlap (${num(w.p10)} … ${num(w.p90)} and ${num(l.p10)} … ${num(l.p90)}): the spreads over the seeds are not apart.`);
     }
     const pf = quantilesOf(summary, 'TLS+PF', sub, k);
@@ -184,7 +185,7 @@ export function sweepReading(summary, setting) {
         out.push(`${head}: best M = 1 means the prefilter hurts at this noise (${noise}): TLS with no prefilter does best, and every M > 1 gives a larger median.`);
       } else if (tls[at] !== null) {
         const helps = pf[at] < tls[at];
-        out.push(`${head}, against ${num(tls[at])} for TLS without a prefilter (M = 1): ${helps ? `the prefilter helps at this noise (${noise}), ${ratio(pf[at], tls[at])} smaller` : `the prefilter does not help at this noise (${noise})`}.`);
+        out.push(`${head}, against ${num(tls[at])} for TLS without a prefilter (M = 1): ${helps ? `the prefilter helps at this noise (${noise})${ratio(pf[at], tls[at]) ? `, ${ratio(pf[at], tls[at])} smaller` : ''}` : `the prefilter does not help at this noise (${noise})`}.`);
       } else {
         out.push(`${head}.`);
       }

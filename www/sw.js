@@ -138,7 +138,11 @@ async function windowsInScope() {
   return all.filter((c) => c.url.startsWith(SCOPE)).length;
 }
 
-/** How long a window that is going away may still be listed (a reload's outgoing document, a tab just closed). */
+/**
+ * How long a window that is going away may still be listed (a reload's outgoing document, a tab
+ * just closed). While one lingers the answer waits, so the switch to a new version can come up
+ * to this long after the page has drawn its results; 2 s was too short on a loaded machine.
+ */
 const SETTLE_MS = 5000;
 
 /**

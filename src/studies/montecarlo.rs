@@ -613,3 +613,26 @@ pub fn montecarlo_result(config: &Config, vary: Vary, tally: &Tally) -> Result<M
         failed_runs: tally.failed_runs.clone(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn rows_read_across_their_blocks_and_never_into_the_next_row() {
+        let mut rows = Rows { width: 2, blocks: Vec::new() };
+        let n = Rows::BLOCK + 3;
+        for r in 0..n {
+            rows.push([r as f64, -(r as f64)].into_iter());
+        }
+        assert_eq!(rows.blocks.len(), 2);
+        for r in [0, 1, Rows::BLOCK - 1, Rows::BLOCK, n - 1] {
+            assert_eq!((rows.get(r, 0), rows.get(r, 1)), (r as f64, -(r as f64)));
+        }
+        // past the width is NaN, not the next row's first number; past the rows too
+        assert!(rows.get(0, 2).is_nan() && rows.get(Rows::BLOCK - 1, 2).is_nan());
+        assert!(rows.get(n, 0).is_nan());
+    }
+}

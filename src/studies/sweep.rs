@@ -64,7 +64,8 @@ pub struct SweepResult {
     /// The configuration's own value of the setting (marked in the figure).
     pub current: f64,
     /// The setting the sweep ran at, beside what it moves: the noise factor of a prefilter
-    /// sweep, the prefilter order of a noise sweep (the configuration's selected order; 1: none).
+    /// sweep, the prefilter order M of a noise sweep's +PF curves (the configured order, also
+    /// when the selected solve's prefilter is off).
     #[serde(default)]
     pub at: f64,
     /// The points, in order of value.

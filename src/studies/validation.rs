@@ -106,6 +106,11 @@ pub struct Verdict {
     /// loop is stable (spectral radius below 1): "the model says it is fine". With `stays_up`
     /// false: the model says it is fine, the robot falls.
     pub model_stays_up: bool,
+    /// The predicted θb stays finite and within the fall bound over the horizon, whether or not
+    /// the model's closed loop is stable. True with `model_stays_up` false: the prediction
+    /// stays in the bound (the dashed line shows no fall) but the model is unstable.
+    #[serde(default)]
+    pub model_within_bound: bool,
 }
 
 /// The time (s) from which [`Verdict::late_peak_deg`] reads the largest |θb|.
@@ -181,18 +186,23 @@ pub fn verdict(theta_b: &[f64], h: f64, theta0: f64, bound: f64, horizon_samples
         overshoot_percent: 100.0 * past / theta0.abs(),
         late_peak_deg: late_peak,
         model_stays_up: false,
+        model_within_bound: false,
     }
 }
 
 /// What the model a gain was designed on says beside what the robot does, in words:
-/// "the model says it is fine, the robot falls" when its prediction stays within the bound and
-/// the robot falls ([`Verdict::model_stays_up`], [`Verdict::stays_up`]).
+/// "the model says it is fine, the robot falls" when its prediction stays within the bound, its
+/// closed loop is stable and the robot falls ([`Verdict::model_stays_up`], [`Verdict::stays_up`]).
+/// A prediction within the bound from an unstable model is said as such
+/// ([`Verdict::model_within_bound`]): the dashed line shows no fall, the model is not fine.
 pub fn model_reading(v: &Verdict) -> &'static str {
-    match (v.model_stays_up, v.stays_up) {
-        (true, false) => "the model says it is fine, the robot falls",
-        (true, true) => "the model says it is fine, and the robot stays up",
-        (false, false) => "the model predicts the fall too",
-        (false, true) => "the model predicts a fall, the robot stays up",
+    match (v.model_stays_up, v.model_within_bound, v.stays_up) {
+        (true, _, false) => "the model says it is fine, the robot falls",
+        (true, _, true) => "the model says it is fine, and the robot stays up",
+        (false, true, false) => "the model's prediction stays within the bound over the horizon, but its closed loop is unstable; the robot falls",
+        (false, true, true) => "the model's prediction stays within the bound over the horizon, but its closed loop is unstable; the robot stays up",
+        (false, false, false) => "the model predicts the fall too",
+        (false, false, true) => "the model predicts a fall, the robot stays up",
     }
 }
 
@@ -429,7 +439,8 @@ impl ValidationPlan {
             Some((a, b)) => (linear_theta_b(a, b, &g.gains, self.x0(), self.samples), model_settles(a, b, &g.gains[0])),
             None => (theta_b_linear.clone(), model_settles(&truth.a, &truth.b, &g.gains[0])),
         };
-        verdict.model_stays_up = model_stable && within(&theta_b_predicted, bound, self.samples);
+        verdict.model_within_bound = within(&theta_b_predicted, bound, self.samples);
+        verdict.model_stays_up = model_stable && verdict.model_within_bound;
         ValidationRun { label: computed.label, kind: computed.kind, gains: computed.gains, states: Series { width: 6, data: computed.states }, theta_b_linear, theta_b_predicted, verdict }
     }
 

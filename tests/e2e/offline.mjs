@@ -82,15 +82,21 @@ async function untilState(page, state, version) {
  * Reloads until the offline status has settled on something other than "update-waiting". The
  * browser releases an outgoing document's or a closed tab's window on its own time, and the
  * worker counts windows for a bounded while only: on a loaded machine one reload may still find
- * the old window listed. Twenty reloads that all wait is a failure.
+ * the old window listed. More than `most` reloads that all wait is a failure: with one tab, the
+ * worker's 5 s settling should see the outgoing document leave at the first reload, so a few
+ * are allowed there; a closed tab is released on the browser's own time, so twenty there. Says
+ * how many it took when it took more than one, so a drift shows in the log before it fails.
  */
-async function reloadUntilNotWaiting(page) {
+async function reloadUntilNotWaiting(page, most, what) {
   for (let tries = 1; ; tries += 1) {
-    assert(tries <= 20, 'the update still waits after 20 reloads with no other tab open');
+    assert(tries <= most, `the update still waits after ${most} reloads ${what}`);
     await page.reload();
     await waitForRender(page, 0);
     await until(page, () => ['ready', 'update-waiting', 'update-ready', 'failed'].includes(document.getElementById('offline-status')?.dataset.state));
-    if ((await page.evaluate(() => document.getElementById('offline-status').dataset.state)) !== 'update-waiting') return;
+    if ((await page.evaluate(() => document.getElementById('offline-status').dataset.state)) !== 'update-waiting') {
+      if (tries > 1) console.log(`       (the update took ${tries} reloads ${what})`);
+      return;
+    }
   }
 }
 
@@ -223,7 +229,7 @@ export async function runOffline(browser) {
     await check('offline: the next load runs the new version, the old cache is deleted, and it starts offline too', async () => {
       // the reload's outgoing document may still be listed when the new worker counts the
       // windows (on a loaded machine, past the worker's settling time): reload until it is gone.
-      await reloadUntilNotWaiting(page);
+      await reloadUntilNotWaiting(page, 3, 'with one tab open');
       await untilState(page, 'ready', v2);
       await waitForRender(page, 0);
       const names = await cacheNames(page);
@@ -255,7 +261,7 @@ export async function runOffline(browser) {
       await other.close();
       // Chromium lets go of the closed tab's client on its own time: the update may still wait at
       // the first reload after the close. Reload until the page's state is no longer "waiting".
-      await reloadUntilNotWaiting(page);
+      await reloadUntilNotWaiting(page, 20, 'with the other tab closed');
       await untilState(page, 'ready', v3);
       const names = await cacheNames(page);
       assert(names.length === 1 && names[0].endsWith(` ${v3}`), `caches ${JSON.stringify(names)}, expected only version ${v3}`);

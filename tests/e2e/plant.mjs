@@ -25,6 +25,7 @@ function tableRows(page) {
 /** What a gain's model says beside what the robot does, from the two verdicts (the CLI's words). */
 export function readingOf(v) {
   if (v.modelStaysUp) return v.staysUp ? 'the model says it is fine, and the robot stays up' : 'the model says it is fine, the robot falls';
+  if (v.modelWithinBound) return `the model's prediction stays within the bound over the horizon, but its closed loop is unstable; the robot ${v.staysUp ? 'stays up' : 'falls'}`;
   return v.staysUp ? 'the model predicts a fall, the robot stays up' : 'the model predicts the fall too';
 }
 

@@ -40,6 +40,13 @@ test('the Monte Carlo reading says when TLS and LS tie, and over how many seeds 
   assert.ok(of(0).includes('TLS and LS have the same median δλ(Ad1), 0.300.'), of(0).join(' | '));
   assert.ok(!of(0).some((t) => /^T?LS (beats|'s median)/.test(t) || /^T?LS's median/.test(t)), of(0).join(' | '));
   assert.ok(!of(1)[0].includes('seeds where it succeeded'), of(1)[0]);
+  // medians that print the same (0.300 and 0.3000001) are a tie in words too
+  const near = monteCarloReading({ seeds: 10, solves: [solve('LS', q(0.3000001), q(0.5)), solve('TLS', q(0.3), q(0.4))] }, 0);
+  assert.ok(near.some((x) => x.text === 'TLS and LS have the same median δλ(Ad1), 0.300.'), near.map((x) => x.text).join(' | '));
+  // a median of 0 gives no ratio: no "( smaller)"
+  const zero = monteCarloReading({ seeds: 10, solves: [solve('LS', q(1.0, 0.9, 1.1), q(0.5)), solve('TLS', q(0, 0, 0), q(0.4))] }, 0);
+  const beats = zero.find((x) => x.text.startsWith('TLS beats LS'));
+  assert.ok(beats && beats.text.includes('is 0 against 1.00, and its') && !beats.text.includes('smaller)'), beats?.text);
 });
 
 /** A prefilter-sweep summary: TLS+PF's δλ(Ad1) medians per M (and TLS's, constant), subsystem 2 the same scaled. */
@@ -60,6 +67,8 @@ test('the sweep reading says best M = 1 means the prefilter hurts, and when it h
   const helps = sweepReading(sweep([0.2, 0.05, 0.1], 0.2, 2), { noiseScale: 1, order: 2, prefilter: true });
   assert.ok(helps[0].endsWith('against 0.200 for TLS without a prefilter (M = 1): the prefilter helps at this noise (noise × 1), 4.00× smaller.'), helps[0]);
   assert.equal(helps.length, 2, 'the setting is at the best M: no sentence about it');
+  const perfect = sweepReading(sweep([0.2, 0, 0.1], 0.2, 2), { noiseScale: 1, order: 2, prefilter: true });
+  assert.ok(perfect[0].endsWith('the prefilter helps at this noise (noise × 1).'), perfect[0]);
   assert.equal(bestWords({ best: 2, seeds: 20 }), 'Best prefilter order for subsystem 1: M = 2, the smallest median δλ(Ad1) (achieved-pole error) of TLS+PF over 20 seeds per point.');
 });
 

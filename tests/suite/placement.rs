@@ -500,6 +500,9 @@ fn a_pole_pair_typed_as_damping_and_natural_frequency_maps_by_z_equals_exp_st() 
         (refused(0.5, None, None), "damping.wn", "missing"),
         // a settling time that aliases is quoted as typed, with the ωn it gives: 4/(0.5·0.2) = 40
         (refused(0.5, None, Some(0.2)), "damping.settling", "(got ts = 0.2 s, so ωn = 4/(ζ·ts) = 40 rad/s)"),
+        // every digit typed is quoted; the derived ωn = 4/(0.5·0.123456) = 64.80 to 4 digits
+        (refused(0.5, None, Some(0.123456)), "damping.settling", "(got ts = 0.123456 s, so ωn = 4/(ζ·ts) = 64.8 rad/s)"),
+        (refused(0.5, Some(40.123456), None), "damping.wn", "(got ωn = 40.123456)"),
     ] {
         assert!(e.starts_with(field) && e.contains(value), "{e}");
     }

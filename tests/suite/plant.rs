@@ -53,6 +53,32 @@ fn a_destabilising_gain_falls_and_says_when() {
 }
 
 #[test]
+fn a_gain_whose_model_is_unstable_but_stays_in_bound_over_the_horizon_is_not_called_fine() {
+    // On the true linear model (the model of a gain given by hand), F places one pole at 1.002,
+    // just outside the unit circle, and three fast ones: over a 1 s horizon the prediction from a
+    // 5° tilt stays far inside the 30° bound, yet the model's closed loop is unstable.
+    let c = Config::default();
+    let v = c.validate().unwrap();
+    let truth = &ddpp::experiment::models(&v).unwrap().truth[0];
+    let poles: Vec<ddpp::linalg::C64> = [1.002, 0.5, 0.6, 0.7].iter().map(|&r| ddpp::linalg::C64::new(r, 0.0)).collect();
+    let f = ddpp::design::place(&truth.a, &truth.b, &poles).unwrap();
+    let radius = ddpp::design::spectral_radius(&(&truth.a + &truth.b * &f)).unwrap();
+    assert!((radius - 1.002).abs() < 1e-6, "{radius}");
+    let s = ValidationSettings { tilt_deg: 5.0, horizon: 1.0, bound_deg: 30.0 };
+    let f1: Vec<f64> = f.iter().copied().collect();
+    let run = apply_gains(&c, "unstable", [&f1, &c.initial_gain.sub2], &s).unwrap();
+    let bound = 30f64.to_radians();
+    assert!(run.theta_b_predicted.iter().all(|t| t.abs() <= bound), "the prediction leaves the bound: pick a shorter horizon");
+    assert!(run.verdict.model_within_bound && !run.verdict.model_stays_up, "{:?}", run.verdict);
+    assert!(ddpp::studies::model_reading(&run.verdict).starts_with("the model's prediction stays within the bound over the horizon, but its closed loop is unstable"));
+    // the same placement with the slow pole at 0.998 is fine
+    let poles: Vec<ddpp::linalg::C64> = [0.998, 0.5, 0.6, 0.7].iter().map(|&r| ddpp::linalg::C64::new(r, 0.0)).collect();
+    let f1: Vec<f64> = ddpp::design::place(&truth.a, &truth.b, &poles).unwrap().iter().copied().collect();
+    let run = apply_gains(&c, "stable", [&f1, &c.initial_gain.sub2], &s).unwrap();
+    assert!(run.verdict.model_within_bound && run.verdict.model_stays_up, "{:?}", run.verdict);
+}
+
+#[test]
 fn for_a_small_tilt_the_nonlinear_response_follows_the_linear_model() {
     let c = Config::default();
     let s = ValidationSettings { tilt_deg: 0.5, horizon: 5.0, bound_deg: 30.0 };
@@ -297,9 +323,13 @@ fn at_ten_times_the_noise_the_model_says_it_is_fine_and_the_robot_falls() {
         let robot_up = theta_b.len() == horizon && theta_b.iter().all(|t| t.abs() <= bound);
         assert_eq!(run.verdict.stays_up, robot_up, "{}", run.label);
         // What an identified gain's model says, recomputed from (Â1, B̂1, F1) here: its closed
-        // loop has the desired poles (inside the unit circle), so "fine" is a bounded prediction.
+        // loop has the desired poles (inside the unit circle, checked), so "fine" is a bounded
+        // prediction.
         if run.kind == GainKind::Identified {
             let solve = sub1.solves.iter().find(|s| s.label == run.label).and_then(|s| s.outcome.as_ref()).expect("the solve");
+            let m = |rows: &Vec<Vec<f64>>| nalgebra::DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j]);
+            let radius = ddpp::design::spectral_radius(&(m(&solve.a) + m(&solve.b) * m(&solve.f))).unwrap();
+            assert!(radius < 1.0, "{}: ρ(Â1 + B̂1 F1) = {radius}", run.label);
             let mut x = [0.0, ValidationSettings::default().tilt_deg.to_radians(), 0.0, 0.0];
             let mut fine = x[1].abs() <= bound;
             for _ in 1..horizon {

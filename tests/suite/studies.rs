@@ -226,19 +226,21 @@ fn a_tally_of_600_hand_built_seeds_across_its_block_edges_has_the_quantiles_the_
     use ddpp::studies::{run_seeds, Tally, Vary};
     // The shape (solves, labels, pole counts) of a real record; the numbers are built here so
     // that every quantile is known in closed form. For each column c, row r holds
-    // (37 r + 11 c) mod 600: over 600 rows a permutation of 0 … 599 (37 and 600 are coprime), so
-    // min 0, max 599 and the percentile q at q·599 exactly.
+    // (37 r + 11 c) mod 600 + 1000 c: over 600 rows a permutation of 0 … 599 (37 and 600 are
+    // coprime) shifted by 1000 c, so min 1000 c, max 1000 c + 599 and the percentile q at
+    // 1000 c + q·599 exactly; a column mixed up with another shows as a shift of 1000.
     let shape = run_seeds(&Config::default(), Vary::Noise, 0..1).unwrap();
     let (n, pc) = (shape.solves.len(), shape.pole_counts);
     let width = shape.record_width();
     let rows = 600usize;
     let metric_col = |solve: usize, sub: usize, k: usize| solve * 10 + sub * 5 + k;
     let pole_col = |solve: usize, sub: usize, p: usize| 10 * n + solve * 2 * (pc[0] + pc[1]) + if sub == 0 { 0 } else { 2 * pc[0] } + 2 * p;
-    let value = |r: usize, c: usize| ((37 * r + 11 * c) % rows) as f64;
+    let value = |r: usize, c: usize| ((37 * r + 11 * c) % rows + 1000 * c) as f64;
     let record = |r: usize| -> Vec<f64> {
         let mut x: Vec<f64> = (0..width).map(|c| if c < 10 * n { value(r, c) } else { 0.0 }).collect();
-        // solve 0, subsystem 1, metric 0 fails on every 100th seed
-        if r.is_multiple_of(100) {
+        // solve 0's subsystem 1 fails on every 100th seed: its metric 0 and its poles are NaN
+        let failed = r.is_multiple_of(100);
+        if failed {
             x[metric_col(0, 0, 0)] = f64::NAN;
         }
         // poles: [r/1000, p/10] everywhere (|z| < 1), but solve 0's subsystem-1 first pole at 1.1
@@ -249,6 +251,10 @@ fn a_tally_of_600_hand_built_seeds_across_its_block_edges_has_the_quantiles_the_
                     let c = pole_col(solve, sub, p);
                     x[c] = if solve == 0 && sub == 0 && p == 0 && r.is_multiple_of(3) { 1.1 } else { r as f64 / 1000.0 };
                     x[c + 1] = p as f64 / 10.0;
+                    if failed && solve == 0 && sub == 0 {
+                        x[c] = f64::NAN;
+                        x[c + 1] = f64::NAN;
+                    }
                 }
             }
         }
@@ -270,28 +276,35 @@ fn a_tally_of_600_hand_built_seeds_across_its_block_edges_has_the_quantiles_the_
     assert_eq!(t.seeds(), rows);
     let summaries = t.summaries();
     assert_eq!(summaries.len(), n);
-    let q = |p: f64| p * 599.0;
+    let q = |c: usize, p: f64| 1000.0 * c as f64 + p * 599.0;
     for (si, s) in summaries.iter().enumerate() {
         for (sub, (x, &count)) in s.subsystems.iter().zip(&pc).enumerate() {
             for k in 0..5 {
                 let got = x.metrics[k].as_ref().unwrap();
-                if (si, sub, k) == (0, 0, 0) {
-                    // 6 seeds failed: the 594 values left, counted as failures
-                    assert_eq!((got.n, x.failures), (594, 6));
+                let c = metric_col(si, sub, k);
+                if c == 0 {
+                    // 6 seeds failed, counted as failures; the 594 values left are 0 … 599 but
+                    // for the six rows r = 0, 100, …, 500, whose values are 37 r mod 600 =
+                    // 0, 100, …, 500: the smallest is 1, the largest 599
+                    assert_eq!((got.n, x.failures, got.min, got.max), (594, 6, 1.0, 599.0));
                     continue;
                 }
-                assert_eq!(got.n, rows);
-                for (name, have, want) in [("min", got.min, 0.0), ("p10", got.p10, q(0.1)), ("p25", got.p25, q(0.25)), ("median", got.median, q(0.5)), ("p75", got.p75, q(0.75)), ("p90", got.p90, q(0.9)), ("max", got.max, 599.0)] {
+                // failures are the subsystem's (its metric 0's), the other metrics are whole
+                assert_eq!((got.n, x.failures), (rows, if si == 0 && sub == 0 { 6 } else { 0 }));
+                for (name, have, want) in [("min", got.min, q(c, 0.0)), ("p10", got.p10, q(c, 0.1)), ("p25", got.p25, q(c, 0.25)), ("median", got.median, q(c, 0.5)), ("p75", got.p75, q(c, 0.75)), ("p90", got.p90, q(c, 0.9)), ("max", got.max, q(c, 1.0))] {
                     assert!((have - want).abs() < 1e-9, "solve {si} sub {sub} metric {k} {name}: {have} vs {want}");
                 }
             }
-            // the cloud: the first 300 seeds' poles in seed order, nothing after
+            // the cloud: the first 300 seeds' finite poles in seed order, nothing after (solve
+            // 0's subsystem 1 has none of the failed seeds 0 … 299: seed 0)
             let want: Vec<[f64; 2]> = (0..300)
+                .filter(|&r: &usize| !(si == 0 && sub == 0 && r.is_multiple_of(100)))
                 .flat_map(|r: usize| (0..count).map(move |p| if si == 0 && sub == 0 && p == 0 && r.is_multiple_of(3) { [1.1, 0.0] } else { [r as f64 / 1000.0, p as f64 / 10.0] }))
                 .collect();
             assert_eq!(x.cloud, want, "solve {si} sub {sub}");
-            // the unstable seeds are counted over all 600, not the cloud's 300
-            assert_eq!(x.unstable, if si == 0 && sub == 0 { 200 } else { 0 }, "solve {si} sub {sub}");
+            // the unstable seeds are counted over all 600, not the cloud's 300, among the
+            // seeds whose solve succeeded: the 200 multiples of 3 but 0 and 300
+            assert_eq!(x.unstable, if si == 0 && sub == 0 { 198 } else { 0 }, "solve {si} sub {sub}");
         }
     }
 }
