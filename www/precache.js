@@ -1,8 +1,8 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "cb437cae78144e27",
-  stamp: "240d98b65082e8de",
+  version: "dc6e1741f9abfddd",
+  stamp: "3268b3243d6d92c3",
   files: [
     ["www/app.js", "77d21997b23d2af1fe270530fbd8143d93318a9bbf85c39014134ffd24b1f475"],
     ["www/changes.js", "4da0fe5d51355734cfa4c228c31fddf0db7309e83dc065f895cbbe528b01b544"],
@@ -20,7 +20,7 @@ self.DDPP_PRECACHE = {
     ["www/icons/icon-512.png", "abe55e54b77db140b220e34a296bf9e40e6f13c26a1c1c4e790681c583fd6acb"],
     ["www/icons/icon.svg", "b3379aee91a5675969bb8774bac8c193c71d293bf29d32799c2914fb0c6cf7a5"],
     ["www/index.html", "ba9696d7e60831ffc0bd7d65c329efb926624baa27173a277dc77c36d84c45bb"],
-    ["www/interact.js", "89bcb96080e416412de0fa1572fd2dae67bc34e0c5a94afe88cd9d15b3db8d9e"],
+    ["www/interact.js", "27aab1a3088068e585b5d4c98171606a0e0a2149f195d2504c87ee3de13cb5bc"],
     ["www/lesson.css", "758ab97d27503bfb5d50695454255a3965d82a2710eb1a4053a468b49cc49c55"],
     ["www/lessonplayer.js", "dad2fa76afcefe11f1cd070cda7d3a38e7f1ae64d4aa6bcc1e7ac0dca06f6a59"],
     ["www/lessons/example.json", "8cc91b13107ae861ca15a6695d61748faf0cb5b5c7ddc7f1dde2fbbe688617d7"],
@@ -54,7 +54,7 @@ self.DDPP_PRECACHE = {
     ["www/scrollregions.js", "1012da17498918d5421828488268b1d19a44f22053faf9d9bc1809eed71a9e9f"],
     ["www/stale.js", "a54254bdf8be240fea087037366018e32f91a0082ce3a953283e80cd25895a6e"],
     ["www/studies.js", "5957240869bdb0edd550e18ee6af6dbce27bfa52249352b14447964fedffbb62"],
-    ["www/studyreading.js", "504f7a8bded58f9dc8520904b4df2702c581ab75788cc94069ad499047aa5975"],
+    ["www/studyreading.js", "7ce38cbece8372117d0c66dc56140480ec3da93f8e3a230d43b7111e9199ed08"],
     ["www/studyui.js", "05cb53bedcde5c975c0c62cbb491dc01b9f65f5ce23873b4ad9c605dc766ad83"],
     ["www/style.css", "f6da9b598c4cfd549264a28035dd31a0435f9919ee84b9c34c74a988dd198a71"],
     ["www/tablereading.js", "02f48038b9b77723c8ec56e49a9d02e57d694f9b67af321e5362134fc61a5a85"],
@@ -66,10 +66,10 @@ self.DDPP_PRECACHE = {
     ["www/wire.js", "1f5a9e2b7d5a1f565aa783d0c320f9e4b03674bc8a12a0a5a9f83715556ea9ab"],
     ["www/worker.js", "dd3a6775dd29838682b701dd91bb7e3c82b253accf25e4bdaf044e1b020405ee"],
     ["pkg/ddpp.js", "0365ad27281e9c00f5bca39dab651ce49d628ad3f3be4a345300d22e47309239"],
-    ["pkg/ddpp_bg.wasm", "362db249662f5a31185d48e7c2dca6816d430ecf3b40e0f457664c0b2d0b6800"],
+    ["pkg/ddpp_bg.wasm", "8e9d71eb3941e39979b7d9cc4829219e7cf0e2bc07f50af8dde5f7e18f86f4c4"],
   ],
   lazy: [
     ["pkg/ddpp_own.js", "218695917ce27332e611067a2d53b04c6008b7ad227f5666b86849cd590e3334"],
-    ["pkg/ddpp_own_bg.wasm", "a34d4a23ba80b726f508f26e0e8d3fd1b10034627f4a2af7c1fef07c8ab0c254"],
+    ["pkg/ddpp_own_bg.wasm", "e6d81e2aa8f187530c670154688a5f295635c3a62da896ed28317fd0d5f0b36b"],
   ],
 };
