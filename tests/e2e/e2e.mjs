@@ -6,7 +6,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { spawn } from 'node:child_process';
-import { startServer, launchBrowser, waitForRender, renderCount, ROOT, TIMEOUT, results, check, assert, openPage, columnTexts, setValue, setAndRender, canvasPixels, settle, until, labelText } from './lib.mjs';
+import { runChecks, waitForRender, renderCount, ROOT, TIMEOUT, check, assert, openPage, columnTexts, setValue, setAndRender, canvasPixels, settle, until, labelText } from './lib.mjs';
 import { runHostile } from './hostile.mjs';
 import { runFigures } from './figures.mjs';
 import { runStudies } from './studies.mjs';
@@ -337,34 +337,23 @@ async function run(browser, url) {
   });
 }
 
-const server = await startServer();
-let browser;
-try {
-  browser = await launchBrowser();
-  await run(browser, server.url);
-  await runFigures(browser, server.url);
-  await runHostile(browser, server.url);
-  await runStudies(browser, server.url);
-  await runWhatIf(browser, server.url);
-  await runPlant(browser, server.url);
-  await runOwnData(browser, server.url);
-  await runOwnWorker(browser, server.url);
-  await runStability(browser, server.url);
+await runChecks(async (browser, url) => {
+  await run(browser, url);
+  await runFigures(browser, url);
+  await runHostile(browser, url);
+  await runStudies(browser, url);
+  await runWhatIf(browser, url);
+  await runPlant(browser, url);
+  await runOwnData(browser, url);
+  await runOwnWorker(browser, url);
+  await runStability(browser, url);
   await runOffline(browser);
-  await runEmbed(browser, server.url);
-  await runReport(browser, server.url);
-  await runLesson(browser, server.url);
-  await runReading(browser, server.url);
-  await runChanges(browser, server.url);
-  await runA11y(browser, server.url);
-  await runRobotParams(browser, server.url);
-  await runStudyReadings(browser, server.url);
-} catch (e) {
-  results.failed += 1;
-  console.log(`FAILED setup: ${e?.message ?? e}`);
-} finally {
-  await browser?.close();
-  server.stop();
-}
-console.log(`${results.passed} passed, ${results.failed} failed`);
-process.exit(results.failed ? 1 : 0);
+  await runEmbed(browser, url);
+  await runReport(browser, url);
+  await runLesson(browser, url);
+  await runReading(browser, url);
+  await runChanges(browser, url);
+  await runA11y(browser, url);
+  await runRobotParams(browser, url);
+  await runStudyReadings(browser, url);
+});

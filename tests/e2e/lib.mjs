@@ -176,3 +176,25 @@ export function settle(page) {
   return frames(page, 2);
 }
 
+
+/**
+ * Runs `checks(browser, url)` with one server of the checkout and one Chromium, then prints
+ * "N passed, M failed" and exits (1 if any failed; a setup error counts as a failure): the body
+ * of e2e.mjs and of every run-*.mjs subset runner.
+ */
+export async function runChecks(checks) {
+  const server = await startServer();
+  let browser;
+  try {
+    browser = await launchBrowser();
+    await checks(browser, server.url);
+  } catch (e) {
+    results.failed += 1;
+    console.log(`FAILED setup: ${e?.message ?? e}`);
+  } finally {
+    await browser?.close();
+    server.stop();
+  }
+  console.log(`${results.passed} passed, ${results.failed} failed`);
+  process.exit(results.failed ? 1 : 0);
+}

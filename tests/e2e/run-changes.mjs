@@ -3,20 +3,9 @@
 
 
 
-import { startServer, launchBrowser, results } from './lib.mjs';
+import { runChecks } from './lib.mjs';
 import { runChanges } from './changes.mjs';
 
-const server = await startServer();
-let browser;
-try {
-  browser = await launchBrowser();
-  await runChanges(browser, server.url);
-} catch (e) {
-  results.failed += 1;
-  console.log(`FAILED setup: ${e?.message ?? e}`);
-} finally {
-  await browser?.close();
-  server.stop();
-}
-console.log(`${results.passed} passed, ${results.failed} failed`);
-process.exit(results.failed ? 1 : 0);
+await runChecks(async (browser, url) => {
+  await runChanges(browser, url);
+});
