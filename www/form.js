@@ -182,9 +182,12 @@ function parseMatrix(text, path) {
   return lines.map((l) => parseNumbers(l, path));
 }
 
-/** The message for an empty number input (which is also what a browser reports for unparsable text). */
+/**
+ * The message for an empty number input. A browser also reports text it cannot read as a number
+ * as empty (badInput), without the text: "abc", or a number beyond what one holds (1e400).
+ */
 function emptyMessage(field, input) {
-  return input.validity?.badInput ? `${field.path} is not a number` : `${field.path} is empty: enter a number`;
+  return input.validity?.badInput ? `${field.path} is not a number the browser can read (letters, or beyond ±1.8e308)` : `${field.path} is empty: enter a number`;
 }
 
 /** Reads one control into a configuration value; throws an Error naming the field path. */

@@ -1,7 +1,7 @@
 // Written by scripts/precache.mjs --write from the files it lists; do not edit by hand.
 // The service worker (sw.js) caches these files under this version (docs/deploy.md, "Offline use").
 self.DDPP_PRECACHE = {
-  version: "dc6e1741f9abfddd",
+  version: "75f211aa0af0fa82",
   stamp: "3268b3243d6d92c3",
   files: [
     ["www/app.js", "77d21997b23d2af1fe270530fbd8143d93318a9bbf85c39014134ffd24b1f475"],
@@ -13,7 +13,7 @@ self.DDPP_PRECACHE = {
     ["www/exports.js", "e581b0b6b913859903c576c9e66e5843aa7e9be46dfc471fd3361e85b42d4cfc"],
     ["www/fieldwords.js", "e8055710bf42fba0e2da09f8b1937f0c9631cd869f2f9c54c108d5c42790b3fc"],
     ["www/figures.js", "864cb097d32cc009fab5b6c4dcd5beadc93907a272bc47718109e4b751f0dbf6"],
-    ["www/form.js", "c4f567848a15593cd0f53bc6040ab5726e06e7194e38c2f1bbc452a5800ebec6"],
+    ["www/form.js", "b63c9668621956ab1d8620ebff2974483a64884d84565476c094e9da3cf20465"],
     ["www/format.js", "554b999aa672a248ca14ef156a5ee55c2ba93b5326e4f0e7a55d2bccc0b0ceea"],
     ["www/glossary.js", "cddb021b360b21896eeb34070f3b9d64b18f8429c434ac08e7e12615a00bd0a4"],
     ["www/icons/icon-192.png", "68d8b50753e0a71019c7e52849305bc7249de5817cfeb8c9a7259476278ba0ea"],

@@ -4,7 +4,7 @@
 
 import fs from 'node:fs';
 import path from 'node:path';
-import { ROOT, TIMEOUT, check, assert, openPage, settle, setValue, renderCount, waitForRender } from './lib.mjs';
+import { ROOT, TIMEOUT, check, assert, openPage, settle, setValue, renderCount, waitForRender, until } from './lib.mjs';
 
 /** Payload that would set window.__pwned if any markup or handler from it ever ran. */
 const XSS = '<img src=x onerror="window.__pwned=1">';
@@ -137,6 +137,17 @@ export async function runHostile(browser, url) {
     const n1 = await renderCount(page);
     await setValue(page, '#samples', '460');
     await waitForRender(page, n1);
+    // Typed by the keyboard, a number beyond what a double holds is text the browser cannot read
+    // (it passes "" and says badInput): the message says which, the last result stays.
+    const before = await page.$eval('#metrics', (t) => t.textContent);
+    await page.fill('#noise-scale', '1e400');
+    await page.press('#noise-scale', 'Tab');
+    await until(page, () => document.getElementById('noise-scale').getAttribute('aria-invalid') === 'true');
+    const huge = await page.textContent('#noise-scale-error');
+    assert(huge.startsWith('Noise × is not a number the browser can read') && huge.includes('beyond ±1.8e308'), `#noise-scale = 1e400: "${huge}"`);
+    assert((await page.$eval('#metrics', (t) => t.textContent)) === before, '#noise-scale = 1e400: the last good result was not kept');
+    await setValue(page, '#noise-scale', '1');
+    await until(page, () => document.getElementById('noise-scale').getAttribute('aria-invalid') !== 'true');
     await typeHostileValues(page, CONTROLS);
     for (const [id, value] of [['exc-kind', 'chirp'], ['target-kind', 'explicit'], ['meas-kind', 'rig']]) {
       const n = await renderCount(page);
