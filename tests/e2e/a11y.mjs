@@ -94,6 +94,10 @@ async function checkLessonSteps(browser, url, problems, width, height, large) {
         await page.click('#lesson-large');
         await until(page, () => document.getElementById('lesson-large').getAttribute('aria-pressed') === 'true');
       }
+      // A step with a Monte Carlo is read once the study is done (its table is rebuilt until then).
+      if (await page.evaluate(() => document.getElementById('panel-studies')?.hidden === false)) {
+        await until(page, () => !document.getElementById('mc-run').disabled && window.ddpp.studies.studies.montecarlo.outcome?.status === 'done');
+      }
       await settle(page);
       const v = await axeViolations(page);
       if (v.length) found.push(`step ${n}: ${describe(v)}`);
